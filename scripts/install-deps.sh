@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package that vsaopt's build, tests, benchmarks and figures need.
+# Idempotent: apt-get skips what is already there. Run as root (or through sudo).
+set -euo pipefail
+
+packages=(
+  # toolchain
+  build-essential cmake ninja-build pkg-config git clang-format
+  # numerics (DESIGN.md, "Dependencies")
+  libeigen3-dev          # linear algebra, matrix exponential (unsupported/MatrixFunctions)
+  libboost-dev           # Boost.Math root finding (header-only)
+  libsundials-dev        # CVODES: adaptive integration with root finding and quadratures
+  # input/output and the command line
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  gnuplot-nox            # figures
+  # tests and benchmarks
+  libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+)
+
+export DEBIAN_FRONTEND=noninteractive
+sudo_cmd=()
+if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
+"${sudo_cmd[@]}" apt-get update -q
+"${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends "${packages[@]}"
