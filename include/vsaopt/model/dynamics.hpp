@@ -1,0 +1,63 @@
+#pragma once
+/// @file
+/// The small interface through which simulators and solvers see a model (DESIGN.md, "Models"):
+/// dimensions, f(x,u), its Jacobians, and the kinks of a piecewise-smooth model.
+///
+/// Nothing here assumes a particular number of states or joints.
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+
+#include "vsaopt/model/state_layout.hpp"
+
+namespace vsaopt::model {
+
+using Vector = Eigen::VectorXd;
+using Matrix = Eigen::MatrixXd;
+using VectorRef = Eigen::Ref<Vector>;
+using ConstVectorRef = Eigen::Ref<const Vector>;
+using MatrixRef = Eigen::Ref<Matrix>;
+
+/// Which smooth piece of a piecewise-smooth model applies (for example: motor torque saturated
+/// at +limit, 0 = unsaturated, -1 = at -limit). Each model gives its branches their meaning.
+/// Within one branch f is smooth, so an adaptive integrator keeps the branch fixed and switches
+/// it only at a located event.
+struct Mode {
+  std::array<std::int8_t, 4> branch{};
+  friend bool operator==(const Mode&, const Mode&) = default;
+};
+
+/// ẋ = f(x, u) (eq. 1), piecewise smooth in x, affine or smooth in u.
+class Dynamics {
+ public:
+  virtual ~Dynamics() = default;
+
+  virtual const StateLayout& layout() const = 0;
+  int state_dim() const { return layout().size(); }
+  virtual int input_dim() const = 0;
+  /// True if f(x, u) = A x + B u exactly (no kinks, no products of states and inputs).
+  virtual bool is_linear() const = 0;
+
+  /// ẋ = f(x, u) on branch `mode`.
+  virtual void f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                 VectorRef xdot) const = 0;
+  /// ∂f/∂x (n×n) and ∂f/∂u (n×m) on branch `mode`.
+  virtual void jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                         MatrixRef fx, MatrixRef fu) const = 0;
+
+  /// Number of event functions g_i(x, u) whose zeros are the model's kinks.
+  virtual int event_count() const { return 0; }
+  /// g_i(x, u) for every event; a zero crossing means the branch changes.
+  virtual void events(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/,
+                      const Mode& /*mode*/, VectorRef /*g*/) const {}
+  /// The branch that holds at (x, u); where an event function is exactly zero, the branch the
+  /// trajectory is about to enter.
+  virtual Mode mode_at(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/) const {
+    return {};
+  }
+  /// Update `mode` after event `i` crossed zero in `direction` (+1 rising, -1 falling).
+  virtual void on_event(int /*i*/, int /*direction*/, Mode& /*mode*/) const {}
+};
+
+}  // namespace vsaopt::model

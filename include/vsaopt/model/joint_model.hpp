@@ -1,0 +1,103 @@
+#pragma once
+/// @file
+/// The 1-DoF elastic / variable-stiffness joint of the paper's Table 1 as one composable model.
+
+#include <vector>
+
+#include "vsaopt/model/dynamics.hpp"
+#include "vsaopt/model/joint_params.hpp"
+
+namespace vsaopt::model {
+
+/// Stored energy of the joint [J].
+struct JointEnergy {
+  double link_kinetic = 0.0;   ///< ½ M q̇²
+  double motor_kinetic = 0.0;  ///< ½ B θ̇² (PD motors; 0 for the velocity source)
+  double potential = 0.0;      ///< V(φ, s)
+  double total() const { return link_kinetic + motor_kinetic + potential; }
+};
+
+/// Power flows [W]; dE/dt = input − dissipated + stiffness (see docs/theory.md).
+struct JointPower {
+  double input = 0.0;       ///< delivered by the motor (and, for cases B and C, by the neglected
+                            ///< reaction of the spring on the position-controlled motor)
+  double dissipated = 0.0;  ///< τ_f φ̇ lost in friction
+  double stiffness = 0.0;   ///< ∂V/∂s · ṡ injected by the stiffness actuator
+};
+
+/// States in the order of the paper's Table 2 (row 2):
+///   velocity_source: [theta, q, q_dot]; pt1: [theta, theta_dot, q, q_dot];
+///   pt2, pt2_jtf: [theta_d, theta, theta_dot, q, q_dot].
+/// Inputs: u = [θ̇_d] or, with an adjustable spring, u = [θ̇_d, s] (s = K_J or σ).
+///
+/// Branches (Mode::branch): [0] motor torque saturation (+1, 0, −1), eq. (38);
+/// [1] sign of the Coulomb friction term (+1, 0, −1).
+class JointModel final : public Dynamics {
+ public:
+  /// Throws std::invalid_argument on parameters no joint can have (the loader reports them to
+  /// users first, with file and key).
+  explicit JointModel(JointParams params);
+
+  const JointParams& params() const { return params_; }
+
+  const StateLayout& layout() const override { return layout_; }
+  int input_dim() const override { return params_.spring.adjustable ? 2 : 1; }
+  bool is_linear() const override;
+
+  /// Table 2, row 3 (cases A–D), and eq. (37)–(38) (case H).
+  void f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+         VectorRef xdot) const override;
+  void jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
+                 MatrixRef fu) const override;
+
+  int event_count() const override { return static_cast<int>(events_.size()); }
+  void events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+              VectorRef g) const override;
+  Mode mode_at(const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void on_event(int i, int direction, Mode& mode) const override;
+
+  // --- joint quantities, for outputs, constraints and checks ---
+  /// φ = θ − q.
+  double deflection(const ConstVectorRef& x) const { return x[i_theta_] - x[i_q_]; }
+  /// φ̇ = θ̇ − q̇ (θ̇ = u for the velocity source).
+  double deflection_rate(const ConstVectorRef& x, const ConstVectorRef& u) const;
+  /// The stiffness variable s in force: the second input, or the spring's preset.
+  double stiffness_variable(const ConstVectorRef& u) const {
+    return params_.spring.adjustable ? u[1] : params_.spring.preset();
+  }
+  /// τ_J: the spring torque plus friction, acting on the link (and the motor for pt2_jtf).
+  double joint_torque(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode) const;
+  /// τ_m,d = K_D (u − θ̇) + K_P (θ_d − θ) (pt2), K_P (u − θ̇) (pt1); 0 for the velocity source.
+  double desired_motor_torque(const ConstVectorRef& x, const ConstVectorRef& u) const;
+  /// τ̃_m after the clip (38) on branch `mode`.
+  double motor_torque(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode) const;
+  /// φ_max for the stiffness in force; +∞ without a deflection limit.
+  double deflection_limit(const ConstVectorRef& u) const {
+    return params_.deflection_limit.at(stiffness_variable(u));
+  }
+  JointEnergy energy(const ConstVectorRef& x, double s) const;
+  /// `u_rate` is du/dt (non-zero only for ramped sampled controls).
+  JointPower power(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& u_rate,
+                   const Mode& mode) const;
+  /// ω = √(K/M) of the spring linearized at φ = 0 for stiffness variable s [rad/s].
+  double natural_frequency(double s) const;
+
+  int theta_index() const { return i_theta_; }
+  int q_index() const { return i_q_; }
+  int q_dot_index() const { return i_q_dot_; }
+  int theta_dot_index() const { return i_theta_dot_; }  ///< -1 for the velocity source
+  int theta_d_index() const { return i_theta_d_; }      ///< -1 unless pt2 / pt2_jtf
+
+ private:
+  enum class EventKind { torque_upper, torque_lower, friction };
+
+  bool pd_motor() const { return params_.motor.kind != MotorKind::velocity_source; }
+  double clip(double tau_d, const Mode& mode) const;
+
+  JointParams params_;
+  StateLayout layout_;
+  std::vector<EventKind> events_;
+  int i_theta_d_ = -1, i_theta_ = -1, i_theta_dot_ = -1, i_q_ = -1, i_q_dot_ = -1;
+};
+
+}  // namespace vsaopt::model

@@ -1,0 +1,87 @@
+#pragma once
+/// @file
+/// Constant parameters of the 1-DoF elastic joint family of the paper's Table 1 (cases A–H).
+/// SI units throughout: rad, s, kg m², N m.
+
+#include <optional>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace vsaopt::model {
+
+/// Motor models of Table 2 (row 1).
+enum class MotorKind {
+  velocity_source,  ///< case A: θ̇ = u
+  pt1,              ///< case B: B θ̈ = K_P (u − θ̇)
+  pt2,              ///< case C: B θ̈ = K_D (u − θ̇) + K_P (θ_d − θ)
+  pt2_jtf,          ///< case D/H: B θ̈ = K_D (u − θ̇) + K_P (θ_d − θ) − τ_J
+};
+
+/// Elastic characteristics τ_J(φ, s) of the spring; s is the stiffness variable.
+enum class SpringKind {
+  linear,          ///< τ_J = K_J φ, s = K_J [N m/rad]
+  qa_exponential,  ///< eq. (36): τ_J = a (e^{c(φ−σ)} − e^{c(−φ−σ)}), s = σ [rad]
+};
+
+struct Range {
+  double min = 0.0;
+  double max = 0.0;
+};
+
+struct MotorParams {
+  MotorKind kind = MotorKind::velocity_source;
+  double inertia = 0.0;                ///< B [kg m²] (PD motors)
+  double kp = 0.0;                     ///< K_P [N m/rad] (pt2, pt2_jtf); [N m s/rad] for pt1
+  double kd = 0.0;                     ///< K_D [N m s/rad] (pt2, pt2_jtf)
+  std::optional<double> torque_limit;  ///< τ_m,max [N m], symmetric clip of eq. (38)
+};
+
+/// Friction inside the elastic mechanism, added to τ_J (the paper's footnote 9):
+/// τ_f = d φ̇ + τ_c sgn(φ̇). Off (all zero) by default. Stiction is not modelled: at φ̇ = 0 the
+/// Coulomb term takes the sign of the direction the deflection is about to move in.
+struct FrictionParams {
+  double viscous = 0.0;  ///< d [N m s/rad]
+  double coulomb = 0.0;  ///< τ_c [N m]
+  bool active() const { return viscous != 0.0 || coulomb != 0.0; }
+};
+
+struct SpringParams {
+  SpringKind kind = SpringKind::linear;
+  double stiffness = 0.0;  ///< K_J [N m/rad] (linear): preset, or the initial command if adjustable
+  double a = 0.0;          ///< [N m] (qa_exponential)
+  double c = 0.0;          ///< [1/rad] (qa_exponential)
+  double sigma = 0.0;      ///< σ [rad] (qa_exponential): preset, or the initial command
+  FrictionParams friction;
+  /// If set, the stiffness variable (K_J or σ) is a second control input within these bounds
+  /// (cases F, G, H with adjustment).
+  std::optional<Range> adjustable;
+
+  /// The preset value of the stiffness variable s (K_J or σ).
+  double preset() const { return kind == SpringKind::linear ? stiffness : sigma; }
+};
+
+/// Bound on the elastic deflection |φ| ≤ φ_max (Sec. 4, eq. 14; eq. 44 for the QA-joint).
+struct DeflectionLimit {
+  enum class Kind { none, constant, equals_sigma, table };
+  Kind kind = Kind::none;
+  double value = 0.0;  ///< φ_max [rad] for Kind::constant
+  /// (stiffness variable, φ_max) pairs, ascending in the first entry, linearly interpolated and
+  /// held constant outside the table (Fig. 6, right).
+  std::vector<std::pair<double, double>> table;
+
+  /// φ_max for stiffness variable s; +∞ for Kind::none.
+  double at(double s) const;
+};
+
+struct JointParams {
+  double link_inertia = 0.0;  ///< M [kg m²]
+  MotorParams motor;
+  SpringParams spring;
+  DeflectionLimit deflection_limit;
+};
+
+std::string_view to_string(MotorKind kind);
+std::string_view to_string(SpringKind kind);
+
+}  // namespace vsaopt::model

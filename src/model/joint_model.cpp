@@ -1,0 +1,272 @@
+#include "vsaopt/model/joint_model.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "vsaopt/model/spring.hpp"
+
+namespace vsaopt::model {
+namespace {
+
+StateLayout layout_for(MotorKind kind) {
+  switch (kind) {
+    case MotorKind::velocity_source:
+      return StateLayout({"theta", "q", "q_dot"});
+    case MotorKind::pt1:
+      return StateLayout({"theta", "theta_dot", "q", "q_dot"});
+    case MotorKind::pt2:
+    case MotorKind::pt2_jtf:
+      return StateLayout({"theta_d", "theta", "theta_dot", "q", "q_dot"});
+  }
+  throw std::invalid_argument("unknown motor model");
+}
+
+bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
+
+void validate(const JointParams& p) {
+  if (!positive_finite(p.link_inertia)) throw std::invalid_argument("link inertia must be > 0");
+  if (p.motor.kind != MotorKind::velocity_source) {
+    if (!positive_finite(p.motor.inertia)) throw std::invalid_argument("motor inertia must be > 0");
+    if (!positive_finite(p.motor.kp)) throw std::invalid_argument("motor kp must be > 0");
+    const bool needs_kd = p.motor.kind != MotorKind::pt1;
+    if (needs_kd && !positive_finite(p.motor.kd))
+      throw std::invalid_argument("motor kd must be > 0");
+  }
+  if (p.motor.torque_limit && !positive_finite(*p.motor.torque_limit))
+    throw std::invalid_argument("motor torque limit must be > 0");
+  const SpringParams& s = p.spring;
+  if (s.kind == SpringKind::qa_exponential && !(positive_finite(s.a) && positive_finite(s.c)))
+    throw std::invalid_argument("QA spring needs a > 0 and c > 0");
+  if (s.kind == SpringKind::linear && !positive_finite(s.stiffness))
+    throw std::invalid_argument("linear spring stiffness must be > 0");
+  if (s.kind == SpringKind::qa_exponential && !std::isfinite(s.sigma))
+    throw std::invalid_argument("QA spring sigma must be finite");
+  if (s.adjustable && !(s.adjustable->min < s.adjustable->max))
+    throw std::invalid_argument("adjustable stiffness range must have min < max");
+  if (!(std::isfinite(s.friction.viscous) && s.friction.viscous >= 0.0 &&
+        std::isfinite(s.friction.coulomb) && s.friction.coulomb >= 0.0))
+    throw std::invalid_argument("friction coefficients must be finite and >= 0");
+}
+
+int sign(double v) { return (v > 0.0) - (v < 0.0); }
+
+}  // namespace
+
+JointModel::JointModel(JointParams params)
+    : params_(std::move(params)), layout_(layout_for(params_.motor.kind)) {
+  validate(params_);
+  i_theta_d_ = layout_.find("theta_d");
+  i_theta_ = layout_.index("theta");
+  i_theta_dot_ = layout_.find("theta_dot");
+  i_q_ = layout_.index("q");
+  i_q_dot_ = layout_.index("q_dot");
+  if (pd_motor() && params_.motor.torque_limit) {
+    events_.push_back(EventKind::torque_upper);
+    events_.push_back(EventKind::torque_lower);
+  }
+  if (params_.spring.friction.coulomb != 0.0) events_.push_back(EventKind::friction);
+}
+
+bool JointModel::is_linear() const {
+  return params_.spring.kind == SpringKind::linear && !params_.spring.adjustable &&
+         !(pd_motor() && params_.motor.torque_limit) && params_.spring.friction.coulomb == 0.0;
+}
+
+double JointModel::deflection_rate(const ConstVectorRef& x, const ConstVectorRef& u) const {
+  const double theta_dot = pd_motor() ? x[i_theta_dot_] : u[0];
+  return theta_dot - x[i_q_dot_];
+}
+
+double JointModel::joint_torque(const ConstVectorRef& x, const ConstVectorRef& u,
+                                const Mode& mode) const {
+  const FrictionParams& fr = params_.spring.friction;
+  const double tau_s = spring_torque(params_.spring, deflection(x), stiffness_variable(u)).tau;
+  return tau_s + fr.viscous * deflection_rate(x, u) + fr.coulomb * mode.branch[1];
+}
+
+double JointModel::desired_motor_torque(const ConstVectorRef& x, const ConstVectorRef& u) const {
+  const MotorParams& m = params_.motor;
+  switch (m.kind) {
+    case MotorKind::velocity_source:
+      return 0.0;
+    case MotorKind::pt1:
+      return m.kp * (u[0] - x[i_theta_dot_]);
+    case MotorKind::pt2:
+    case MotorKind::pt2_jtf:
+      return m.kd * (u[0] - x[i_theta_dot_]) + m.kp * (x[i_theta_d_] - x[i_theta_]);
+  }
+  return 0.0;
+}
+
+double JointModel::clip(double tau_d, const Mode& mode) const {
+  if (!params_.motor.torque_limit) return tau_d;
+  return mode.branch[0] == 0 ? tau_d : mode.branch[0] * *params_.motor.torque_limit;
+}
+
+double JointModel::motor_torque(const ConstVectorRef& x, const ConstVectorRef& u,
+                                const Mode& mode) const {
+  return clip(desired_motor_torque(x, u), mode);
+}
+
+void JointModel::f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                   VectorRef xdot) const {
+  const double M = params_.link_inertia;
+  const double tau_j = joint_torque(x, u, mode);
+  xdot[i_q_] = x[i_q_dot_];
+  xdot[i_q_dot_] = tau_j / M;
+  if (!pd_motor()) {
+    xdot[i_theta_] = u[0];
+    return;
+  }
+  const double B = params_.motor.inertia;
+  if (i_theta_d_ >= 0) xdot[i_theta_d_] = u[0];
+  xdot[i_theta_] = x[i_theta_dot_];
+  const double feedback = params_.motor.kind == MotorKind::pt2_jtf ? tau_j : 0.0;
+  xdot[i_theta_dot_] = (motor_torque(x, u, mode) - feedback) / B;
+}
+
+void JointModel::jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                           MatrixRef fx, MatrixRef fu) const {
+  fx.setZero();
+  fu.setZero();
+  const MotorParams& m = params_.motor;
+  const double M = params_.link_inertia;
+
+  // Gradient of τ_J with respect to x (row over states) and u.
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 5> dtau_x =
+      Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 5>::Zero(state_dim());
+  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2> dtau_u =
+      Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2>::Zero(input_dim());
+  const SpringTorque sp = spring_torque(params_.spring, deflection(x), stiffness_variable(u));
+  dtau_x[i_theta_] += sp.d_phi;
+  dtau_x[i_q_] -= sp.d_phi;
+  if (params_.spring.adjustable) dtau_u[1] += sp.d_s;
+  const double d = params_.spring.friction.viscous;
+  if (pd_motor()) {
+    dtau_x[i_theta_dot_] += d;
+  } else {
+    dtau_u[0] += d;
+  }
+  dtau_x[i_q_dot_] -= d;
+
+  fx(i_q_, i_q_dot_) = 1.0;
+  fx.row(i_q_dot_) = dtau_x / M;
+  fu.row(i_q_dot_) = dtau_u / M;
+  if (!pd_motor()) {
+    fu(i_theta_, 0) = 1.0;
+    return;
+  }
+  const double B = m.inertia;
+  fx(i_theta_, i_theta_dot_) = 1.0;
+  if (i_theta_d_ >= 0) fu(i_theta_d_, 0) = 1.0;
+  const bool unsaturated = !m.torque_limit || mode.branch[0] == 0;
+  if (unsaturated) {
+    if (m.kind == MotorKind::pt1) {
+      fx(i_theta_dot_, i_theta_dot_) = -m.kp / B;
+      fu(i_theta_dot_, 0) = m.kp / B;
+    } else {
+      fx(i_theta_dot_, i_theta_d_) = m.kp / B;
+      fx(i_theta_dot_, i_theta_) = -m.kp / B;
+      fx(i_theta_dot_, i_theta_dot_) = -m.kd / B;
+      fu(i_theta_dot_, 0) = m.kd / B;
+    }
+  }
+  if (m.kind == MotorKind::pt2_jtf) {
+    fx.row(i_theta_dot_) -= dtau_x / B;
+    fu.row(i_theta_dot_) -= dtau_u / B;
+  }
+}
+
+void JointModel::events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& /*mode*/,
+                        VectorRef g) const {
+  for (std::size_t i = 0; i < events_.size(); ++i) {
+    switch (events_[i]) {
+      case EventKind::torque_upper:
+        g[static_cast<Eigen::Index>(i)] = desired_motor_torque(x, u) - *params_.motor.torque_limit;
+        break;
+      case EventKind::torque_lower:
+        g[static_cast<Eigen::Index>(i)] = desired_motor_torque(x, u) + *params_.motor.torque_limit;
+        break;
+      case EventKind::friction:
+        g[static_cast<Eigen::Index>(i)] = deflection_rate(x, u);
+        break;
+    }
+  }
+}
+
+Mode JointModel::mode_at(const ConstVectorRef& x, const ConstVectorRef& u) const {
+  Mode mode;
+  if (pd_motor() && params_.motor.torque_limit) {
+    const double tau_d = desired_motor_torque(x, u);
+    const double limit = *params_.motor.torque_limit;
+    mode.branch[0] = tau_d >= limit ? 1 : (tau_d <= -limit ? -1 : 0);  // eq. (38)
+  }
+  if (params_.spring.friction.coulomb != 0.0) {
+    const double rate = deflection_rate(x, u);
+    if (rate != 0.0) {
+      mode.branch[1] = static_cast<std::int8_t>(sign(rate));
+    } else {
+      // At rest the deflection moves the way the Coulomb-free acceleration points.
+      Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 5, 1> xdot(state_dim());
+      f(x, u, mode, xdot);
+      const double accel = pd_motor() ? xdot[i_theta_dot_] - xdot[i_q_dot_] : -xdot[i_q_dot_];
+      mode.branch[1] = static_cast<std::int8_t>(sign(accel));
+    }
+  }
+  return mode;
+}
+
+void JointModel::on_event(int i, int direction, Mode& mode) const {
+  switch (events_.at(static_cast<std::size_t>(i))) {
+    case EventKind::torque_upper:
+      mode.branch[0] = direction > 0 ? 1 : 0;
+      break;
+    case EventKind::torque_lower:
+      mode.branch[0] = direction < 0 ? -1 : 0;
+      break;
+    case EventKind::friction:
+      mode.branch[1] = static_cast<std::int8_t>(direction > 0 ? 1 : -1);
+      break;
+  }
+}
+
+JointEnergy JointModel::energy(const ConstVectorRef& x, double s) const {
+  JointEnergy e;
+  e.link_kinetic = 0.5 * params_.link_inertia * x[i_q_dot_] * x[i_q_dot_];
+  if (pd_motor()) e.motor_kinetic = 0.5 * params_.motor.inertia * x[i_theta_dot_] * x[i_theta_dot_];
+  e.potential = spring_potential(params_.spring, deflection(x), s);
+  return e;
+}
+
+JointPower JointModel::power(const ConstVectorRef& x, const ConstVectorRef& u,
+                             const ConstVectorRef& u_rate, const Mode& mode) const {
+  const FrictionParams& fr = params_.spring.friction;
+  const double phi_dot = deflection_rate(x, u);
+  const double tau_j = joint_torque(x, u, mode);
+  JointPower p;
+  p.dissipated = (fr.viscous * phi_dot + fr.coulomb * mode.branch[1]) * phi_dot;
+  if (!pd_motor()) {
+    p.input = tau_j * u[0];  // the source moves the spring's motor end at θ̇ = u
+  } else {
+    const double theta_dot = x[i_theta_dot_];
+    p.input = motor_torque(x, u, mode) * theta_dot;
+    // Cases B and C neglect the spring's reaction on the motor: the position controller then
+    // supplies τ_J θ̇ as well, or energy would not balance.
+    if (params_.motor.kind != MotorKind::pt2_jtf) p.input += tau_j * theta_dot;
+  }
+  if (params_.spring.adjustable) {
+    const double s = u[1];
+    const double phi = deflection(x);
+    const double dV_ds = params_.spring.kind == SpringKind::linear
+                             ? 0.5 * phi * phi
+                             : -params_.spring.c * spring_potential(params_.spring, phi, s);
+    p.stiffness = dV_ds * u_rate[1];
+  }
+  return p;
+}
+
+double JointModel::natural_frequency(double s) const {
+  return std::sqrt(stiffness_at_rest(params_.spring, s) / params_.link_inertia);
+}
+
+}  // namespace vsaopt::model
