@@ -1,0 +1,77 @@
+#pragma once
+/// @file
+/// Forward simulation of a model under an open-loop control: exact per-arc propagation for
+/// linear models, adaptive integration (SUNDIALS CVODE) with event location for the others.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vsaopt/model/dynamics.hpp"
+#include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/sim/trajectory.hpp"
+
+namespace vsaopt::sim {
+
+enum class Method {
+  automatic,  ///< exact for linear models without quadratures, adaptive otherwise
+  exact,      ///< matrix exponential per arc (linear models only)
+  adaptive,   ///< CVODE with error control and event location
+};
+
+enum class Multistep { adams, bdf };
+
+/// A scalar function of the state and input whose zeros are reported (not a kink of the model):
+/// for example φ̇, whose zeros are the deflection extrema.
+using WatchFunction = std::function<double(const Vector& x, const Vector& u)>;
+
+/// Integrands accumulated alongside the state by CVODE's quadrature (adaptive method only):
+/// out = q̇(x, u, du/dt, mode). Used for work and energy balances.
+struct Quadrature {
+  int size = 0;
+  std::function<void(const Vector& x, const Vector& u, const Vector& u_rate,
+                     const model::Mode& mode, model::VectorRef out)>
+      integrand;
+};
+
+struct SimOptions {
+  Method method = Method::automatic;
+  Multistep multistep = Multistep::adams;
+  double rel_tol = 1e-10;   ///< CVODE relative tolerance
+  double abs_tol = 1e-12;   ///< CVODE absolute tolerance (same units as the state)
+  int samples = 1001;       ///< uniform output grid on [0, t_f], both ends included (≥ 2)
+  long max_steps = 200000;  ///< CVODE steps per segment before giving up
+  int max_events = 10000;   ///< model events (kinks) before the run is declared chattering
+  WatchFunction watch;      ///< optional
+  Quadrature quadrature;    ///< optional
+};
+
+/// A located zero of an event or watch function.
+struct Crossing {
+  double t = 0.0;
+  int index = 0;      ///< event index (model events) or 0 (watch function)
+  int direction = 0;  ///< +1 rising, −1 falling
+  Vector x;
+};
+
+struct SimResult {
+  bool ok = false;
+  std::string message;  ///< why it failed; empty when ok
+  Method method_used = Method::automatic;
+  Trajectory trajectory;         ///< on the uniform grid
+  Vector x_final;                ///< x(t_f), exactly at t_f (not interpolated)
+  Vector quadrature_final;       ///< ∫₀^{t_f} of the quadrature integrands (if any)
+  std::vector<Crossing> events;  ///< model kinks located on the way
+  std::vector<Crossing> watch_crossings;
+  std::vector<Vector> breakpoint_states;  ///< x at every control breakpoint 0, τ_1, …, t_f
+  long steps = 0;                         ///< integrator steps (0 for exact propagation)
+};
+
+/// Simulates ẋ = f(x, u(t)) from x(0) = x0 over [0, t_f] of `control`. Never throws for a
+/// failed integration: the result says why (NaN state, too many steps, chattering events).
+/// Throws std::invalid_argument for inconsistent arguments (dimensions, exact on a nonlinear
+/// model, a quadrature with exact propagation).
+SimResult simulate(const model::Dynamics& model, const Vector& x0, const ControlSchedule& control,
+                   const SimOptions& options = {});
+
+}  // namespace vsaopt::sim

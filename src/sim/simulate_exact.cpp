@@ -1,0 +1,100 @@
+// Exact back end of sim::simulate: one matrix exponential per arc and per output sample.
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <cmath>
+#include <numbers>
+
+#include "simulate_internal.hpp"
+#include "vsaopt/sim/exact_propagator.hpp"
+
+namespace vsaopt::sim::detail {
+namespace {
+
+/// Largest |λ| of A: the fastest time scale a watch function can vary on.
+double spectral_radius(const Matrix& a) {
+  const Eigen::VectorXcd eig = a.eigenvalues();
+  return eig.size() ? eig.cwiseAbs().maxCoeff() : 0.0;
+}
+
+/// Finds the zeros of the watch function on one arc: bracket on a grid that resolves the
+/// fastest mode (a quarter radian of its phase per cell), then refine each sign change with
+/// TOMS 748 to full double precision in time.
+void locate_watch_zeros(ExactPropagator& prop, const SimOptions& options, double radius, double t0,
+                        double h, const Vector& x_start, const Vector& u0, const Vector& rate,
+                        std::vector<Crossing>& out) {
+  const int cells = std::clamp(static_cast<int>(std::ceil(h * radius / 0.25)), 8, 20000);
+  Vector x(x_start.size());
+  auto w = [&](double tau) {
+    prop.propagate(x_start, u0, rate, tau, x);
+    return options.watch(x, u0 + tau * rate);
+  };
+  double a = 0.0;
+  double wa = w(a);
+  for (int i = 1; i <= cells; ++i) {
+    const double b = h * i / cells;
+    const double wb = w(b);
+    if ((wa < 0.0 && wb > 0.0) || (wa > 0.0 && wb < 0.0)) {
+      boost::uintmax_t iterations = 100;
+      const auto [lo, hi] = boost::math::tools::toms748_solve(
+          w, a, b, wa, wb, boost::math::tools::eps_tolerance<double>(52), iterations);
+      const double tau = 0.5 * (lo + hi);
+      Crossing c;
+      c.t = t0 + tau;
+      c.direction = wb > 0.0 ? 1 : -1;
+      c.x.resize(x_start.size());
+      prop.propagate(x_start, u0, rate, tau, c.x);
+      out.push_back(std::move(c));
+    }
+    a = b;
+    wa = wb;
+  }
+}
+
+}  // namespace
+
+SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
+                         const ControlSchedule& control, const SimOptions& options) {
+  SimResult result;
+  ExactPropagator prop(model);
+  const double radius = options.watch ? spectral_radius(prop.A()) : 0.0;
+  const double t_f = control.final_time();
+  std::vector<double> grid = uniform_grid(t_f, options.samples);
+  SampleRecorder rec(result.trajectory, grid, model.state_dim(), model.input_dim(), 0);
+  const int last = options.samples - 1;
+
+  Vector x = x0;
+  Vector xs(x0.size());
+  Vector next(x0.size());
+  int j = 0;
+  result.breakpoint_states.push_back(x);
+  for (int k = 0; k < control.segment_count(); ++k) {
+    const double t0 = control.start(k);
+    const double h = control.end(k) - t0;
+    const Vector& u0 = control.value(k);
+    const Vector& rate = control.rate(k);
+    for (; j < last && grid[static_cast<std::size_t>(j)] < control.end(k); ++j) {
+      const double tau = grid[static_cast<std::size_t>(j)] - t0;
+      prop.propagate(x, u0, rate, tau, xs);
+      rec.record(j, xs, u0 + tau * rate);
+    }
+    if (options.watch)
+      locate_watch_zeros(prop, options, radius, t0, h, x, u0, rate, result.watch_crossings);
+    prop.propagate(x, u0, rate, h, next);
+    if (!next.allFinite()) {
+      result.message =
+          "state became non-finite on the arc starting at t = " + std::to_string(t0) + " s";
+      return result;
+    }
+    x = next;
+    result.breakpoint_states.push_back(x);
+  }
+  const int k_last = control.segment_count() - 1;
+  rec.record(last, x, control.value(k_last) + (t_f - control.start(k_last)) * control.rate(k_last));
+  result.x_final = x;
+  result.ok = true;
+  return result;
+}
+
+}  // namespace vsaopt::sim::detail
