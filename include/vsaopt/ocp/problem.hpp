@@ -1,0 +1,38 @@
+#pragma once
+/// @file
+/// An optimal control problem: maximize q̇(t_f) (eq. 4) of a joint under bounded inputs.
+
+#include <optional>
+#include <string>
+
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/sim/simulate.hpp"
+
+namespace vsaopt::ocp {
+
+enum class Objective { link_velocity };
+
+enum class SolverMethod { automatic, pmp, switching_time, nelder_mead, collocation };
+
+std::string_view to_string(SolverMethod method);
+std::optional<SolverMethod> solver_method_from_string(std::string_view text);
+
+struct SolverSettings {
+  SolverMethod method = SolverMethod::automatic;
+  std::optional<int> switches;  ///< nullopt = auto
+};
+
+struct Problem {
+  std::string name;    ///< echoed in outputs
+  std::string source;  ///< the file it came from, for messages
+  model::JointParams joint;
+  model::Range motor_velocity;  ///< bounds on u = θ̇_d [rad/s]
+  double final_time = 0.0;      ///< t_f [s]
+  Objective objective = Objective::link_velocity;
+  SolverSettings solver;
+  sim::SimOptions simulation;  ///< tolerances, output grid
+
+  model::JointModel model() const { return model::JointModel(joint); }
+};
+
+}  // namespace vsaopt::ocp

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// What a solve (or the evaluation of a given command) returns.
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/status.hpp"
+#include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/sim/trajectory.hpp"
+
+namespace vsaopt::ocp {
+
+struct Solution {
+  Status status = Status::failed;
+  std::string method;   ///< "simulate", "pmp", …
+  std::string message;  ///< why it is not optimal/converged, or remarks
+  double objective = std::numeric_limits<double>::quiet_NaN();  ///< q̇(t_f) [rad/s]
+  double final_time = 0.0;                                      ///< t_f [s]
+  std::vector<double> switch_times;                             ///< motor command switches [s]
+  sim::Level first_level = sim::Level::upper;
+  double max_abs_deflection = std::numeric_limits<double>::quiet_NaN();  ///< max |φ| [rad]
+  /// The largest |φ| − φ_max(s) over the motion [rad]; ≤ 0 means the limit holds.
+  double deflection_excess = -std::numeric_limits<double>::infinity();
+  double solve_time_s = 0.0;
+  int iterations = 0;
+  sim::Trajectory trajectory;
+
+  /// q̇(t_f) / max |u|: the paper's speed gain (footnote 8).
+  double speed_gain(const Problem& problem) const;
+};
+
+/// Deflection tolerance [rad] below which |φ| − φ_max counts as within the limit: far below any
+/// physical meaning, far above the simulation's error.
+inline constexpr double kDeflectionTolerance = 1e-9;
+
+/// Simulates `control` on the problem and summarises it: q̇(t_f), max |φ| (located exactly at
+/// the zeros of φ̇ and at every breakpoint, not only on the output grid) and the deflection
+/// limit check. Status `converged` if the simulation completed, `failed` with the reason if not.
+Solution evaluate(const Problem& problem, const model::JointModel& model,
+                  const sim::ControlSchedule& control);
+
+}  // namespace vsaopt::ocp

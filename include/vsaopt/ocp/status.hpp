@@ -1,0 +1,22 @@
+#pragma once
+/// @file
+/// The outcome of a solve, as every solver and the CLI report it.
+
+#include <optional>
+#include <string_view>
+
+namespace vsaopt::ocp {
+
+enum class Status {
+  optimal,         ///< proven optimal (necessary and sufficient conditions hold)
+  converged,       ///< a local method met its tolerances (or a simulation completed)
+  max_iterations,  ///< stopped by an iteration or time limit
+  infeasible,      ///< no admissible solution was found (e.g. a violated deflection limit)
+  singular,        ///< a singular arc: the switching function vanishes on an interval
+  failed,          ///< numerical failure; the message says why
+};
+
+std::string_view to_string(Status status);
+std::optional<Status> status_from_string(std::string_view text);
+
+}  // namespace vsaopt::ocp

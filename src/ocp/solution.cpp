@@ -1,0 +1,55 @@
+#include "vsaopt/ocp/solution.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vsaopt::ocp {
+
+double Solution::speed_gain(const Problem& problem) const {
+  const double v =
+      std::max(std::abs(problem.motor_velocity.min), std::abs(problem.motor_velocity.max));
+  return objective / v;
+}
+
+Solution evaluate(const Problem& problem, const model::JointModel& model,
+                  const sim::ControlSchedule& control) {
+  sim::SimOptions options = problem.simulation;
+  options.watch = [&model](const model::Vector& x, const model::Vector& u) {
+    return model.deflection_rate(x, u);
+  };
+  Solution sol;
+  sol.method = "simulate";
+  sol.final_time = control.final_time();
+  const sim::SimResult run =
+      sim::simulate(model, model::Vector::Zero(model.state_dim()), control, options);
+  sol.trajectory = run.trajectory;
+  if (!run.ok) {
+    sol.status = Status::failed;
+    sol.message = run.message;
+    return sol;
+  }
+  sol.status = Status::converged;
+  sol.objective = run.x_final[model.q_dot_index()];
+
+  double max_phi = 0.0;
+  double excess = -std::numeric_limits<double>::infinity();
+  auto visit = [&](double t, const model::Vector& x) {
+    const model::Vector u = control.at(t);
+    const double phi = std::abs(model.deflection(x));
+    max_phi = std::max(max_phi, phi);
+    excess = std::max(excess, phi - model.deflection_limit(u));
+  };
+  for (const sim::Crossing& c : run.watch_crossings) visit(c.t, c.x);
+  for (std::size_t k = 0; k < run.breakpoint_states.size(); ++k)
+    visit(control.breakpoints()[k], run.breakpoint_states[k]);
+  for (int j = 0; j < run.trajectory.size(); ++j)
+    visit(run.trajectory.t[static_cast<std::size_t>(j)], run.trajectory.x.row(j).transpose());
+  sol.max_abs_deflection = max_phi;
+  sol.deflection_excess = excess;
+  if (excess > kDeflectionTolerance) {
+    sol.message = "the deflection limit is exceeded by " + std::to_string(excess) + " rad";
+  }
+  return sol;
+}
+
+}  // namespace vsaopt::ocp
