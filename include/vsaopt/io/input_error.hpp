@@ -1,0 +1,26 @@
+#pragma once
+/// @file
+/// The one error users see for a bad problem file or flag: file, line, key path, expectation.
+
+#include <stdexcept>
+#include <string>
+
+namespace vsaopt::io {
+
+/// what() is one line: "FILE:LINE: KEY: MESSAGE" (line and key omitted when unknown).
+class InputError : public std::runtime_error {
+ public:
+  InputError(const std::string& file, int line, const std::string& key, const std::string& message)
+      : std::runtime_error(format(file, line, key, message)), key_(key), line_(line) {}
+
+  const std::string& key() const { return key_; }
+  int line() const { return line_; }
+
+ private:
+  static std::string format(const std::string& file, int line, const std::string& key,
+                            const std::string& message);
+  std::string key_;
+  int line_;
+};
+
+}  // namespace vsaopt::io

@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// What a run writes: the JSON summary, the CSV trajectory and the human-readable report.
+/// Formats are documented in docs/file-format.md.
+
+#include <string>
+
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/solution.hpp"
+
+namespace vsaopt::io {
+
+/// One JSON object (pretty-printed) with at least: problem, status, method, objective,
+/// final_time, switch_times, first_level, max_abs_deflection, solve_time_s, iterations.
+std::string summary_json(const ocp::Problem& problem, const ocp::Solution& solution);
+
+/// The trajectory as CSV with a header: t, u, [stiffness input,] every state by name, phi,
+/// tau_j, stiffness, k_j, energy.
+std::string trajectory_csv(const model::JointModel& model, const sim::Trajectory& trajectory);
+
+/// A short table with units for the terminal.
+std::string solution_report(const ocp::Problem& problem, const ocp::Solution& solution);
+
+/// The parsed problem with units, as `vsaopt check` prints it.
+std::string problem_report(const ocp::Problem& problem);
+
+}  // namespace vsaopt::io

@@ -1,0 +1,23 @@
+#pragma once
+/// @file
+/// Problem files (YAML, SI units, units allowed on angles, angular velocities and times).
+/// The keys are documented in docs/file-format.md and are a contract: add keys, never rename.
+
+#include <string>
+
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/ocp/problem.hpp"
+
+namespace vsaopt::io {
+
+/// Largest problem file accepted [bytes]; larger files are rejected before parsing.
+inline constexpr std::size_t kMaxProblemFileBytes = 1 << 20;
+
+/// Reads and validates a problem file. Throws InputError (one line naming the file, the line,
+/// the key path and what was expected) for anything that is not a valid problem.
+ocp::Problem load_problem(const std::string& path);
+
+/// The same for text already in memory; `source` names it in messages.
+ocp::Problem parse_problem(const std::string& text, const std::string& source);
+
+}  // namespace vsaopt::io

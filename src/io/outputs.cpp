@@ -1,0 +1,193 @@
+#include "vsaopt/io/outputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "vsaopt/model/spring.hpp"
+
+namespace vsaopt::io {
+namespace {
+
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+std::string fmt(const char* format, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+std::string problem_name(const ocp::Problem& p) {
+  if (!p.name.empty()) return p.name;
+  return std::filesystem::path(p.source).stem().string();
+}
+
+std::string_view level_name(sim::Level l) { return l == sim::Level::upper ? "upper" : "lower"; }
+
+/// φ_max at the preset stiffness, for reports; NaN without a limit.
+double preset_deflection_limit(const ocp::Problem& p) {
+  const double lim = p.joint.deflection_limit.at(p.joint.spring.preset());
+  return std::isfinite(lim) ? lim : std::nan("");
+}
+
+}  // namespace
+
+std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
+  nlohmann::json j;
+  j["problem"] = problem_name(problem);
+  j["source"] = problem.source;
+  j["status"] = std::string(ocp::to_string(s.status));
+  j["method"] = s.method;
+  j["message"] = s.message;
+  j["objective"] = s.objective;
+  j["objective_deg_s"] = s.objective * kDeg;
+  j["speed_gain"] = s.speed_gain(problem);
+  j["final_time"] = s.final_time;
+  j["switch_times"] = s.switch_times;
+  j["first_level"] = std::string(level_name(s.first_level));
+  j["motor_velocity"] = {problem.motor_velocity.min, problem.motor_velocity.max};
+  j["max_abs_deflection"] = s.max_abs_deflection;
+  j["deflection_limit"] = preset_deflection_limit(problem);
+  j["deflection_excess"] = std::isfinite(s.deflection_excess) ? s.deflection_excess : std::nan("");
+  j["solve_time_s"] = s.solve_time_s;
+  j["iterations"] = s.iterations;
+  j["units"] = {{"objective", "rad/s"},        {"final_time", "s"},
+                {"switch_times", "s"},         {"motor_velocity", "rad/s"},
+                {"max_abs_deflection", "rad"}, {"deflection_limit", "rad"},
+                {"deflection_excess", "rad"},  {"solve_time_s", "s"}};
+  return j.dump(2) + "\n";
+}
+
+std::string trajectory_csv(const model::JointModel& model, const sim::Trajectory& tr) {
+  std::ostringstream out;
+  out << "t,u";
+  for (const std::string& name : model.layout().names()) out << ',' << name;
+  out << ",phi,tau_j,stiffness,k_j,energy\n";
+  char buf[32];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out << buf;
+  };
+  for (int j = 0; j < tr.size(); ++j) {
+    const model::Vector x = tr.x.row(j).transpose();
+    const model::Vector u = tr.u.row(j).transpose();
+    std::snprintf(buf, sizeof buf, "%.17g", tr.t[static_cast<std::size_t>(j)]);
+    out << buf;
+    put(u[0]);
+    for (int i = 0; i < x.size(); ++i) put(x[i]);
+    const double s = model.stiffness_variable(u);
+    const double phi = model.deflection(x);
+    put(phi);
+    put(model.joint_torque(x, u, model.mode_at(x, u)));
+    put(s);
+    put(model::spring_torque(model.params().spring, phi, s).d_phi);
+    put(model.energy(x, s).total());
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
+  std::ostringstream out;
+  auto row = [&](const char* label, const std::string& value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "  %-14s ", label);
+    out << buf << value << '\n';
+  };
+  row("problem", problem_name(p) + " (" + p.source + ")");
+  row("method", s.method);
+  row("status",
+      std::string(ocp::to_string(s.status)) + (s.message.empty() ? "" : " — " + s.message));
+  row("q_dot(t_f)", fmt("%.6g rad/s", s.objective) + fmt("  (%.6g deg/s)", s.objective * kDeg));
+  row("speed gain", fmt("%.4g", s.speed_gain(p)) + "  (q_dot(t_f) / max|u|)");
+  row("t_f", fmt("%.6g s", s.final_time));
+  std::string switches;
+  for (double t : s.switch_times) switches += (switches.empty() ? "" : ", ") + fmt("%.6g", t);
+  row("switch times", switches.empty() ? "none" : switches + " s");
+  const double first_u =
+      s.first_level == sim::Level::upper ? p.motor_velocity.max : p.motor_velocity.min;
+  row("first level", std::string(level_name(s.first_level)) + fmt("  (u = %.6g rad/s)", first_u));
+  std::string phi =
+      fmt("%.6g rad", s.max_abs_deflection) + fmt("  (%.4g deg)", s.max_abs_deflection * kDeg);
+  const double lim = preset_deflection_limit(p);
+  if (std::isfinite(lim)) phi += fmt(";  limit %.6g rad", lim);
+  row("max |phi|", phi);
+  row("solve time", fmt("%.3g ms", s.solve_time_s * 1e3));
+  if (s.iterations > 0) row("iterations", std::to_string(s.iterations));
+  return out.str();
+}
+
+std::string problem_report(const ocp::Problem& p) {
+  const model::JointParams& j = p.joint;
+  std::ostringstream out;
+  auto row = [&](const char* label, const std::string& value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "  %-18s ", label);
+    out << buf << value << '\n';
+  };
+  out << problem_name(p) << " (" << p.source << ")\n";
+  row("link inertia M", fmt("%.6g kg m^2", j.link_inertia));
+  row("motor", std::string(model::to_string(j.motor.kind)));
+  if (j.motor.kind != model::MotorKind::velocity_source) {
+    row("  inertia B", fmt("%.6g kg m^2", j.motor.inertia));
+    row("  K_P", fmt("%.6g ", j.motor.kp) +
+                     (j.motor.kind == model::MotorKind::pt1 ? "N m s/rad" : "N m/rad"));
+    if (j.motor.kind != model::MotorKind::pt1) row("  K_D", fmt("%.6g N m s/rad", j.motor.kd));
+    row("  torque limit", j.motor.torque_limit ? fmt("%.6g N m", *j.motor.torque_limit) : "none");
+  }
+  const model::SpringParams& s = j.spring;
+  row("spring", std::string(model::to_string(s.kind)));
+  if (s.kind == model::SpringKind::linear) {
+    row("  K_J", fmt("%.6g N m/rad", s.stiffness));
+  } else {
+    row("  a", fmt("%.6g N m", s.a));
+    row("  c", fmt("%.6g 1/rad", s.c));
+    row("  sigma", fmt("%.6g rad", s.sigma) + fmt("  (%.4g deg)", s.sigma * kDeg));
+  }
+  if (s.adjustable) {
+    const bool lin = s.kind == model::SpringKind::linear;
+    row("  adjustable", lin ? fmt("K_J in [%.6g, ", s.adjustable->min) +
+                                  fmt("%.6g] N m/rad (second input)", s.adjustable->max)
+                            : fmt("sigma in [%.4g, ", s.adjustable->min * kDeg) +
+                                  fmt("%.4g] deg (second input)", s.adjustable->max * kDeg));
+  }
+  if (s.friction.active())
+    row("  friction", fmt("viscous %.6g N m s/rad, ", s.friction.viscous) +
+                          fmt("Coulomb %.6g N m", s.friction.coulomb));
+  const model::JointModel m(j);
+  row("  omega (phi = 0)",
+      fmt("%.6g rad/s", m.natural_frequency(s.preset())) +
+          fmt("  (period %.6g s)", 2 * std::numbers::pi / m.natural_frequency(s.preset())));
+  const model::DeflectionLimit& d = j.deflection_limit;
+  switch (d.kind) {
+    case model::DeflectionLimit::Kind::none:
+      row("deflection limit", "none");
+      break;
+    case model::DeflectionLimit::Kind::constant:
+      row("deflection limit",
+          fmt("|phi| <= %.6g rad", d.value) + fmt("  (%.4g deg)", d.value * kDeg));
+      break;
+    case model::DeflectionLimit::Kind::equals_sigma:
+      row("deflection limit", "|phi| <= sigma (eq. 44)");
+      break;
+    case model::DeflectionLimit::Kind::table:
+      row("deflection limit", "table of " + std::to_string(d.table.size()) +
+                                  " (stiffness, phi_max) rows, interpolated");
+      break;
+  }
+  row("motor velocity", fmt("u in [%.6g, ", p.motor_velocity.min) +
+                            fmt("%.6g] rad/s", p.motor_velocity.max) +
+                            fmt("  ([%.4g, ", p.motor_velocity.min * kDeg) +
+                            fmt("%.4g] deg/s)", p.motor_velocity.max * kDeg));
+  row("final time t_f", fmt("%.6g s", p.final_time));
+  row("objective", "maximize q_dot(t_f) (eq. 4)");
+  row("solver", std::string(ocp::to_string(p.solver.method)) + ", switches " +
+                    (p.solver.switches ? std::to_string(*p.solver.switches) : "auto"));
+  row("model", m.is_linear() ? "linear (exact propagation)" : "nonlinear (adaptive, CVODES)");
+  return out.str();
+}
+
+}  // namespace vsaopt::io

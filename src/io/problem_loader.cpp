@@ -1,0 +1,276 @@
+#include "vsaopt/io/problem_loader.hpp"
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "vsaopt/model/presets.hpp"
+#include "yaml_reader.hpp"
+
+namespace vsaopt::io {
+namespace {
+
+using detail::MapReader;
+using detail::Quantity;
+using detail::Sign;
+using model::DeflectionLimit;
+using model::JointParams;
+using model::MotorKind;
+using model::SpringKind;
+
+const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
+const Quantity kAngle{Dimension::angle, "rad", Sign::positive};
+const Quantity kAnyAngle{Dimension::angle, "rad", Sign::any};
+const Quantity kTime{Dimension::time, "s", Sign::positive};
+
+void read_motor(MapReader m, JointParams& joint, bool from_preset) {
+  if (m.has("model") || !from_preset) {
+    const std::string kind = m.word("model", {"velocity_source", "pt1", "pt2", "pt2_jtf"});
+    joint.motor.kind = kind == "velocity_source" ? MotorKind::velocity_source
+                       : kind == "pt1"           ? MotorKind::pt1
+                       : kind == "pt2"           ? MotorKind::pt2
+                                                 : MotorKind::pt2_jtf;
+  }
+  const MotorKind kind = joint.motor.kind;
+  if (kind == MotorKind::velocity_source) {
+    for (const char* key : {"inertia", "kp", "kd", "torque_limit"})
+      m.forbid(key,
+               "not used by motor model velocity_source (the motor is an ideal velocity source)");
+    m.finish();
+    return;
+  }
+  if (kind == MotorKind::pt1)
+    m.forbid("kd", "not used by motor model pt1 (tau_m = kp (u - theta_dot))");
+  // A key given in the file wins; a preset fills in the rest; otherwise the key is required.
+  auto read = [&](const char* key, const Quantity& q, double& target) {
+    if (m.has(key) || !from_preset || !(target > 0.0)) target = m.number(key, q);
+  };
+  read("inertia", kInertia, joint.motor.inertia);
+  read("kp", {Dimension::plain, kind == MotorKind::pt1 ? "N m s/rad" : "N m/rad", Sign::positive},
+       joint.motor.kp);
+  if (kind != MotorKind::pt1)
+    read("kd", {Dimension::plain, "N m s/rad", Sign::positive}, joint.motor.kd);
+  if (m.has("torque_limit"))
+    joint.motor.torque_limit = m.number("torque_limit", {Dimension::plain, "N m", Sign::positive});
+  m.finish();
+}
+
+void read_adjustable(MapReader a, JointParams& joint) {
+  const bool linear = joint.spring.kind == SpringKind::linear;
+  const Quantity q = linear ? Quantity{Dimension::plain, "N m/rad", Sign::positive} : kAnyAngle;
+  model::Range r{a.number("min", q), a.number("max", q)};
+  if (!(r.min < r.max)) a.fail(a.get("max"), "max", "expected max > min");
+  joint.spring.adjustable = r;
+  a.finish();
+}
+
+void read_friction(MapReader f, JointParams& joint) {
+  joint.spring.friction.viscous =
+      f.optional_number("viscous", {Dimension::plain, "N m s/rad", Sign::non_negative}).value_or(0);
+  joint.spring.friction.coulomb =
+      f.optional_number("coulomb", {Dimension::plain, "N m", Sign::non_negative}).value_or(0);
+  f.finish();
+}
+
+void read_spring(MapReader s, JointParams& joint, bool from_preset) {
+  if (s.has("model") || !from_preset) {
+    const std::string kind = s.word("model", {"linear", "qa_exponential"});
+    joint.spring.kind = kind == "linear" ? SpringKind::linear : SpringKind::qa_exponential;
+  }
+  auto& sp = joint.spring;
+  if (sp.kind == SpringKind::linear) {
+    for (const char* key : {"a", "c", "sigma"})
+      s.forbid(key, "belongs to spring model qa_exponential, not linear");
+    if (s.has("stiffness") || !from_preset || !(sp.stiffness > 0))
+      sp.stiffness = s.number("stiffness", {Dimension::plain, "N m/rad", Sign::positive});
+  } else {
+    s.forbid("stiffness", "belongs to spring model linear; the QA spring is set by a, c and sigma");
+    if (s.has("a") || !from_preset || !(sp.a > 0))
+      sp.a = s.number("a", {Dimension::plain, "N m", Sign::positive});
+    if (s.has("c") || !from_preset || !(sp.c > 0))
+      sp.c = s.number("c", {Dimension::plain, "1/rad", Sign::positive});
+    if (s.has("sigma") || !from_preset) sp.sigma = s.number("sigma", kAnyAngle);
+  }
+  if (s.has("adjustable")) read_adjustable(s.map("adjustable"), joint);
+  if (s.has("friction")) read_friction(s.map("friction"), joint);
+  if (sp.adjustable && (sp.preset() < sp.adjustable->min || sp.preset() > sp.adjustable->max)) {
+    const char* key = sp.kind == SpringKind::linear ? "stiffness" : "sigma";
+    s.fail(s.has(key) ? s.get(key) : s.node(), key,
+           "the preset must lie within adjustable [min, max]");
+  }
+  s.finish();
+}
+
+void read_deflection_limit(MapReader& joint_map, JointParams& joint) {
+  const std::string key = "deflection_limit";
+  const YAML::Node n = joint_map.get(key);
+  DeflectionLimit& lim = joint.deflection_limit;
+  if (n.IsScalar() && n.Scalar() == "none") {
+    lim = DeflectionLimit{};
+    return;
+  }
+  if (n.IsScalar() && n.Scalar() == "sigma") {
+    if (joint.spring.kind != SpringKind::qa_exponential)
+      joint_map.fail(n, key, "'sigma' (eq. 44) needs spring model qa_exponential");
+    lim = DeflectionLimit{DeflectionLimit::Kind::equals_sigma, 0.0, {}};
+    return;
+  }
+  if (n.IsScalar()) {
+    lim = DeflectionLimit{DeflectionLimit::Kind::constant, joint_map.number_at(n, key, kAngle), {}};
+    return;
+  }
+  MapReader t(joint_map.file(), n, joint_map.key_path(key));
+  const YAML::Node rows = t.get("table");
+  const std::string tkey = "table";
+  if (!rows.IsSequence() || rows.size() < 2)
+    t.fail(rows, tkey, "expected a list of at least two [stiffness, phi_max] pairs");
+  const bool linear = joint.spring.kind == SpringKind::linear;
+  const Quantity s_q = linear ? Quantity{Dimension::plain, "N m/rad", Sign::positive} : kAnyAngle;
+  lim = DeflectionLimit{DeflectionLimit::Kind::table, 0.0, {}};
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const YAML::Node row = rows[i];
+    const std::string rkey = tkey + "[" + std::to_string(i) + "]";
+    if (!row.IsSequence() || row.size() != 2)
+      t.fail(row, rkey, "expected a pair [stiffness, phi_max], got " + detail::describe(row));
+    const double s = t.number_at(row[0], rkey + "[0]", s_q);
+    const double phi = t.number_at(row[1], rkey + "[1]", kAngle);
+    if (!lim.table.empty() && !(s > lim.table.back().first))
+      t.fail(row, rkey, "stiffness values must increase from row to row");
+    lim.table.emplace_back(s, phi);
+  }
+  t.finish();
+}
+
+JointParams read_joint(MapReader j) {
+  JointParams joint;
+  bool from_preset = false;
+  if (j.has("preset")) {
+    std::vector<std::string> names;
+    for (auto n : model::preset_names()) names.emplace_back(n);
+    joint = *model::preset_by_name(j.word("preset", names));
+    from_preset = true;
+  }
+  if (j.has("link_inertia") || !from_preset)
+    joint.link_inertia = j.number("link_inertia", kInertia);
+  if (j.has("motor") || !from_preset) read_motor(j.map("motor"), joint, from_preset);
+  if (j.has("spring") || !from_preset) read_spring(j.map("spring"), joint, from_preset);
+  if (joint.deflection_limit.kind == DeflectionLimit::Kind::equals_sigma &&
+      joint.spring.kind != SpringKind::qa_exponential && !j.has("deflection_limit"))
+    joint.deflection_limit = DeflectionLimit{};  // a preset's φ ≤ σ means nothing for K_J
+  if (j.has("deflection_limit")) read_deflection_limit(j, joint);
+  j.finish();
+  return joint;
+}
+
+model::Range read_motor_velocity(MapReader& c) {
+  const std::string key = "motor_velocity";
+  const YAML::Node n = c.get(key);
+  const Quantity q{Dimension::angular_velocity, "rad/s", Sign::any};
+  if (n.IsSequence()) {
+    if (n.size() != 2) c.fail(n, key, "expected a bound v or a pair [min, max] [rad/s]");
+    model::Range r{c.number_at(n[0], key + "[0]", q), c.number_at(n[1], key + "[1]", q)};
+    if (!(r.min < r.max)) c.fail(n, key, "expected min < max");
+    return r;
+  }
+  const double v = c.number_at(n, key, {Dimension::angular_velocity, "rad/s", Sign::positive});
+  return {-v, v};
+}
+
+void read_simulation(MapReader s, sim::SimOptions& o) {
+  const Quantity tol{Dimension::plain, "", Sign::positive};
+  if (s.has("rel_tol")) o.rel_tol = s.number("rel_tol", tol);
+  if (s.has("abs_tol")) o.abs_tol = s.number("abs_tol", tol);
+  if (s.has("samples")) o.samples = static_cast<int>(s.integer("samples", 2, 10'000'000));
+  if (s.has("method")) {
+    const std::string m = s.word("method", {"auto", "exact", "adaptive"});
+    o.method = m == "exact"      ? sim::Method::exact
+               : m == "adaptive" ? sim::Method::adaptive
+                                 : sim::Method::automatic;
+  }
+  if (s.has("multistep"))
+    o.multistep = s.word("multistep", {"adams", "bdf"}) == "bdf" ? sim::Multistep::bdf
+                                                                 : sim::Multistep::adams;
+  if (s.has("max_steps")) o.max_steps = s.integer("max_steps", 10, 1'000'000'000);
+  s.finish();
+}
+
+void read_solver(MapReader s, ocp::SolverSettings& settings) {
+  if (s.has("method")) {
+    std::vector<std::string> names;
+    for (auto m :
+         {ocp::SolverMethod::automatic, ocp::SolverMethod::pmp, ocp::SolverMethod::switching_time,
+          ocp::SolverMethod::nelder_mead, ocp::SolverMethod::collocation})
+      names.emplace_back(ocp::to_string(m));
+    settings.method = *ocp::solver_method_from_string(s.word("method", names));
+  }
+  if (s.has("switches")) {
+    const YAML::Node n = s.node()["switches"];
+    if (n.IsScalar() && n.Scalar() == "auto") {
+      s.get("switches");
+      settings.switches.reset();
+    } else {
+      settings.switches = static_cast<int>(s.integer("switches", 0, 1000));
+    }
+  }
+  s.finish();
+}
+
+}  // namespace
+
+ocp::Problem parse_problem(const std::string& text, const std::string& source) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::Exception& e) {
+    throw InputError(source, e.mark.line >= 0 ? e.mark.line + 1 : 0, "",
+                     "not valid YAML: " + e.msg);
+  }
+  if (!root.IsDefined() || root.IsNull())
+    throw InputError(source, 0, "", "empty file; expected the keys joint, control, horizon");
+  MapReader top(source, root, "");
+  ocp::Problem p;
+  p.source = source;
+  if (top.has("name")) p.name = top.text("name");
+  p.joint = read_joint(top.map("joint"));
+  {
+    MapReader c = top.map("control");
+    p.motor_velocity = read_motor_velocity(c);
+    c.finish();
+  }
+  {
+    MapReader h = top.map("horizon");
+    p.final_time = h.number("final_time", kTime);
+    h.finish();
+  }
+  if (top.has("objective")) top.word("objective", {"link_velocity"});
+  if (top.has("solver")) read_solver(top.map("solver"), p.solver);
+  if (top.has("simulation")) read_simulation(top.map("simulation"), p.simulation);
+  top.finish();
+  try {
+    (void)p.model();  // the loader should have caught everything; this is the last word
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, 0, "joint", e.what());
+  }
+  if (p.simulation.method == sim::Method::exact && !p.model().is_linear())
+    throw InputError(source, 0, "simulation.method",
+                     "'exact' needs a linear joint (linear spring, no torque limit, no Coulomb "
+                     "friction, constant stiffness)");
+  return p;
+}
+
+ocp::Problem load_problem(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
+  std::string text;
+  char buffer[4096];
+  while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+    text.append(buffer, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxProblemFileBytes)
+      throw InputError(path, 0, "",
+                       "file is larger than " + std::to_string(kMaxProblemFileBytes) +
+                           " bytes; a problem file is a few hundred bytes");
+  }
+  return parse_problem(text, path);
+}
+
+}  // namespace vsaopt::io
