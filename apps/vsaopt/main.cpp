@@ -1,0 +1,208 @@
+// vsaopt — the command line: parse flags, call the library, print a brief report, write files.
+//
+// Exit status: 0 done; 1 the run failed (see the status); 2 bad input (file or flags), nothing
+// written; 3 nothing implements the request yet.
+
+#include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "vsaopt/io/atomic_files.hpp"
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/outputs.hpp"
+#include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/io/units.hpp"
+#include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/pmp/resonant_law.hpp"
+#include "vsaopt/sim/control_schedule.hpp"
+
+namespace {
+
+using namespace vsaopt;
+
+constexpr int kExitFailed = 1;
+constexpr int kExitBadInput = 2;
+constexpr int kExitUnsupported = 3;
+
+struct OutputFlags {
+  bool json = false;
+  std::string out_dir;
+};
+
+void add_output_flags(CLI::App* cmd, OutputFlags& flags) {
+  cmd->add_flag("--json", flags.json, "Print one JSON object on stdout instead of the table");
+  cmd->add_option("--out", flags.out_dir, "Write summary.json and trajectory.csv into DIR")
+      ->type_name("DIR");
+}
+
+/// Prints and writes a solution; returns the exit status.
+int emit(const ocp::Problem& problem, const model::JointModel& model, const ocp::Solution& sol,
+         const OutputFlags& flags) {
+  const std::string summary = io::summary_json(problem, sol);
+  if (!flags.out_dir.empty()) {
+    io::write_files_atomically(
+        flags.out_dir,
+        {{"summary.json", summary}, {"trajectory.csv", io::trajectory_csv(model, sol.trajectory)}});
+  }
+  if (flags.json) {
+    std::cout << summary;
+  } else {
+    std::cout << io::solution_report(problem, sol);
+    if (!flags.out_dir.empty())
+      std::cout << "  wrote          " << flags.out_dir << "/summary.json, trajectory.csv\n";
+  }
+  return sol.status == ocp::Status::failed ? kExitFailed : 0;
+}
+
+/// "resonant" or "T1,T2,..." (each a time, units allowed: "120ms").
+std::vector<double> parse_switch_times(const std::string& text) {
+  std::vector<double> times;
+  if (text.empty()) return times;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    const auto t = io::parse_quantity(item, io::Dimension::time);
+    if (!t)
+      throw io::InputError(
+          "--switch-times", 0, "",
+          "expected times in seconds separated by commas (or 'resonant'), got '" + item + "'");
+    times.push_back(*t);
+  }
+  return times;
+}
+
+int run_check(const std::string& file) {
+  const ocp::Problem problem = io::load_problem(file);
+  std::cout << io::problem_report(problem);
+  return 0;
+}
+
+struct SimulateFlags {
+  std::string switch_times;
+  std::string first_level;
+  std::string stiffness;
+};
+
+int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out) {
+  const ocp::Problem problem = io::load_problem(file);
+  const model::JointModel model = problem.model();
+  const double t_f = problem.final_time;
+
+  std::vector<double> switches;
+  sim::Level first = sim::Level::upper;
+  if (f.switch_times == "resonant") {
+    // Eq. (10) (corrected sign), with ω of the spring linearized at φ = 0.
+    const pmp::BangBangLaw law =
+        pmp::resonant_switching(model.natural_frequency(problem.joint.spring.preset()), t_f);
+    switches = law.switch_times;
+    first = law.first_level;
+  } else {
+    switches = parse_switch_times(f.switch_times);
+  }
+  if (!f.first_level.empty())
+    first = f.first_level == "upper" ? sim::Level::upper : sim::Level::lower;
+  for (std::size_t i = 0; i < switches.size(); ++i) {
+    if (!(switches[i] > 0.0 && switches[i] < t_f) || (i > 0 && !(switches[i] > switches[i - 1])))
+      throw io::InputError("--switch-times", 0, "",
+                           "switch times must increase strictly and lie inside (0, t_f = " +
+                               std::to_string(t_f) + " s)");
+  }
+  std::optional<double> stiffness;
+  if (problem.joint.spring.adjustable) {
+    stiffness = problem.joint.spring.preset();
+    if (!f.stiffness.empty()) {
+      const bool linear = problem.joint.spring.kind == model::SpringKind::linear;
+      const auto s =
+          io::parse_quantity(f.stiffness, linear ? io::Dimension::plain : io::Dimension::angle);
+      const model::Range r = *problem.joint.spring.adjustable;
+      if (!s || *s < r.min || *s > r.max)
+        throw io::InputError("--stiffness", 0, "",
+                             "expected a value within the adjustable range [" +
+                                 std::to_string(r.min) + ", " + std::to_string(r.max) + "] " +
+                                 (linear ? "N m/rad" : "rad") + ", got '" + f.stiffness + "'");
+      stiffness = *s;
+    }
+  } else if (!f.stiffness.empty()) {
+    throw io::InputError("--stiffness", 0, "",
+                         "the joint's stiffness is not adjustable (no joint.spring.adjustable)");
+  }
+
+  const auto control = sim::bang_bang(switches, first, problem.motor_velocity.min,
+                                      problem.motor_velocity.max, t_f, stiffness);
+  const auto start = std::chrono::steady_clock::now();
+  ocp::Solution sol = ocp::evaluate(problem, model, control);
+  sol.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sol.switch_times = switches;
+  sol.first_level = first;
+  return emit(problem, model, sol, out);
+}
+
+int run_solve(const std::string& file, const OutputFlags& /*out*/) {
+  const ocp::Problem problem = io::load_problem(file);
+  std::cerr << "vsaopt solve: " << file << ": no solver is available yet for solver.method '"
+            << ocp::to_string(problem.solver.method)
+            << "' on this joint; 'vsaopt simulate' evaluates a given bang-bang command\n";
+  return kExitUnsupported;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vsaopt — maximal link velocity of elastic and variable-stiffness joints"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "vsaopt 0.1.0");
+
+  std::string file;
+  OutputFlags out;
+  SimulateFlags sim_flags;
+
+  CLI::App* check = app.add_subcommand("check", "Validate a problem file and print it with units");
+  check->add_option("FILE", file, "Problem file (YAML)")->required();
+
+  CLI::App* simulate =
+      app.add_subcommand("simulate", "Simulate a bang-bang motor command and report q_dot(t_f)");
+  simulate->add_option("FILE", file, "Problem file (YAML)")->required();
+  simulate
+      ->add_option("--switch-times", sim_flags.switch_times,
+                   "Switch times, e.g. 0.1,0.25 or 100ms,250ms; 'resonant' for eq. (10)")
+      ->type_name("T1,T2,...|resonant");
+  simulate->add_option("--first-level", sim_flags.first_level, "Bound of the first arc")
+      ->check(CLI::IsMember({"upper", "lower"}));
+  simulate->add_option("--stiffness", sim_flags.stiffness,
+                       "Constant stiffness command for an adjustable spring (K_J or sigma)");
+  add_output_flags(simulate, out);
+
+  CLI::App* solve = app.add_subcommand("solve", "Solve the problem with solver.method");
+  solve->add_option("FILE", file, "Problem file (YAML)")->required();
+  add_output_flags(solve, out);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "vsaopt: " << e.what() << " (see vsaopt --help)\n";
+    return kExitBadInput;
+  }
+
+  try {
+    if (check->parsed()) return run_check(file);
+    if (simulate->parsed()) return run_simulate(file, sim_flags, out);
+    if (solve->parsed()) return run_solve(file, out);
+  } catch (const io::InputError& e) {
+    std::cerr << "vsaopt: " << e.what() << '\n';
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::cerr << "vsaopt: " << e.what() << '\n';
+    return kExitFailed;
+  }
+  return kExitBadInput;
+}
