@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(vsaopt_bench bench_simulation.cpp)
+target_link_libraries(vsaopt_bench PRIVATE vsaopt benchmark::benchmark_main)

@@ -1,0 +1,31 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(vsaopt_test name)
+  add_executable(${name} ${name}.cpp)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(${name} PRIVATE ${VSAOPT_WARNINGS})
+  target_link_libraries(${name} PRIVATE vsaopt GTest::gtest_main nlohmann_json::nlohmann_json)
+  target_compile_definitions(${name} PRIVATE
+    VSAOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    VSAOPT_CLI="$<TARGET_FILE:vsaopt_cli>")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+vsaopt_test(test_joint_model)
+vsaopt_test(test_simulation)
+vsaopt_test(test_energy_balance)
+vsaopt_test(test_units)
+vsaopt_test(test_problem_loader)
+vsaopt_test(test_resonant_law)
+vsaopt_test(test_cli)
+add_dependencies(test_cli vsaopt_cli)
+
+# find_package(vsaopt) from an installed tree, built by a tiny consumer project.
+add_test(NAME install_and_consume
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer_work
+    -DGENERATOR=${CMAKE_GENERATOR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
+set_tests_properties(install_and_consume PROPERTIES TIMEOUT 300)

@@ -1,0 +1,119 @@
+// The command line as a user meets it: exit statuses, JSON keys, files written whole or not.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+CliRun run(const std::string& args) {
+  const std::string err_file = ::testing::TempDir() + "/vsaopt_cli_stderr.txt";
+  const std::string cmd = std::string(VSAOPT_CLI) + " " + args + " 2>" + err_file + " </dev/null";
+  CliRun r;
+  FILE* pipe = popen(cmd.c_str(), "r");
+  char buf[4096];
+  std::size_t n;
+  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
+  const int raw = pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream e(err_file);
+  std::stringstream ss;
+  ss << e.rdbuf();
+  r.err = ss.str();
+  return r;
+}
+
+const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
+
+TEST(Cli, CheckPrintsTheProblemWithUnits) {
+  const CliRun r = run("check " + kExamples + "case_d.yaml");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("kg m^2"), std::string::npos);
+  EXPECT_NE(r.out.find("pt2_jtf"), std::string::npos);
+}
+
+TEST(Cli, SimulateJsonHasTheContractKeys) {
+  const CliRun r = run("simulate " + kExamples + "case_a.yaml --switch-times resonant --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"problem", "status", "method", "objective", "final_time", "switch_times",
+                          "first_level", "max_abs_deflection", "solve_time_s", "iterations"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_EQ(j["problem"], "case-a");
+  EXPECT_EQ(j["status"], "converged");
+  // v ∫₀^{ω t_f} |sin| with ω t_f = 12: 3 full humps (6) + 1 − cos(12 − 3π).
+  EXPECT_NEAR(j["objective"].get<double>(), 6.0 + 1.0 - std::cos(12.0 - 3.0 * std::numbers::pi),
+              1e-9);
+  EXPECT_EQ(j["switch_times"].size(), 3u);
+}
+
+TEST(Cli, OutWritesSummaryAndTrajectoryWithNamedColumns) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_out";
+  fs::remove_all(dir);
+  const CliRun r = run("simulate " + kExamples +
+                       "case_h.yaml --switch-times 0.2 --first-level lower "
+                       "--out " +
+                       dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir / "summary.json"));
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header, "t,u,theta_d,theta,theta_dot,q,q_dot,phi,tau_j,stiffness,k_j,energy");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 1001);
+  for (const auto& entry : fs::directory_iterator(dir))
+    EXPECT_EQ(entry.path().string().find(".tmp"), std::string::npos) << entry.path();
+}
+
+TEST(Cli, BadInputExitsTwoWithOneLineAndWritesNothing) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_bad";
+  fs::remove_all(dir);
+  const std::string bad = ::testing::TempDir() + "/bad_problem.yaml";
+  {
+    std::ofstream out(bad);
+    out << "joint:\n  link_inertia: 0\n";
+  }
+  const CliRun r = run("simulate " + bad + " --out " + dir.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find(bad + ":2: joint.link_inertia: expected a positive number"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(fs::exists(dir));
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(Cli, BadFlagsExitTwo) {
+  EXPECT_EQ(run("simulate " + kExamples + "case_a.yaml --switch-times 0.5,0.1").status, 2);
+  EXPECT_EQ(run("simulate " + kExamples + "case_a.yaml --switch-times 2.0").status, 2);
+  EXPECT_EQ(run("simulate " + kExamples + "case_a.yaml --first-level middle").status, 2);
+  EXPECT_EQ(run("simulate " + kExamples + "case_a.yaml --stiffness 5").status, 2);
+  EXPECT_EQ(run("frobnicate").status, 2);
+  EXPECT_EQ(run("").status, 2);
+}
+
+TEST(Cli, SolveWithoutASolverSaysSo) {
+  const CliRun r = run("solve " + kExamples + "case_h.yaml");
+  EXPECT_EQ(r.status, 3);
+  EXPECT_NE(r.err.find("no solver is available yet"), std::string::npos) << r.err;
+}
+
+}  // namespace

@@ -1,0 +1,177 @@
+// The joint model family against the paper's equations written out literally, and its
+// Jacobians against central differences, on every variant.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "support/derivative_check.hpp"
+#include "support/joint_variants.hpp"
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/model/spring.hpp"
+
+namespace vsaopt {
+namespace {
+
+using model::JointModel;
+using model::Mode;
+using model::Vector;
+
+Vector random_vector(std::mt19937& rng, int n, double scale) {
+  std::uniform_real_distribution<double> d(-scale, scale);
+  Vector v(n);
+  for (int i = 0; i < n; ++i) v[i] = d(rng);
+  return v;
+}
+
+Vector random_input(std::mt19937& rng, const JointModel& m) {
+  Vector u = random_vector(rng, m.input_dim(), 1.5);
+  if (m.params().spring.adjustable) {
+    const auto r = *m.params().spring.adjustable;
+    u[1] = r.min + (r.max - r.min) * std::uniform_real_distribution<double>(0.1, 0.9)(rng);
+  }
+  return u;
+}
+
+// Tolerance 1e-6: central differences with h = 1e-6 are accurate to ~1e-9 relative here, so a
+// sign or factor error (O(1) relative) cannot hide, while rounding cannot fail the test.
+TEST(JointModel, JacobiansMatchCentralDifferencesOnEveryVariantAndBranch) {
+  std::mt19937 rng(42);
+  for (const auto& variant : testing::all_variants()) {
+    const JointModel m(variant.params);
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vector x = random_vector(rng, m.state_dim(), 0.2);
+      const Vector u = random_input(rng, m);
+      for (int sat : {-1, 0, 1}) {
+        Mode mode = m.mode_at(x, u);
+        mode.branch[0] = static_cast<std::int8_t>(m.params().motor.torque_limit ? sat : 0);
+        model::Matrix fx(m.state_dim(), m.state_dim()), fu(m.state_dim(), m.input_dim());
+        m.jacobians(x, u, mode, fx, fu);
+        auto fx_of = [&](const Vector& xx) {
+          Vector out(m.state_dim());
+          m.f(xx, u, mode, out);
+          return out;
+        };
+        auto fu_of = [&](const Vector& uu) {
+          Vector out(m.state_dim());
+          m.f(x, uu, mode, out);
+          return out;
+        };
+        EXPECT_LT(testing::jacobian_error(fx, testing::central_difference(fx_of, x)), 1e-6)
+            << variant.name << " df/dx, branch " << sat;
+        EXPECT_LT(testing::jacobian_error(fu, testing::central_difference(fu_of, u)), 1e-6)
+            << variant.name << " df/du, branch " << sat;
+      }
+    }
+  }
+}
+
+// Table 2, row 3, typed in from the paper as an independent statement of cases A–D.
+Vector table2_row3(model::MotorKind kind, const model::JointParams& p, const Vector& x, double u) {
+  const double w2 = p.spring.stiffness / p.link_inertia;
+  const double B = p.motor.inertia, KP = p.motor.kp, KD = p.motor.kd, KJ = p.spring.stiffness;
+  switch (kind) {
+    case model::MotorKind::velocity_source:
+      return Vector{{u, x[2], w2 * (x[0] - x[1])}};
+    case model::MotorKind::pt1:
+      return Vector{{x[1], KP / B * (u - x[1]), x[3], w2 * (x[0] - x[2])}};
+    case model::MotorKind::pt2:
+      return Vector{
+          {u, x[2], (KD * (u - x[2]) + KP * (x[0] - x[1])) / B, x[4], w2 * (x[1] - x[3])}};
+    case model::MotorKind::pt2_jtf:
+      return Vector{{u, x[2], (KD * (u - x[2]) + KP * (x[0] - x[1]) - KJ * (x[1] - x[3])) / B, x[4],
+                     w2 * (x[1] - x[3])}};
+  }
+  return {};
+}
+
+TEST(JointModel, LinearCasesEqualTable2Row3) {
+  std::mt19937 rng(7);
+  using model::MotorKind;
+  for (MotorKind kind :
+       {MotorKind::velocity_source, MotorKind::pt1, MotorKind::pt2, MotorKind::pt2_jtf}) {
+    const model::JointParams p = testing::linear_joint(kind);
+    const JointModel m(p);
+    ASSERT_TRUE(m.is_linear());
+    for (int trial = 0; trial < 10; ++trial) {
+      const Vector x = random_vector(rng, m.state_dim(), 1.0);
+      const Vector u = random_vector(rng, 1, 2.0);
+      Vector xdot(m.state_dim());
+      m.f(x, u, m.mode_at(x, u), xdot);
+      const Vector expected = table2_row3(kind, p, x, u[0]);
+      EXPECT_LT((xdot - expected).cwiseAbs().maxCoeff(), 1e-12 * (1.0 + expected.norm()))
+          << model::to_string(kind);
+    }
+  }
+}
+
+TEST(JointModel, StateLayoutsFollowTable2Row2) {
+  using model::MotorKind;
+  EXPECT_EQ(JointModel(testing::linear_joint(MotorKind::velocity_source)).layout().names(),
+            (std::vector<std::string>{"theta", "q", "q_dot"}));
+  EXPECT_EQ(JointModel(testing::linear_joint(MotorKind::pt1)).layout().names(),
+            (std::vector<std::string>{"theta", "theta_dot", "q", "q_dot"}));
+  EXPECT_EQ(JointModel(testing::linear_joint(MotorKind::pt2_jtf)).layout().names(),
+            (std::vector<std::string>{"theta_d", "theta", "theta_dot", "q", "q_dot"}));
+  EXPECT_EQ(JointModel(model::qa_joint_preset()).layout().index("q_dot"), 4);
+}
+
+TEST(Spring, QaTorqueEqualsEquation36AsPrinted) {
+  const model::SpringParams s = model::qa_joint_preset().spring;
+  for (double phi : {-0.2, -0.05, 0.0, 1e-7, 0.1, 0.25}) {
+    for (double sigma : {0.05, 0.157, 0.26}) {
+      const double printed =
+          40.0 * (std::exp(15.0 * (phi - sigma)) - std::exp(15.0 * (-phi - sigma)));
+      EXPECT_NEAR(model::spring_torque(s, phi, sigma).tau, printed,
+                  1e-12 * (1 + std::abs(printed)));
+    }
+  }
+}
+
+TEST(Spring, PotentialIsTheIntegralOfTorqueAndDerivativesMatch) {
+  for (const auto& variant : testing::all_variants()) {
+    const model::SpringParams& s = variant.params.spring;
+    const double s0 = s.preset();
+    for (double phi : {-0.2, -0.01, 0.03, 0.15}) {
+      const double h = 1e-6;
+      const double dV =
+          (model::spring_potential(s, phi + h, s0) - model::spring_potential(s, phi - h, s0)) /
+          (2 * h);
+      const model::SpringTorque t = model::spring_torque(s, phi, s0);
+      EXPECT_NEAR(dV, t.tau, 1e-7 * (1 + std::abs(t.tau))) << variant.name;
+      const double hs = 1e-6 * std::max(1.0, std::abs(s0));
+      const double dtau_ds =
+          (model::spring_torque(s, phi, s0 + hs).tau - model::spring_torque(s, phi, s0 - hs).tau) /
+          (2 * hs);
+      EXPECT_NEAR(t.d_s, dtau_ds, 1e-6 * (1 + std::abs(dtau_ds))) << variant.name;
+    }
+    EXPECT_EQ(model::spring_potential(s, 0.0, s0), 0.0);
+  }
+}
+
+TEST(JointModel, RejectsParametersNoJointCanHave) {
+  model::JointParams p = testing::linear_joint(model::MotorKind::pt2);
+  p.link_inertia = 0.0;
+  EXPECT_THROW(JointModel{p}, std::invalid_argument);
+  p = testing::linear_joint(model::MotorKind::pt2);
+  p.motor.kd = std::nan("");
+  EXPECT_THROW(JointModel{p}, std::invalid_argument);
+}
+
+TEST(JointModel, TorqueLimitBranchesFollowEquation38) {
+  const JointModel m(model::qa_joint_preset());
+  Vector x = Vector::Zero(5);
+  Vector u(1);
+  u[0] = 1.0;  // τ_d = K_D · 1 = 350 N m > 80 N m
+  EXPECT_EQ(m.mode_at(x, u).branch[0], 1);
+  EXPECT_DOUBLE_EQ(m.motor_torque(x, u, m.mode_at(x, u)), 80.0);
+  u[0] = -1.0;
+  EXPECT_EQ(m.mode_at(x, u).branch[0], -1);
+  u[0] = 0.1;  // 35 N m
+  EXPECT_EQ(m.mode_at(x, u).branch[0], 0);
+  EXPECT_DOUBLE_EQ(m.motor_torque(x, u, m.mode_at(x, u)), 35.0);
+}
+
+}  // namespace
+}  // namespace vsaopt
