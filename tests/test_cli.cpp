@@ -23,7 +23,10 @@ struct CliRun {
 };
 
 CliRun run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/vsaopt_cli_stderr.txt";
+  // One stderr file per test: ctest runs the tests of this file in parallel processes.
+  const std::string err_file = ::testing::TempDir() + "/vsaopt_cli_stderr_" +
+                               ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                               ".txt";
   const std::string cmd = std::string(VSAOPT_CLI) + " " + args + " 2>" + err_file + " </dev/null";
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");

@@ -8,6 +8,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <cstdlib>
 #include <memory>
 #include <string>
 
@@ -79,6 +80,14 @@ void silent_error_handler(int code, const char* module, const char* function, ch
                           void* data) {
   if (code >= 0) return;  // warnings
   static_cast<Callbacks*>(data)->last_error = std::string(module) + "/" + function + ": " + msg;
+}
+
+/// CVODES' name of a return flag (it hands out a malloc'ed string).
+std::string flag_name(int flag) {
+  char* name = CVodeGetReturnFlagName(flag);
+  std::string out = name ? name : "unknown flag";
+  std::free(name);
+  return out;
 }
 
 /// RAII ownership of every SUNDIALS object of one run.
@@ -186,8 +195,7 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
       const double t_out = to_sample ? grid[static_cast<std::size_t>(j)] : t1;
       const int flag = CVode(cv.mem, t_out, cv.y, &t, CV_NORMAL);
       if (flag < 0)
-        return fail("integration failed at t = " + std::to_string(t) +
-                    " s: " + CVodeGetReturnFlagName(flag));
+        return fail("integration failed at t = " + std::to_string(t) + " s: " + flag_name(flag));
       x = Map(N_VGetArrayPointer(cv.y), n);
       if (!x.allFinite()) return fail("state became non-finite at t = " + std::to_string(t) + " s");
       if (nq > 0) {
