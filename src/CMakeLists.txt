@@ -14,6 +14,10 @@ add_library(vsaopt SHARED
   ocp/problem.cpp
   ocp/solution.cpp
   pmp/resonant_law.cpp
+  pmp/linear_costates.cpp
+  pmp/linear_pmp.cpp
+  pmp/closed_forms.cpp
+  repro/figures.cpp
   io/input_error.cpp
   io/units.cpp
   io/yaml_reader.cpp

@@ -20,13 +20,25 @@ ExactPropagator::ExactPropagator(const model::Dynamics& model) {
 
 void ExactPropagator::propagate(const ConstVectorRef& x, const ConstVectorRef& u0,
                                 const ConstVectorRef& rate, double h, VectorRef out) {
+  exponential_ = step_matrix(u0, rate, h);
+  advance(exponential_, x, 0.0, out);
+}
+
+Matrix ExactPropagator::step_matrix(const ConstVectorRef& u0, const ConstVectorRef& rate,
+                                    double h) {
   const Eigen::Index n = a_.rows();
   augmented_.topLeftCorner(n, n) = a_ * h;
   augmented_.block(0, n, n, 1) = b_ * u0 * h;
   augmented_.block(0, n + 1, n, 1) = b_ * rate * h;
   augmented_(n + 1, n) = h;
-  exponential_ = augmented_.exp();
-  out = exponential_.topLeftCorner(n, n) * x + exponential_.block(0, n, n, 1);
+  return augmented_.exp();
+}
+
+void ExactPropagator::advance(const Matrix& step, const ConstVectorRef& x, double tau,
+                              VectorRef out) const {
+  const Eigen::Index n = a_.rows();
+  // z = [x; 1; τ]; E z keeps the last two entries [1; τ + h].
+  out = step.topLeftCorner(n, n) * x + step.block(0, n, n, 1) + step.block(0, n + 1, n, 1) * tau;
 }
 
 Matrix ExactPropagator::transition(double h) const { return (a_ * h).exp(); }

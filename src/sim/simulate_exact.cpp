@@ -19,26 +19,29 @@ double spectral_radius(const Matrix& a) {
 }
 
 /// Finds the zeros of the watch function on one arc: bracket on a grid that resolves the
-/// fastest mode (a quarter radian of its phase per cell), then refine each sign change with
-/// TOMS 748 to full double precision in time.
+/// fastest mode (a quarter radian of its phase per cell, stepped with one exponential for the
+/// whole arc), then refine each sign change with TOMS 748 to full double precision in time.
 void locate_watch_zeros(ExactPropagator& prop, const SimOptions& options, double radius, double t0,
                         double h, const Vector& x_start, const Vector& u0, const Vector& rate,
                         std::vector<Crossing>& out) {
   const int cells = std::clamp(static_cast<int>(std::ceil(h * radius / 0.25)), 8, 20000);
+  const double dt = h / cells;
+  const Matrix step = prop.step_matrix(u0, rate, dt);
   Vector x(x_start.size());
-  auto w = [&](double tau) {
+  auto w_exact = [&](double tau) {
     prop.propagate(x_start, u0, rate, tau, x);
     return options.watch(x, u0 + tau * rate);
   };
-  double a = 0.0;
-  double wa = w(a);
+  Vector xa = x_start, xb(x_start.size());
+  double wa = options.watch(xa, u0);
   for (int i = 1; i <= cells; ++i) {
-    const double b = h * i / cells;
-    const double wb = w(b);
+    const double a = dt * (i - 1), b = i == cells ? h : dt * i;
+    prop.advance(step, xa, a, xb);
+    const double wb = options.watch(xb, u0 + b * rate);
     if ((wa < 0.0 && wb > 0.0) || (wa > 0.0 && wb < 0.0)) {
       boost::uintmax_t iterations = 100;
       const auto [lo, hi] = boost::math::tools::toms748_solve(
-          w, a, b, wa, wb, boost::math::tools::eps_tolerance<double>(52), iterations);
+          w_exact, a, b, wa, wb, boost::math::tools::eps_tolerance<double>(52), iterations);
       const double tau = 0.5 * (lo + hi);
       Crossing c;
       c.t = t0 + tau;
@@ -47,7 +50,7 @@ void locate_watch_zeros(ExactPropagator& prop, const SimOptions& options, double
       prop.propagate(x_start, u0, rate, tau, c.x);
       out.push_back(std::move(c));
     }
-    a = b;
+    xa = xb;
     wa = wb;
   }
 }
@@ -63,6 +66,7 @@ SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
   std::vector<double> grid = uniform_grid(t_f, options.samples);
   SampleRecorder rec(result.trajectory, grid, model.state_dim(), model.input_dim(), 0);
   const int last = options.samples - 1;
+  const double grid_dt = t_f / last;
 
   Vector x = x0;
   Vector xs(x0.size());
@@ -74,10 +78,19 @@ SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
     const double h = control.end(k) - t0;
     const Vector& u0 = control.value(k);
     const Vector& rate = control.rate(k);
-    for (; j < last && grid[static_cast<std::size_t>(j)] < control.end(k); ++j) {
-      const double tau = grid[static_cast<std::size_t>(j)] - t0;
+    // Samples on this arc: the first by its own exponential, the rest by one grid step each.
+    if (j < last && grid[static_cast<std::size_t>(j)] < control.end(k)) {
+      double tau = grid[static_cast<std::size_t>(j)] - t0;
       prop.propagate(x, u0, rate, tau, xs);
-      rec.record(j, xs, u0 + tau * rate);
+      const Matrix grid_step = prop.step_matrix(u0, rate, grid_dt);
+      for (;;) {
+        rec.record(j, xs, u0 + tau * rate);
+        ++j;
+        if (!(j < last && grid[static_cast<std::size_t>(j)] < control.end(k))) break;
+        prop.advance(grid_step, xs, tau, next);
+        xs = next;
+        tau += grid_dt;
+      }
     }
     if (options.watch)
       locate_watch_zeros(prop, options, radius, t0, h, x, u0, rate, result.watch_crossings);

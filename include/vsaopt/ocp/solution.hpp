@@ -27,6 +27,12 @@ struct Solution {
   double solve_time_s = 0.0;
   int iterations = 0;
   sim::Trajectory trajectory;
+  /// Costates on the trajectory's grid (row j = λ(t_j)ᵀ), if the method has them.
+  model::Matrix costates;
+  /// Switching function ∂H/∂u₁ on the trajectory's grid, if the method has it.
+  model::Vector switching_function;
+  /// The objective computed backwards from the costates (∫ s u dt), if the method has it [rad/s].
+  double objective_adjoint = std::numeric_limits<double>::quiet_NaN();
 
   /// q̇(t_f) / max |u|: the paper's speed gain (footnote 8).
   double speed_gain(const Problem& problem) const;

@@ -28,6 +28,14 @@ class ExactPropagator {
   void propagate(const ConstVectorRef& x, const ConstVectorRef& u0, const ConstVectorRef& rate,
                  double h, VectorRef out);
 
+  /// The augmented exponential E(h) of `propagate` for one arc's control. Because the augmented
+  /// system is autonomous, E(h) also advances z(τ) to z(τ + h) anywhere on the arc, so a uniform
+  /// grid on an arc costs one exponential and one product per point.
+  Matrix step_matrix(const ConstVectorRef& u0, const ConstVectorRef& rate, double h);
+  /// x(τ + h) from x(τ), where `step` = step_matrix(u0, rate, h) and τ is the time since the arc
+  /// started.
+  void advance(const Matrix& step, const ConstVectorRef& x, double tau, VectorRef out) const;
+
   /// The state transition matrix Φ(h) = e^{A h}.
   Matrix transition(double h) const;
 

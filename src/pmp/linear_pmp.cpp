@@ -1,0 +1,150 @@
+#include "vsaopt/pmp/linear_pmp.hpp"
+
+#include <algorithm>
+#include <boost/math/tools/toms748_solve.hpp>
+#include <chrono>
+#include <cmath>
+
+#include "vsaopt/pmp/linear_costates.hpp"
+#include "vsaopt/sim/exact_propagator.hpp"
+
+namespace vsaopt::pmp {
+namespace {
+
+/// Terminal gradient c = ∂h/∂x of the objective (eq. 6).
+Vector objective_gradient(const model::JointModel& m) {
+  Vector c = Vector::Zero(m.state_dim());
+  c[m.layout().index("q_dot")] = 1.0;
+  return c;
+}
+
+/// Every sign change of s on [0, t_f], refined; zeros without a sign change are not switches.
+/// Grid values within `zero_band` of 0 count as zeros: at a tangential zero the computed s can
+/// carry rounding of either sign, and a sign change made of rounding is not a switch.
+std::vector<double> find_switch_times(const LinearCostates& costates, const PmpOptions& o,
+                                      const std::vector<double>& s, int cells, double zero_band) {
+  const double t_f = costates.final_time();
+  std::vector<double> times;
+  int last = -1;  // index of the last grid point with s clearly ≠ 0
+  for (int k = 0; k <= cells; ++k) {
+    const double sk = s[static_cast<std::size_t>(k)];
+    if (std::abs(sk) <= zero_band) continue;
+    if (last >= 0 && (sk > 0.0) != (s[static_cast<std::size_t>(last)] > 0.0)) {
+      const double a = t_f * last / cells, b = t_f * k / cells;
+      boost::uintmax_t iterations = 200;
+      auto fun = [&](double t) { return costates.switching(t); };
+      auto tol = [&](double lo, double hi) { return hi - lo <= o.time_tolerance; };
+      const auto [lo, hi] = boost::math::tools::toms748_solve(
+          fun, a, b, s[static_cast<std::size_t>(last)], sk, tol, iterations);
+      const double t = 0.5 * (lo + hi);
+      if (t > 0.0 && t < t_f) times.push_back(t);
+    }
+    last = k;
+  }
+  return times;
+}
+
+}  // namespace
+
+SwitchingStructure analyze_switching(const model::Dynamics& model, const Vector& c, double t_f,
+                                     const PmpOptions& options) {
+  const sim::ExactPropagator prop(model);
+  return analyze_switching(LinearCostates(prop.A(), prop.B(), c, t_f), options);
+}
+
+SwitchingStructure analyze_switching(const LinearCostates& costates, const PmpOptions& options) {
+  const double t_f = costates.final_time();
+  SwitchingStructure out;
+  const double wanted = std::ceil(t_f * costates.spectral_radius() / options.phase_per_cell);
+  out.grid_cells = static_cast<int>(std::clamp(wanted, static_cast<double>(options.min_cells),
+                                               static_cast<double>(options.max_cells)));
+  const std::vector<double> s = costates.sample_switching(out.grid_cells);
+  double s_max = 0.0;
+  for (double v : s) s_max = std::max(s_max, std::abs(v));
+  const double scale = costates.B().col(0).norm() * std::max(1.0, costates.lambda(0.0).norm());
+  // s is analytic in t, so vanishing on any interval means vanishing everywhere: a singular arc
+  // of a linear problem is all of [0, t_f] or nothing.
+  if (!(s_max > 1e-14 * scale)) {
+    out.singular = true;
+    return out;
+  }
+  out.switch_times = find_switch_times(costates, options, s, out.grid_cells, 1e-13 * s_max);
+  // The first arc's level: the sign of s inside it (not at t = 0, where s may vanish).
+  const double first_end = out.switch_times.empty() ? t_f : out.switch_times.front();
+  out.first_level =
+      costates.switching(0.5 * first_end) > 0.0 ? sim::Level::upper : sim::Level::lower;
+  return out;
+}
+
+std::string pmp_unsupported_reason(const ocp::Problem& problem) {
+  const model::JointModel m = problem.model();
+  if (!m.is_linear())
+    return "the joint is nonlinear (QA spring, torque limit, Coulomb friction or adjustable "
+           "stiffness); PMP here covers the linear cases A-D";
+  if (m.input_dim() != 1) return "PMP here handles one bounded input";
+  if (problem.joint.deflection_limit.kind != model::DeflectionLimit::Kind::none)
+    return "the deflection limit is a state constraint (Sec. 4), which this PMP solver does not "
+           "handle";
+  return {};
+}
+
+ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  ocp::Solution sol;
+  sol.method = "pmp";
+  sol.final_time = problem.final_time;
+  if (const std::string why = pmp_unsupported_reason(problem); !why.empty()) {
+    sol.status = ocp::Status::failed;
+    sol.message = why;
+    return sol;
+  }
+  const model::JointModel m = problem.model();
+  const double t_f = problem.final_time;
+  const double u_min = problem.motor_velocity.min, u_max = problem.motor_velocity.max;
+  const sim::ExactPropagator prop(m);
+  const LinearCostates costates(prop.A(), prop.B(), objective_gradient(m), t_f);
+  const SwitchingStructure structure = analyze_switching(costates, options);
+  if (structure.singular) {
+    sol.status = ocp::Status::singular;
+    sol.message =
+        "the switching function vanishes on all of [0, t_f]: q_dot(t_f) = 0 for "
+        "every command (singular arc on [0, " +
+        std::to_string(t_f) + "] s)";
+    sol.objective = 0.0;
+    return sol;
+  }
+  sol.switch_times = structure.switch_times;
+  sol.first_level = structure.first_level;
+
+  const auto control = sim::bang_bang(sol.switch_times, sol.first_level, u_min, u_max, t_f);
+  ocp::Solution forward = ocp::evaluate(problem, m, control);
+  forward.method = sol.method;
+  forward.switch_times = sol.switch_times;
+  forward.first_level = sol.first_level;
+  sol = std::move(forward);
+  if (sol.status == ocp::Status::failed) return sol;
+
+  // Backward value: J* = Σ_arcs u_k ∫ s dt = ∫ max(u_max s, u_min s) dt.
+  double j_adjoint = 0.0;
+  for (int k = 0; k < control.segment_count(); ++k)
+    j_adjoint +=
+        control.value(k)[0] * costates.switching_integral(control.start(k), control.end(k));
+  sol.objective_adjoint = j_adjoint;
+  const int samples = sol.trajectory.size();
+  sol.costates = costates.sample_costates(samples - 1);
+  sol.switching_function = sol.costates * prop.B().col(0);
+
+  const double gap = std::abs(sol.objective - j_adjoint);
+  if (gap > options.cross_check_tolerance * std::max(1.0, std::abs(sol.objective))) {
+    sol.status = ocp::Status::failed;
+    sol.message = "forward value " + std::to_string(sol.objective) + " and adjoint value " +
+                  std::to_string(j_adjoint) + " disagree";
+  } else {
+    sol.status = ocp::Status::optimal;
+  }
+  sol.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sol;
+}
+
+}  // namespace vsaopt::pmp
