@@ -21,10 +21,30 @@ JointParams qa_joint_preset() {
   return p;
 }
 
-std::vector<std::string_view> preset_names() { return {"qa_joint"}; }
+JointParams linear_case_preset(MotorKind motor) {
+  JointParams p;
+  p.link_inertia = 1.0;
+  p.motor.kind = motor;
+  if (motor != MotorKind::velocity_source) {
+    p.motor.inertia = 0.5;
+    p.motor.kp = motor == MotorKind::pt1 ? 50.0 : 1.0e4;
+    p.motor.kd = motor == MotorKind::pt1 ? 0.0 : 150.0;
+  }
+  p.spring.kind = SpringKind::linear;
+  p.spring.stiffness = 100.0;
+  return p;
+}
+
+std::vector<std::string_view> preset_names() {
+  return {"qa_joint", "case_a", "case_b", "case_c", "case_d"};
+}
 
 std::optional<JointParams> preset_by_name(std::string_view name) {
   if (name == "qa_joint") return qa_joint_preset();
+  if (name == "case_a") return linear_case_preset(MotorKind::velocity_source);
+  if (name == "case_b") return linear_case_preset(MotorKind::pt1);
+  if (name == "case_c") return linear_case_preset(MotorKind::pt2);
+  if (name == "case_d") return linear_case_preset(MotorKind::pt2_jtf);
   return std::nullopt;
 }
 

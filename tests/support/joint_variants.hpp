@@ -14,16 +14,9 @@ struct Variant {
   model::JointParams params;
 };
 
+/// The illustrative cases A–D of the presets (and of examples/case_a.yaml … case_d.yaml).
 inline model::JointParams linear_joint(model::MotorKind motor) {
-  model::JointParams p;
-  p.link_inertia = 1.0;
-  p.motor.kind = motor;
-  p.motor.inertia = 0.5;
-  p.motor.kp = motor == model::MotorKind::pt1 ? 50.0 : 1.0e4;
-  p.motor.kd = 150.0;
-  p.spring.kind = model::SpringKind::linear;
-  p.spring.stiffness = 100.0;
-  return p;
+  return model::linear_case_preset(motor);
 }
 
 inline std::vector<Variant> all_variants() {
