@@ -4,6 +4,7 @@
 // written; 3 nothing implements the request yet.
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <iostream>
@@ -16,7 +17,9 @@
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/pmp/resonant_law.hpp"
+#include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
 
 namespace {
@@ -43,9 +46,8 @@ int emit(const ocp::Problem& problem, const model::JointModel& model, const ocp:
          const OutputFlags& flags) {
   const std::string summary = io::summary_json(problem, sol);
   if (!flags.out_dir.empty()) {
-    io::write_files_atomically(
-        flags.out_dir,
-        {{"summary.json", summary}, {"trajectory.csv", io::trajectory_csv(model, sol.trajectory)}});
+    io::write_files_atomically(flags.out_dir, {{"summary.json", summary},
+                                               {"trajectory.csv", io::trajectory_csv(model, sol)}});
   }
   if (flags.json) {
     std::cout << summary;
@@ -141,12 +143,47 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   return emit(problem, model, sol, out);
 }
 
-int run_solve(const std::string& file, const OutputFlags& /*out*/) {
+/// The solver `method` resolves to for this problem; nullopt if none exists yet.
+std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why) {
+  const ocp::SolverMethod asked = problem.solver.method;
+  if (asked == ocp::SolverMethod::pmp || asked == ocp::SolverMethod::automatic) {
+    why = pmp::pmp_unsupported_reason(problem);
+    if (why.empty()) return ocp::SolverMethod::pmp;
+    if (asked == ocp::SolverMethod::pmp) return std::nullopt;
+  }
+  why = "no solver is available yet for solver.method '" + std::string(ocp::to_string(asked)) +
+        "' on this joint" + (why.empty() ? "" : " (" + why + ")");
+  return std::nullopt;
+}
+
+int run_solve(const std::string& file, const OutputFlags& out) {
   const ocp::Problem problem = io::load_problem(file);
-  std::cerr << "vsaopt solve: " << file << ": no solver is available yet for solver.method '"
-            << ocp::to_string(problem.solver.method)
-            << "' on this joint; 'vsaopt simulate' evaluates a given bang-bang command\n";
-  return kExitUnsupported;
+  std::string why;
+  const auto method = resolve_method(problem, why);
+  if (!method) {
+    std::cerr << "vsaopt solve: " << file << ": " << why
+              << "; 'vsaopt simulate' evaluates a given bang-bang command\n";
+    return kExitUnsupported;
+  }
+  const ocp::Solution sol = pmp::solve_pmp(problem);
+  return emit(problem, problem.model(), sol, out);
+}
+
+int run_figure(int number, const std::string& out_dir) {
+  const auto known = repro::figure_numbers();
+  if (std::find(known.begin(), known.end(), number) == known.end()) {
+    std::string list;
+    for (int n : known) list += (list.empty() ? "" : ", ") + std::to_string(n);
+    throw io::InputError(
+        "figure", 0, "",
+        "no data for figure " + std::to_string(number) + " yet; available: " + list);
+  }
+  std::cerr << "vsaopt figure: computing Fig. " << number << " ...\n";
+  const repro::FigureData f = repro::figure(number);
+  io::write_files_atomically(out_dir, {{f.file_name, f.to_csv()}});
+  std::cout << f.caption << "\n  wrote " << out_dir << "/" << f.file_name << " (" << f.rows.size()
+            << " rows)\n";
+  return 0;
 }
 
 }  // namespace
@@ -180,6 +217,13 @@ int main(int argc, char** argv) {
   solve->add_option("FILE", file, "Problem file (YAML)")->required();
   add_output_flags(solve, out);
 
+  int figure_number = 0;
+  std::string figure_out = "out/figures";
+  CLI::App* figure =
+      app.add_subcommand("figure", "Write the data (CSV) of one of the paper's figures");
+  figure->add_option("N", figure_number, "Figure number (3 or 4 so far)")->required();
+  figure->add_option("--out", figure_out, "Output folder")->type_name("DIR")->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -197,6 +241,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return run_check(file);
     if (simulate->parsed()) return run_simulate(file, sim_flags, out);
     if (solve->parsed()) return run_solve(file, out);
+    if (figure->parsed()) return run_figure(figure_number, figure_out);
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;
