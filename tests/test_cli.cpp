@@ -113,6 +113,32 @@ TEST(Cli, BadFlagsExitTwo) {
   EXPECT_EQ(run("").status, 2);
 }
 
+TEST(Cli, SolveLinearCaseWritesCostatesAndSwitchingFunction) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_solve";
+  fs::remove_all(dir);
+  const CliRun r = run("solve " + kExamples + "case_d.yaml --json --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "optimal");
+  EXPECT_EQ(j["method"], "pmp");
+  EXPECT_NEAR(j["objective"].get<double>(), j["objective_adjoint"].get<double>(), 1e-9);
+  std::ifstream csv(dir / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_NE(header.find(",lambda_theta_d,lambda_theta,lambda_theta_dot,lambda_q,lambda_q_dot,"
+                        "switching_function"),
+            std::string::npos)
+      << header;
+}
+
+TEST(Cli, FigureWritesItsCsv) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_fig";
+  fs::remove_all(dir);
+  EXPECT_EQ(run("figure 4 --out " + dir.string()).status, 0);
+  EXPECT_TRUE(fs::exists(dir / "fig04.csv"));
+  EXPECT_EQ(run("figure 42 --out " + dir.string()).status, 2);
+}
+
 TEST(Cli, SolveWithoutASolverSaysSo) {
   const CliRun r = run("solve " + kExamples + "case_h.yaml");
   EXPECT_EQ(r.status, 3);

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/model/presets.hpp"
 
 namespace vsaopt::io {
 namespace {
@@ -22,6 +23,31 @@ TEST(ProblemLoader, EveryExampleLoads) {
     ++count;
   }
   EXPECT_GE(count, 9);  // case_a … case_h and qa_joint
+}
+
+// The examples restate the built-in presets so users can read them; they must not drift apart.
+TEST(ProblemLoader, LinearExamplesEqualTheirPresets) {
+  for (const char* name : {"case_a", "case_b", "case_c", "case_d"}) {
+    const ocp::Problem p =
+        load_problem(std::string(VSAOPT_SOURCE_DIR "/examples/") + name + ".yaml");
+    const model::JointParams preset = *model::preset_by_name(name);
+    EXPECT_EQ(p.joint.motor.kind, preset.motor.kind) << name;
+    EXPECT_EQ(p.joint.link_inertia, preset.link_inertia) << name;
+    EXPECT_EQ(p.joint.spring.stiffness, preset.spring.stiffness) << name;
+    if (preset.motor.kind != model::MotorKind::velocity_source) {
+      EXPECT_EQ(p.joint.motor.inertia, preset.motor.inertia) << name;
+      EXPECT_EQ(p.joint.motor.kp, preset.motor.kp) << name;
+      EXPECT_EQ(p.joint.motor.kd, preset.motor.kd) << name;
+    }
+  }
+  const ocp::Problem h = load_problem(VSAOPT_SOURCE_DIR "/examples/case_h.yaml");
+  const model::JointParams qa = model::qa_joint_preset();
+  EXPECT_EQ(h.joint.link_inertia, qa.link_inertia);
+  EXPECT_EQ(h.joint.motor.kp, qa.motor.kp);
+  EXPECT_EQ(h.joint.motor.kd, qa.motor.kd);
+  EXPECT_EQ(h.joint.motor.inertia, qa.motor.inertia);
+  EXPECT_EQ(*h.joint.motor.torque_limit, *qa.motor.torque_limit);
+  EXPECT_DOUBLE_EQ(h.joint.spring.sigma, qa.spring.sigma);
 }
 
 TEST(ProblemLoader, CaseHReadsUnitsAndPreset) {

@@ -1,0 +1,57 @@
+// Figure data: columns as documented, and values checked against closed forms.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "vsaopt/repro/figures.hpp"
+
+namespace vsaopt::repro {
+namespace {
+
+int column(const FigureData& f, const std::string& name) {
+  const auto it = std::find(f.columns.begin(), f.columns.end(), name);
+  EXPECT_NE(it, f.columns.end()) << name;
+  return static_cast<int>(it - f.columns.begin());
+}
+
+TEST(Figures, Fig3CaseAStatesCostatesAndCommandAgree) {
+  const FigureData f = figure_3();
+  ASSERT_EQ(f.rows.size(), 601u);
+  const int t = column(f, "t"), u = column(f, "u"), s = column(f, "switching_function"),
+            lt = column(f, "lambda_theta"), lqd = column(f, "lambda_q_dot"),
+            qd = column(f, "q_dot");
+  for (const auto& row : f.rows) {
+    // Case A: s = λ_θ = ω sin(ω(t_f − t)) (eq. 9 corrected) and λ_q̇ = cos(ω(t − t_f)).
+    EXPECT_NEAR(row[s], 10.0 * std::sin(10.0 * (1.2 - row[t])), 1e-9);
+    EXPECT_NEAR(row[lt], row[s], 1e-12);
+    EXPECT_NEAR(row[lqd], std::cos(10.0 * (row[t] - 1.2)), 1e-10);
+    // u* = v sgn(s), except on the sample exactly at a switch.
+    if (std::abs(row[s]) > 1e-6) {
+      EXPECT_EQ(row[u], row[s] > 0 ? 1.0 : -1.0) << row[t];
+    }
+  }
+  // The link ends faster than the motor ever moves: the point of the paper.
+  EXPECT_GT(f.rows.back()[qd], 7.0);
+}
+
+TEST(Figures, Fig4Pt1IsFirstOrderAndTorqueFeedbackBarelyMatters) {
+  const FigureData f = figure_4();
+  const int t = column(f, "t"), pt1 = column(f, "theta_dot_pt1"), pt2 = column(f, "theta_dot_pt2"),
+            jtf = column(f, "theta_dot_pt2_jtf");
+  double max_jtf_effect = 0.0;
+  for (const auto& row : f.rows) {
+    // PT1 (preset case_b: K_P/B = 100 1/s) without link feedback: θ̇ = 1 − e^{−100 t}.
+    EXPECT_NEAR(row[pt1], 1.0 - std::exp(-100.0 * row[t]), 1e-12);
+    max_jtf_effect = std::max(max_jtf_effect, std::abs(row[jtf] - row[pt2]));
+  }
+  // The paper's observation for Fig. 4: the elastic torque hardly changes the PT2 response
+  // within the motor's settling time (here < 1 % of the command).
+  EXPECT_LT(max_jtf_effect, 0.01);
+  EXPECT_GT(max_jtf_effect, 0.0);
+}
+
+TEST(Figures, UnknownFigureIsRejected) { EXPECT_THROW(figure(99), std::invalid_argument); }
+
+}  // namespace
+}  // namespace vsaopt::repro
