@@ -54,18 +54,26 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["deflection_excess"] = std::isfinite(s.deflection_excess) ? s.deflection_excess : std::nan("");
   j["solve_time_s"] = s.solve_time_s;
   j["iterations"] = s.iterations;
-  j["units"] = {{"objective", "rad/s"},        {"final_time", "s"},
-                {"switch_times", "s"},         {"motor_velocity", "rad/s"},
-                {"max_abs_deflection", "rad"}, {"deflection_limit", "rad"},
-                {"deflection_excess", "rad"},  {"solve_time_s", "s"}};
+  if (!std::isnan(s.objective_adjoint)) j["objective_adjoint"] = s.objective_adjoint;
+  j["units"] = {
+      {"objective", "rad/s"},       {"final_time", "s"},           {"switch_times", "s"},
+      {"motor_velocity", "rad/s"},  {"max_abs_deflection", "rad"}, {"deflection_limit", "rad"},
+      {"deflection_excess", "rad"}, {"solve_time_s", "s"},         {"objective_adjoint", "rad/s"}};
   return j.dump(2) + "\n";
 }
 
-std::string trajectory_csv(const model::JointModel& model, const sim::Trajectory& tr) {
+std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& sol) {
+  const sim::Trajectory& tr = sol.trajectory;
+  const bool costates = sol.costates.rows() == tr.size() && sol.costates.cols() > 0;
+  const bool switching = sol.switching_function.size() == tr.size() && tr.size() > 0;
   std::ostringstream out;
   out << "t,u";
   for (const std::string& name : model.layout().names()) out << ',' << name;
-  out << ",phi,tau_j,stiffness,k_j,energy\n";
+  out << ",phi,tau_j,stiffness,k_j,energy";
+  if (costates)
+    for (const std::string& name : model.layout().names()) out << ",lambda_" << name;
+  if (switching) out << ",switching_function";
+  out << '\n';
   char buf[32];
   auto put = [&](double v) {
     std::snprintf(buf, sizeof buf, ",%.17g", v);
@@ -85,6 +93,9 @@ std::string trajectory_csv(const model::JointModel& model, const sim::Trajectory
     put(s);
     put(model::spring_torque(model.params().spring, phi, s).d_phi);
     put(model.energy(x, s).total());
+    if (costates)
+      for (Eigen::Index i = 0; i < sol.costates.cols(); ++i) put(sol.costates(j, i));
+    if (switching) put(sol.switching_function[j]);
     out << '\n';
   }
   return out.str();

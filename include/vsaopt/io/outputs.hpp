@@ -15,9 +15,9 @@ namespace vsaopt::io {
 /// final_time, switch_times, first_level, max_abs_deflection, solve_time_s, iterations.
 std::string summary_json(const ocp::Problem& problem, const ocp::Solution& solution);
 
-/// The trajectory as CSV with a header: t, u, [stiffness input,] every state by name, phi,
-/// tau_j, stiffness, k_j, energy.
-std::string trajectory_csv(const model::JointModel& model, const sim::Trajectory& trajectory);
+/// The trajectory as CSV with a header: t, u, every state by name, phi, tau_j, stiffness, k_j,
+/// energy, and, if the solution has them, lambda_<state> and switching_function.
+std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& solution);
 
 /// A short table with units for the terminal.
 std::string solution_report(const ocp::Problem& problem, const ocp::Solution& solution);
