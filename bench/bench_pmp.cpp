@@ -32,6 +32,16 @@ void BM_PmpSolveCaseD(benchmark::State& state) {
 }
 BENCHMARK(BM_PmpSolveCaseD)->Unit(benchmark::kMicrosecond);
 
+// What a sweep or a replanning loop calls: value, switch times and the forward/backward
+// cross-check, no dense trajectory.
+void BM_PmpSolveCaseDNoDenseOutput(benchmark::State& state) {
+  const ocp::Problem p = case_d_ten_switches();
+  pmp::PmpOptions o;
+  o.dense_output = false;
+  for (auto _ : state) benchmark::DoNotOptimize(pmp::solve_pmp(p, o).objective);
+}
+BENCHMARK(BM_PmpSolveCaseDNoDenseOutput)->Unit(benchmark::kMicrosecond);
+
 void BM_PmpSwitchingStructureCaseD(benchmark::State& state) {
   const ocp::Problem p = case_d_ten_switches();
   const model::JointModel m = p.model();

@@ -14,6 +14,7 @@ add_library(vsaopt SHARED
   ocp/problem.cpp
   ocp/solution.cpp
   pmp/resonant_law.cpp
+  pmp/modal_switching.cpp
   pmp/linear_costates.cpp
   pmp/linear_pmp.cpp
   pmp/closed_forms.cpp

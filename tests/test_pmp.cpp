@@ -59,13 +59,13 @@ double quadrature_value(const ocp::Problem& p, const std::vector<double>& switch
   double total = 0.0;
   for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
     auto integrand = [&](double t) {
-      const double s = lc.switching(t);
+      const double s = lc.B().col(0).dot(lc.lambda(t));  // matrix exponential, not the modal sum
       return std::max(p.motor_velocity.max * s, p.motor_velocity.min * s);
     };
-    // 1e-12 relative is three digits below the 1e-9 claim being checked; depth 10 bounds the
+    // 1e-11 relative is two digits below the 1e-9 claim being checked; depth 12 bounds the
     // work (each evaluation is a matrix exponential).
-    total += boost::math::quadrature::gauss_kronrod<double, 61>::integrate(integrand, edges[k],
-                                                                           edges[k + 1], 10, 1e-12);
+    total += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(integrand, edges[k],
+                                                                           edges[k + 1], 12, 1e-11);
   }
   return total;
 }
@@ -158,6 +158,47 @@ TEST(Pmp, CaseASwitchTimesAreTheResonantLaw) {
   for (std::size_t k = 0; k < law.switch_times.size(); ++k)
     EXPECT_NEAR(sol.switch_times[k], law.switch_times[k], 1e-12);  // the 1e-12 s
   EXPECT_EQ(sol.first_level, law.first_level);
+}
+
+// The modal fast path (sum of exponentials) and the matrix-exponential path give the same
+// structure and value; without dense output the value comes from modal state propagation.
+TEST(Pmp, ModalAndExponentialPathsAgree) {
+  std::mt19937 rng(24);
+  for (MotorKind kind : kLinearCases) {
+    for (int trial = 0; trial < 5; ++trial) {
+      const ocp::Problem p = random_problem(rng, kind);
+      const auto lc = costates_of(p);
+      ASSERT_TRUE(lc.modal().has_value()) << model::to_string(kind);
+      for (double frac : {0.0, 0.4, 0.9, 0.999}) {
+        const double t = frac * p.final_time;
+        const double by_exp = lc.B().col(0).dot(lc.lambda(t));
+        EXPECT_NEAR(lc.switching(t), by_exp, 1e-9 * std::max(1.0, std::abs(by_exp)));
+      }
+      const ocp::Solution dense = pmp::solve_pmp(p);
+      pmp::PmpOptions fast;
+      fast.dense_output = false;
+      const ocp::Solution quick = pmp::solve_pmp(p, fast);
+      ASSERT_EQ(quick.status, ocp::Status::optimal) << quick.message;
+      EXPECT_NEAR(quick.objective, dense.objective, 1e-9 * std::max(1.0, dense.objective));
+      ASSERT_EQ(quick.switch_times.size(), dense.switch_times.size());
+    }
+  }
+}
+
+// A critically damped PT2 motor (K_D² = 4 K_P B) has a repeated eigenvalue: no usable modal
+// form, so the solver must fall back to matrix exponentials and still be right.
+TEST(Pmp, DefectiveSystemFallsBackToExponentials) {
+  ocp::Problem p;
+  p.joint = testing::linear_joint(MotorKind::pt2);
+  p.joint.motor.kd = 2.0 * std::sqrt(p.joint.motor.kp * p.joint.motor.inertia);
+  p.motor_velocity = {-1.0, 1.0};
+  p.final_time = 1.0;
+  p.simulation.samples = 11;
+  const auto lc = costates_of(p);
+  EXPECT_FALSE(lc.modal().has_value());
+  const ocp::Solution sol = pmp::solve_pmp(p);
+  EXPECT_EQ(sol.status, ocp::Status::optimal) << sol.message;
+  EXPECT_NEAR(sol.objective, quadrature_value(p, sol.switch_times), 1e-9 * sol.objective);
 }
 
 // Case A with the objective q(t_f) instead of q̇(t_f): s(t) = 1 − cos(ω(t_f − t)) ≥ 0 touches 0

@@ -7,13 +7,22 @@ namespace vsaopt::pmp {
 
 LinearCostates::LinearCostates(Matrix a, Matrix b, Vector c, double t_f)
     : a_(std::move(a)), b_(std::move(b)), c_(std::move(c)), t_f_(t_f) {
-  const Eigen::VectorXcd eig = a_.eigenvalues();
-  radius_ = eig.size() ? eig.cwiseAbs().maxCoeff() : 0.0;
+  modal_ = ModalSwitching::build(a_, b_.col(0), c_);
+  if (modal_) {
+    radius_ = modal_->spectral_radius();
+  } else {
+    const Eigen::VectorXcd eig = a_.eigenvalues();
+    radius_ = eig.size() ? eig.cwiseAbs().maxCoeff() : 0.0;
+  }
 }
 
 Vector LinearCostates::lambda(double t) const { return (a_.transpose() * (t_f_ - t)).exp() * c_; }
 
-double LinearCostates::switching(double t) const { return b_.col(0).dot(lambda(t)); }
+double LinearCostates::switching(double t) const {
+  return modal_ ? modal_->at(t_f_ - t) : switching_by_exponential(t);
+}
+
+double LinearCostates::switching_by_exponential(double t) const { return b_.col(0).dot(lambda(t)); }
 
 Vector LinearCostates::integral_from_final(double tau) const {
   const Eigen::Index n = a_.rows();
@@ -24,6 +33,7 @@ Vector LinearCostates::integral_from_final(double tau) const {
 }
 
 double LinearCostates::switching_integral(double t0, double t1) const {
+  if (modal_) return modal_->integral(t_f_ - t1, t_f_ - t0);
   // τ = t_f − t runs backwards: ∫_{t0}^{t1} s dt = b ᵀ (G(t_f − t0) − G(t_f − t1)).
   return b_.col(0).dot(integral_from_final(t_f_ - t0) - integral_from_final(t_f_ - t1));
 }

@@ -1,6 +1,7 @@
 #include "vsaopt/pmp/linear_pmp.hpp"
 
 #include <algorithm>
+#include <boost/math/tools/roots.hpp>
 #include <boost/math/tools/toms748_solve.hpp>
 #include <chrono>
 #include <cmath>
@@ -18,30 +19,77 @@ Vector objective_gradient(const model::JointModel& m) {
   return c;
 }
 
-/// Every sign change of s on [0, t_f], refined; zeros without a sign change are not switches.
-/// Grid values within `zero_band` of 0 count as zeros: at a tangential zero the computed s can
-/// carry rounding of either sign, and a sign change made of rounding is not a switch.
+/// The zero of s in [a, b] (s(a), s(b) of opposite signs) to o.time_tolerance: safeguarded
+/// Newton on the modal form (value and slope share their exponentials, so each step costs one
+/// evaluation and convergence is quadratic), TOMS 748 on the matrix exponential otherwise.
+double refine_root(const LinearCostates& costates, const PmpOptions& o, double a, double b,
+                   double sa, double sb) {
+  const double t_f = costates.final_time();
+  if (costates.modal()) {
+    const ModalSwitching& modal = *costates.modal();
+    auto fun = [&](double t) {
+      const auto [v, slope] = modal.value_and_slope(t_f - t);
+      return std::make_pair(v, -slope);  // d/dt = −d/dτ
+    };
+    const double guess = a + (b - a) * sa / (sa - sb);  // secant through the bracket
+    // 45 bits: relative 3e-14, below 1e-12 s for any t_f up to 30 s.
+    boost::uintmax_t iterations = 50;
+    const double root =
+        boost::math::tools::newton_raphson_iterate(fun, guess, a, b, 45, iterations);
+    if (iterations < 50) return root;
+  }
+  boost::uintmax_t iterations = 200;
+  auto fun = [&](double x) { return costates.switching(x); };
+  auto tol = [&](double lo, double hi) { return hi - lo <= o.time_tolerance; };
+  const auto [lo, hi] = boost::math::tools::toms748_solve(fun, a, b, sa, sb, tol, iterations);
+  return 0.5 * (lo + hi);
+}
+
+/// Every sign change of s between the grid points (t_k, s_k), ascending in t, refined with
+/// TOMS 748. Grid values within `zero_band` of 0 count as zeros: at a tangential zero the
+/// computed s can carry rounding of either sign, and a sign change made of rounding is not a
+/// switch.
 std::vector<double> find_switch_times(const LinearCostates& costates, const PmpOptions& o,
-                                      const std::vector<double>& s, int cells, double zero_band) {
+                                      const std::vector<double>& t, const std::vector<double>& s,
+                                      double zero_band) {
   const double t_f = costates.final_time();
   std::vector<double> times;
-  int last = -1;  // index of the last grid point with s clearly ≠ 0
-  for (int k = 0; k <= cells; ++k) {
-    const double sk = s[static_cast<std::size_t>(k)];
-    if (std::abs(sk) <= zero_band) continue;
-    if (last >= 0 && (sk > 0.0) != (s[static_cast<std::size_t>(last)] > 0.0)) {
-      const double a = t_f * last / cells, b = t_f * k / cells;
-      boost::uintmax_t iterations = 200;
-      auto fun = [&](double t) { return costates.switching(t); };
-      auto tol = [&](double lo, double hi) { return hi - lo <= o.time_tolerance; };
-      const auto [lo, hi] = boost::math::tools::toms748_solve(
-          fun, a, b, s[static_cast<std::size_t>(last)], sk, tol, iterations);
-      const double t = 0.5 * (lo + hi);
-      if (t > 0.0 && t < t_f) times.push_back(t);
+  std::size_t last = s.size();  // index of the last grid point with s clearly ≠ 0
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    if (std::abs(s[k]) <= zero_band) continue;
+    if (last < s.size() && (s[k] > 0.0) != (s[last] > 0.0)) {
+      const double root = refine_root(costates, o, t[last], t[k], s[last], s[k]);
+      if (root > 0.0 && root < t_f) times.push_back(root);
     }
     last = k;
   }
   return times;
+}
+
+/// (t_k, s_k) ascending in t: the modal grid (fine only where fast modes still matter), or a
+/// uniform grid resolving the fastest mode everywhere.
+void bracketing_grid(const LinearCostates& costates, const PmpOptions& o, std::vector<double>& t,
+                     std::vector<double>& s) {
+  const double t_f = costates.final_time();
+  if (costates.modal()) {
+    std::vector<double> values;
+    const std::vector<double> tau =
+        costates.modal()->bracketing_grid(t_f, o.phase_per_cell, o.min_cells, values);
+    t.resize(tau.size());
+    s.resize(tau.size());
+    for (std::size_t k = 0; k < tau.size(); ++k) {  // τ = t_f − t ascending is t descending
+      t[k] = t_f - tau[tau.size() - 1 - k];
+      s[k] = values[tau.size() - 1 - k];
+    }
+    t.front() = 0.0;
+    return;
+  }
+  const double wanted = std::ceil(t_f * costates.spectral_radius() / o.phase_per_cell);
+  const int cells = static_cast<int>(
+      std::clamp(wanted, static_cast<double>(o.min_cells), static_cast<double>(o.max_cells)));
+  s = costates.sample_switching(cells);
+  t.resize(s.size());
+  for (int k = 0; k <= cells; ++k) t[static_cast<std::size_t>(k)] = t_f * k / cells;
 }
 
 }  // namespace
@@ -55,20 +103,21 @@ SwitchingStructure analyze_switching(const model::Dynamics& model, const Vector&
 SwitchingStructure analyze_switching(const LinearCostates& costates, const PmpOptions& options) {
   const double t_f = costates.final_time();
   SwitchingStructure out;
-  const double wanted = std::ceil(t_f * costates.spectral_radius() / options.phase_per_cell);
-  out.grid_cells = static_cast<int>(std::clamp(wanted, static_cast<double>(options.min_cells),
-                                               static_cast<double>(options.max_cells)));
-  const std::vector<double> s = costates.sample_switching(out.grid_cells);
+  std::vector<double> t, s;
+  bracketing_grid(costates, options, t, s);
+  out.grid_cells = static_cast<int>(t.size()) - 1;
   double s_max = 0.0;
   for (double v : s) s_max = std::max(s_max, std::abs(v));
-  const double scale = costates.B().col(0).norm() * std::max(1.0, costates.lambda(0.0).norm());
+  const double scale =
+      costates.modal() ? costates.modal()->weight_sum()
+                       : costates.B().col(0).norm() * std::max(1.0, costates.lambda(0.0).norm());
   // s is analytic in t, so vanishing on any interval means vanishing everywhere: a singular arc
   // of a linear problem is all of [0, t_f] or nothing.
   if (!(s_max > 1e-14 * scale)) {
     out.singular = true;
     return out;
   }
-  out.switch_times = find_switch_times(costates, options, s, out.grid_cells, 1e-13 * s_max);
+  out.switch_times = find_switch_times(costates, options, t, s, 1e-13 * s_max);
   // The first arc's level: the sign of s inside it (not at t = 0, where s may vanish).
   const double first_end = out.switch_times.empty() ? t_f : out.switch_times.front();
   out.first_level =
@@ -117,12 +166,24 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
   sol.first_level = structure.first_level;
 
   const auto control = sim::bang_bang(sol.switch_times, sol.first_level, u_min, u_max, t_f);
-  ocp::Solution forward = ocp::evaluate(problem, m, control);
-  forward.method = sol.method;
-  forward.switch_times = sol.switch_times;
-  forward.first_level = sol.first_level;
-  sol = std::move(forward);
-  if (sol.status == ocp::Status::failed) return sol;
+  if (options.dense_output) {
+    ocp::Solution forward = ocp::evaluate(problem, m, control);
+    forward.method = sol.method;
+    forward.switch_times = sol.switch_times;
+    forward.first_level = sol.first_level;
+    sol = std::move(forward);
+    if (sol.status == ocp::Status::failed) return sol;
+    const int samples = sol.trajectory.size();
+    sol.costates = costates.sample_costates(samples - 1);
+    sol.switching_function = sol.costates * prop.B().col(0);
+  } else if (costates.modal()) {
+    sol.objective = costates.modal()->terminal_response(control);
+  } else {
+    sim::SimOptions o = problem.simulation;
+    o.samples = 2;
+    sol.objective =
+        sim::simulate(m, Vector::Zero(m.state_dim()), control, o).x_final[m.q_dot_index()];
+  }
 
   // Backward value: J* = Σ_arcs u_k ∫ s dt = ∫ max(u_max s, u_min s) dt.
   double j_adjoint = 0.0;
@@ -130,9 +191,6 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
     j_adjoint +=
         control.value(k)[0] * costates.switching_integral(control.start(k), control.end(k));
   sol.objective_adjoint = j_adjoint;
-  const int samples = sol.trajectory.size();
-  sol.costates = costates.sample_costates(samples - 1);
-  sol.switching_function = sol.costates * prop.B().col(0);
 
   const double gap = std::abs(sol.objective - j_adjoint);
   if (gap > options.cross_check_tolerance * std::max(1.0, std::abs(sol.objective))) {

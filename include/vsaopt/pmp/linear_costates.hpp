@@ -2,7 +2,10 @@
 /// @file
 /// Costates of a linear model with a linear terminal objective, in closed form.
 
+#include <optional>
+
 #include "vsaopt/model/dynamics.hpp"
+#include "vsaopt/pmp/modal_switching.hpp"
 
 namespace vsaopt::pmp {
 
@@ -22,6 +25,10 @@ class LinearCostates {
   const Matrix& A() const { return a_; }
   const Matrix& B() const { return b_; }
 
+  /// The modal form of s, if A is diagonalizable with well-conditioned eigenvectors; then
+  /// `switching` and `switching_integral` use it (O(n) instead of a matrix exponential).
+  const std::optional<ModalSwitching>& modal() const { return modal_; }
+
   /// λ(t), exact up to the matrix exponential's rounding.
   Vector lambda(double t) const;
   /// s(t) = b₀ᵀ λ(t) for the first input.
@@ -40,8 +47,11 @@ class LinearCostates {
  private:
   Vector integral_from_final(double tau) const;  // ∫₀^τ e^{Aᵀσ} c dσ
 
+  double switching_by_exponential(double t) const;
+
   Matrix a_, b_;
   Vector c_;
+  std::optional<ModalSwitching> modal_;
   double t_f_;
   double radius_;
 };

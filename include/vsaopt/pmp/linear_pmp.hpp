@@ -18,6 +18,10 @@ struct PmpOptions {
   int max_cells = 1'000'000;
   /// |J_state − J_adjoint| allowed, relative to max(1, |J|), before the solve is declared failed.
   double cross_check_tolerance = 1e-9;
+  /// Simulate the optimum on the problem's output grid (trajectory, costates, exact deflection
+  /// peaks). Off, the solve returns the value, switch times and the cross-check only — what a
+  /// design sweep or a replanning loop needs.
+  bool dense_output = true;
 };
 
 /// The switching structure of a linear model: what the maximum principle says, before any
