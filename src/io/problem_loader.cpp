@@ -24,6 +24,7 @@ const Quantity kAnyAngle{Dimension::angle, "rad", Sign::any};
 const Quantity kTime{Dimension::time, "s", Sign::positive};
 
 void read_motor(MapReader m, JointParams& joint, bool from_preset) {
+  m.expect_keys({"model", "inertia", "kp", "kd", "torque_limit"});
   if (m.has("model") || !from_preset) {
     const std::string kind = m.word("model", {"velocity_source", "pt1", "pt2", "pt2_jtf"});
     joint.motor.kind = kind == "velocity_source" ? MotorKind::velocity_source
@@ -56,6 +57,7 @@ void read_motor(MapReader m, JointParams& joint, bool from_preset) {
 }
 
 void read_adjustable(MapReader a, JointParams& joint) {
+  a.expect_keys({"min", "max"});
   const bool linear = joint.spring.kind == SpringKind::linear;
   const Quantity q = linear ? Quantity{Dimension::plain, "N m/rad", Sign::positive} : kAnyAngle;
   model::Range r{a.number("min", q), a.number("max", q)};
@@ -65,6 +67,7 @@ void read_adjustable(MapReader a, JointParams& joint) {
 }
 
 void read_friction(MapReader f, JointParams& joint) {
+  f.expect_keys({"viscous", "coulomb"});
   joint.spring.friction.viscous =
       f.optional_number("viscous", {Dimension::plain, "N m s/rad", Sign::non_negative}).value_or(0);
   joint.spring.friction.coulomb =
@@ -73,6 +76,7 @@ void read_friction(MapReader f, JointParams& joint) {
 }
 
 void read_spring(MapReader s, JointParams& joint, bool from_preset) {
+  s.expect_keys({"model", "stiffness", "a", "c", "sigma", "adjustable", "friction"});
   if (s.has("model") || !from_preset) {
     const std::string kind = s.word("model", {"linear", "qa_exponential"});
     joint.spring.kind = kind == "linear" ? SpringKind::linear : SpringKind::qa_exponential;
@@ -120,6 +124,7 @@ void read_deflection_limit(MapReader& joint_map, JointParams& joint) {
     return;
   }
   MapReader t(joint_map.file(), n, joint_map.key_path(key));
+  t.expect_keys({"table"});
   const YAML::Node rows = t.get("table");
   const std::string tkey = "table";
   if (!rows.IsSequence() || rows.size() < 2)
@@ -142,6 +147,7 @@ void read_deflection_limit(MapReader& joint_map, JointParams& joint) {
 }
 
 JointParams read_joint(MapReader j) {
+  j.expect_keys({"preset", "link_inertia", "motor", "spring", "deflection_limit"});
   JointParams joint;
   bool from_preset = false;
   if (j.has("preset")) {
@@ -176,7 +182,8 @@ model::Range read_motor_velocity(MapReader& c) {
   return {-v, v};
 }
 
-void read_simulation(MapReader s, sim::SimOptions& o) {
+void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
+  s.expect_keys({"rel_tol", "abs_tol", "samples", "method", "multistep", "max_steps"});
   const Quantity tol{Dimension::plain, "", Sign::positive};
   if (s.has("rel_tol")) o.rel_tol = s.number("rel_tol", tol);
   if (s.has("abs_tol")) o.abs_tol = s.number("abs_tol", tol);
@@ -186,6 +193,10 @@ void read_simulation(MapReader s, sim::SimOptions& o) {
     o.method = m == "exact"      ? sim::Method::exact
                : m == "adaptive" ? sim::Method::adaptive
                                  : sim::Method::automatic;
+    if (o.method == sim::Method::exact && !joint_is_linear)
+      s.fail(s.get("method"), "method",
+             "'exact' needs a linear joint (linear spring, no torque limit, no Coulomb "
+             "friction, constant stiffness)");
   }
   if (s.has("multistep"))
     o.multistep = s.word("multistep", {"adams", "bdf"}) == "bdf" ? sim::Multistep::bdf
@@ -195,6 +206,7 @@ void read_simulation(MapReader s, sim::SimOptions& o) {
 }
 
 void read_solver(MapReader s, ocp::SolverSettings& settings) {
+  s.expect_keys({"method", "switches"});
   if (s.has("method")) {
     std::vector<std::string> names;
     for (auto m :
@@ -215,9 +227,46 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
   s.finish();
 }
 
+/// Checks yaml-cpp cannot be trusted with: NUL bytes (binary files), and flow-collection nesting
+/// deep enough to overflow its recursive parser's stack ("[[[[…"). Quotes and comments are
+/// skipped so brackets inside strings do not count.
+void check_raw_text(const std::string& text, const std::string& source) {
+  if (text.find('\0') != std::string::npos)
+    throw InputError(source, 0, "", "contains NUL bytes: not a YAML text file");
+  int depth = 0, line = 1;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++line;
+      comment = false;
+      continue;
+    }
+    if (comment) continue;
+    if (quote) {
+      if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '\'' || ch == '"') {
+      quote = ch;
+    } else if (ch == '#' && (i == 0 || text[i - 1] == ' ' || text[i - 1] == '\t')) {
+      comment = true;
+    } else if (ch == '[' || ch == '{') {
+      if (++depth > kMaxNestingDepth)
+        throw InputError(source, line, "",
+                         "nesting deeper than " + std::to_string(kMaxNestingDepth) +
+                             " levels; a problem file needs 4");
+    } else if (ch == ']' || ch == '}') {
+      depth = std::max(0, depth - 1);
+    }
+  }
+}
+
 }  // namespace
 
 ocp::Problem parse_problem(const std::string& text, const std::string& source) {
+  check_raw_text(text, source);
   YAML::Node root;
   try {
     root = YAML::Load(text);
@@ -228,33 +277,33 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source, 0, "", "empty file; expected the keys joint, control, horizon");
   MapReader top(source, root, "");
+  top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation"});
   ocp::Problem p;
   p.source = source;
   if (top.has("name")) p.name = top.text("name");
   p.joint = read_joint(top.map("joint"));
   {
     MapReader c = top.map("control");
+    c.expect_keys({"motor_velocity"});
     p.motor_velocity = read_motor_velocity(c);
     c.finish();
   }
   {
     MapReader h = top.map("horizon");
+    h.expect_keys({"final_time"});
     p.final_time = h.number("final_time", kTime);
     h.finish();
   }
   if (top.has("objective")) top.word("objective", {"link_velocity"});
   if (top.has("solver")) read_solver(top.map("solver"), p.solver);
-  if (top.has("simulation")) read_simulation(top.map("simulation"), p.simulation);
-  top.finish();
+  bool joint_is_linear = false;
   try {
-    (void)p.model();  // the loader should have caught everything; this is the last word
+    joint_is_linear = p.model().is_linear();
   } catch (const std::invalid_argument& e) {
-    throw InputError(source, 0, "joint", e.what());
+    throw InputError(source, 0, "joint", e.what());  // the readers above should have caught it
   }
-  if (p.simulation.method == sim::Method::exact && !p.model().is_linear())
-    throw InputError(source, 0, "simulation.method",
-                     "'exact' needs a linear joint (linear spring, no torque limit, no Coulomb "
-                     "friction, constant stiffness)");
+  if (top.has("simulation")) read_simulation(top.map("simulation"), p.simulation, joint_is_linear);
+  top.finish();
   return p;
 }
 

@@ -1,5 +1,6 @@
 #include "yaml_reader.hpp"
 
+#include <algorithm>
 #include <charconv>
 
 namespace vsaopt::io::detail {
@@ -15,8 +16,30 @@ std::string describe(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   std::string s = node.Scalar();
   if (s.size() > 40) s = s.substr(0, 37) + "...";
+  for (char& ch : s)  // messages are one printable line, whatever the file held
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
   return "'" + s + "'";
 }
+
+namespace {
+
+/// Levenshtein distance, for "did you mean" on misspelt keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::size_t> row(b.size() + 1);
+  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i) {
+    std::size_t diagonal = row[0];
+    row[0] = i;
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      const std::size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diagonal = up;
+    }
+  }
+  return row[b.size()];
+}
+
+}  // namespace
 
 MapReader::MapReader(std::string file, YAML::Node node, std::string path)
     : file_(std::move(file)), node_(std::move(node)), path_(std::move(path)) {
@@ -124,6 +147,26 @@ std::string MapReader::text(const std::string& key) {
   const YAML::Node n = get(key);
   if (!n.IsScalar()) fail(n, key, "expected a text, got " + describe(n));
   return n.Scalar();
+}
+
+void MapReader::expect_keys(const std::vector<std::string>& known) const {
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";
+    if (std::find(known.begin(), known.end(), key) != known.end()) continue;
+    std::string hint;
+    std::size_t best = 3;  // suggest only close matches
+    for (const std::string& k : known) {
+      const std::size_t d = edit_distance(key, k);
+      if (d < best) {
+        best = d;
+        hint = "; did you mean '" + k + "'?";
+      }
+    }
+    std::string list;
+    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+    throw InputError(file_, line_of(kv.first), key_path(key),
+                     "unknown key" + (hint.empty() ? " (known here: " + list + ")" : hint));
+  }
 }
 
 void MapReader::finish() const {

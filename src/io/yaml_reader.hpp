@@ -41,6 +41,9 @@ class MapReader {
   std::string word(const std::string& key, const std::vector<std::string>& allowed);
   std::string text(const std::string& key);
 
+  /// Fails for the first key not in `known`, suggesting the closest known key for a typo.
+  /// Called first, so a misspelt key is reported as such rather than as a missing one.
+  void expect_keys(const std::vector<std::string>& known) const;
   /// Fails for the first key that was never read.
   void finish() const;
   /// Fails if `key` is present (it does not apply), with `why`.

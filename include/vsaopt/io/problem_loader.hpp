@@ -13,6 +13,10 @@ namespace vsaopt::io {
 /// Largest problem file accepted [bytes]; larger files are rejected before parsing.
 inline constexpr std::size_t kMaxProblemFileBytes = 1 << 20;
 
+/// Deepest flow nesting ([ and {) accepted; yaml-cpp parses recursively and overflows its stack
+/// on deep nesting, so deeper files are rejected before it sees them.
+inline constexpr int kMaxNestingDepth = 64;
+
 /// Reads and validates a problem file. Throws InputError (one line naming the file, the line,
 /// the key path and what was expected) for anything that is not a valid problem.
 ocp::Problem load_problem(const std::string& path);

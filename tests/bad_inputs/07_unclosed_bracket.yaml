@@ -1,0 +1,2 @@
+joint: [1, 2
+control: {}

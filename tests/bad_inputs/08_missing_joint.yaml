@@ -1,0 +1,4 @@
+control:
+  motor_velocity: 1.0
+horizon:
+  final_time: 0.8

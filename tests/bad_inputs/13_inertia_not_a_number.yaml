@@ -1,0 +1,8 @@
+joint:
+  link_inertia: heavy
+  motor: {model: velocity_source}
+  spring: {model: linear, stiffness: 100}
+control:
+  motor_velocity: 1.0
+horizon:
+  final_time: 0.8

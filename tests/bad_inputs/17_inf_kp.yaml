@@ -1,0 +1,8 @@
+joint:
+  link_inertia: 1
+  motor: {model: pt2, inertia: 0.5, kp: .inf, kd: 150}
+  spring: {model: linear, stiffness: 100}
+control:
+  motor_velocity: 1.0
+horizon:
+  final_time: 0.8

@@ -1,0 +1,11 @@
+joint:
+  link_inertia: 1.0
+  motor:
+    model: velocity_source
+  spring:
+    model: linear
+    stiffness: 100
+control:
+  motor_velocity: [2, 1]
+horizon:
+  final_time: 1

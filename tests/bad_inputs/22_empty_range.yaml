@@ -1,0 +1,11 @@
+joint:
+  link_inertia: 1.0
+  motor:
+    model: velocity_source
+  spring:
+    model: linear
+    stiffness: 100
+control:
+  motor_velocity: [1 rad/s, 1 rad/s]
+horizon:
+  final_time: 1
