@@ -57,7 +57,7 @@ TEST(EnergyBalance, HoldsOnEveryVariant) {
           m.energy(r.x_final, m.stiffness_variable(control.at(control.final_time()))).total();
       const Vector& w = r.quadrature_final;
       const double balance = w[0] - w[1] + w[2];
-      // rtol 1e-10 on states and quadratures; the balance is a difference of O(1) J terms, so
+      // rtol 1e-11 on states and quadratures; the balance is a difference of O(1) J terms, so
       // 1e-7 J relative to the largest term leaves three digits of margin, while a missing
       // term (reaction work, friction, stiffness work) would be off by percent.
       const double scale = std::max({1e-3, std::abs(w[0]), std::abs(w[1]), std::abs(w[2])});

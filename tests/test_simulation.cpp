@@ -49,7 +49,7 @@ TEST(Simulation, CaseAConstantCommandMatchesClosedForm) {
   const JointModel m(p);
   const double v = 0.7, t_f = 1.3, omega = std::sqrt(p.spring.stiffness / p.link_inertia);
   const ControlSchedule c = sim::bang_bang({}, Level::upper, -v, v, t_f);
-  // Exact: only the exponential's rounding (~1e-15 relative); adaptive: rtol 1e-10 → 1e-8.
+  // Exact: only the exponential's rounding (~1e-15 relative); adaptive: rtol 1e-11 → 1e-8.
   for (const auto& [method, tol] : {std::pair{Method::exact, 1e-13}, {Method::adaptive, 1e-8}}) {
     const sim::SimResult r = sim::simulate(m, Vector::Zero(3), c, with_method(method));
     ASSERT_TRUE(r.ok) << r.message;

@@ -37,7 +37,7 @@ struct Quadrature {
 struct SimOptions {
   Method method = Method::automatic;
   Multistep multistep = Multistep::adams;
-  double rel_tol = 1e-10;   ///< CVODE relative tolerance
+  double rel_tol = 1e-11;   ///< CVODES relative tolerance
   double abs_tol = 1e-12;   ///< CVODE absolute tolerance (same units as the state)
   int samples = 1001;       ///< uniform output grid on [0, t_f], both ends included (≥ 2)
   long max_steps = 200000;  ///< CVODE steps per segment before giving up
