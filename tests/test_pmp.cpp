@@ -3,7 +3,6 @@
 
 #include <gtest/gtest.h>
 
-#include <boost/math/quadrature/gauss_kronrod.hpp>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -48,26 +47,62 @@ pmp::LinearCostates costates_of(const ocp::Problem& p) {
   return pmp::LinearCostates(prop.A(), prop.B(), c, p.final_time);
 }
 
-// J* = ∫₀^{t_f} max(u_max s, u_min s) dt by adaptive Gauss–Kronrod on each arc between the
-// switch times (s is smooth there), with s evaluated pointwise from the exponential: a value
-// computed without the forward simulation or the solver's own arc integrals.
-double quadrature_value(const ocp::Problem& p, const std::vector<double>& switches) {
-  const auto lc = costates_of(p);
-  std::vector<double> edges{0.0};
-  edges.insert(edges.end(), switches.begin(), switches.end());
-  edges.push_back(p.final_time);
-  double total = 0.0;
-  for (std::size_t k = 0; k + 1 < edges.size(); ++k) {
-    auto integrand = [&](double t) {
-      const double s = lc.B().col(0).dot(lc.lambda(t));  // matrix exponential, not the modal sum
-      return std::max(p.motor_velocity.max * s, p.motor_velocity.min * s);
-    };
-    // 1e-11 relative is two digits below the 1e-9 claim being checked; depth 12 bounds the
-    // work (each evaluation is a matrix exponential).
-    total += boost::math::quadrature::gauss_kronrod<double, 31>::integrate(integrand, edges[k],
-                                                                           edges[k + 1], 12, 1e-11);
+/// The adjoint system λ' = Aᵀλ in reversed time τ = t_f − t (so that it runs forward), as a
+/// Dynamics for the adaptive integrator: the paper's "adjoint integration", done numerically.
+class ReversedAdjoint final : public model::Dynamics {
+ public:
+  explicit ReversedAdjoint(model::Matrix at)
+      : at_(std::move(at)),
+        layout_(std::vector<std::string>(static_cast<std::size_t>(at_.rows()), "l")) {}
+  const model::StateLayout& layout() const override { return layout_; }
+  int input_dim() const override { return 1; }
+  bool is_linear() const override { return true; }
+  void f(const model::ConstVectorRef& x, const model::ConstVectorRef&, const model::Mode&,
+         model::VectorRef xdot) const override {
+    xdot = at_ * x;
   }
-  return total;
+  void jacobians(const model::ConstVectorRef&, const model::ConstVectorRef&, const model::Mode&,
+                 model::MatrixRef fx, model::MatrixRef fu) const override {
+    fx = at_;
+    fu.setZero();
+  }
+
+ private:
+  model::Matrix at_;
+  model::StateLayout layout_;
+};
+
+// J* = ∫₀^{t_f} max(u_max s, u_min s) dt, with λ integrated backwards from λ(t_f) = e_q̇ by CVODES
+// and the integrand accumulated by its quadrature, stopping at every switch (where |s| has a
+// kink): a value computed without matrix exponentials, the forward simulation or the solver's
+// own arc integrals.
+double quadrature_value(const ocp::Problem& p, const std::vector<double>& switches) {
+  const model::JointModel m = p.model();
+  const sim::ExactPropagator prop(m);
+  const ReversedAdjoint adjoint(prop.A().transpose());
+  const Vector b = prop.B().col(0);
+  std::vector<double> breakpoints{0.0};
+  for (auto it = switches.rbegin(); it != switches.rend(); ++it)
+    breakpoints.push_back(p.final_time - *it);
+  breakpoints.push_back(p.final_time);
+  const auto control = sim::ControlSchedule::piecewise_constant(
+      breakpoints, std::vector<Vector>(breakpoints.size() - 1, Vector::Zero(1)));
+  sim::SimOptions o;
+  o.method = sim::Method::adaptive;
+  o.samples = 2;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-14;
+  o.quadrature.size = 1;
+  o.quadrature.integrand = [&](const Vector& l, const Vector&, const Vector&, const model::Mode&,
+                               model::VectorRef out) {
+    const double s = b.dot(l);
+    out[0] = std::max(p.motor_velocity.max * s, p.motor_velocity.min * s);
+  };
+  Vector l0 = Vector::Zero(m.state_dim());
+  l0[m.q_dot_index()] = 1.0;
+  const sim::SimResult r = sim::simulate(adjoint, l0, control, o);
+  EXPECT_TRUE(r.ok) << r.message;
+  return r.quadrature_final[0];
 }
 
 TEST(Pmp, OptimumEqualsTheIntegralOfTheSwitchingFunctionOnRandomCases) {

@@ -192,6 +192,12 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
         control.value(k)[0] * costates.switching_integral(control.start(k), control.end(k));
   sol.objective_adjoint = j_adjoint;
 
+  if (!std::isfinite(sol.objective) || !std::isfinite(j_adjoint)) {
+    sol.status = ocp::Status::failed;
+    sol.message = "the value is not finite (forward " + std::to_string(sol.objective) +
+                  ", adjoint " + std::to_string(j_adjoint) + ")";
+    return sol;
+  }
   const double gap = std::abs(sol.objective - j_adjoint);
   if (gap > options.cross_check_tolerance * std::max(1.0, std::abs(sol.objective))) {
     sol.status = ocp::Status::failed;
