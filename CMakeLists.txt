@@ -9,6 +9,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(VSAOPT_BUILD_TESTS "Build the tests" ON)
 option(VSAOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
+option(VSAOPT_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 
 include(GNUInstallDirs)
 # The CLI finds libvsaopt.so next to itself when installed.
@@ -34,6 +35,9 @@ if(VSAOPT_BUILD_TESTS)
 endif()
 if(VSAOPT_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(VSAOPT_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 # --- install and the exported CMake package: find_package(vsaopt) -> vsaopt::vsaopt ---

@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox            # figures
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
+  clang libclang-rt-14-dev  # libFuzzer (scripts/run-fuzz.sh)
 )
 
 export DEBIAN_FRONTEND=noninteractive
