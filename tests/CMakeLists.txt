@@ -1,7 +1,10 @@
 find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 
+# vsaopt_test(NAME [ENVIRONMENT VAR=VALUE ...])
 function(vsaopt_test name)
+  cmake_parse_arguments(arg "" "" "ENVIRONMENT" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_options(${name} PRIVATE ${VSAOPT_WARNINGS})
@@ -9,7 +12,11 @@ function(vsaopt_test name)
   target_compile_definitions(${name} PRIVATE
     VSAOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VSAOPT_CLI="$<TARGET_FILE:vsaopt_cli>")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  if(arg_ENVIRONMENT)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${arg_ENVIRONMENT}")
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+  endif()
 endfunction()
 
 vsaopt_test(test_joint_model)
@@ -22,6 +29,11 @@ vsaopt_test(test_closed_forms)
 vsaopt_test(test_pmp)
 vsaopt_test(test_section3_claims)
 vsaopt_test(test_figures)
+# A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
+vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
+target_link_libraries(test_properties PRIVATE rapidcheck)
+vsaopt_test(test_bad_inputs)
+add_dependencies(test_bad_inputs vsaopt_cli)
 vsaopt_test(test_cli)
 add_dependencies(test_cli vsaopt_cli)
 
