@@ -18,6 +18,7 @@ add_library(vsaopt SHARED
   pmp/linear_costates.cpp
   pmp/linear_pmp.cpp
   pmp/closed_forms.cpp
+  sto/sensitivity.cpp
   repro/figures.cpp
   io/input_error.cpp
   io/units.cpp

@@ -1,0 +1,45 @@
+#pragma once
+/// @file
+/// A bang-bang motor command simulated together with the sensitivities of its state to the
+/// switch times, and what a switching-time optimizer needs from it: q̇(t_f), the peak |φ| of
+/// every arc, and their exact gradients.
+
+#include <string>
+#include <vector>
+
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/sim/simulate.hpp"
+
+namespace vsaopt::sto {
+
+using model::Vector;
+
+/// The largest |φ| on one arc (over its interior extrema, where φ̇ = 0, and its two ends).
+struct ArcPeak {
+  double t = 0.0;
+  double abs_phi = 0.0;
+  Vector gradient;  ///< ∂|φ(t)|/∂τ_j for every switch time τ_j
+};
+
+struct SwitchingEvaluation {
+  bool ok = false;
+  std::string message;
+  double q_dot = 0.0;          ///< q̇(t_f) [rad/s]
+  Vector gradient;             ///< ∂q̇(t_f)/∂τ_j
+  std::vector<ArcPeak> peaks;  ///< one per arc, in order
+};
+
+/// Simulates the bang-bang command with switch times `tau` (ascending in [0, t_f]; equal times
+/// cancel) starting on `first`, and the forward sensitivities S_j = ∂x/∂τ_j:
+/// Ṡ_j = (∂f/∂x) S_j for t > τ_j with S_j(τ_j⁺) = f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺), so that
+/// ∂q̇(t_f)/∂τ_j = e_q̇ᵀ S_j(t_f) — the same number as the costate form
+/// λ(τ_j)ᵀ(f(u_j⁻) − f(u_j⁺)) of Pontryagin's principle, computed forwards. At an interior
+/// extremum φ̇ = 0, so ∂φ(t_peak)/∂τ_j = (e_θ − e_q)ᵀ S_j(t_peak); at an arc's end the end's own
+/// motion adds φ̇ there. Models with Coulomb friction are refused (their state jumps in f would
+/// need saltation matrices).
+SwitchingEvaluation evaluate_switching(const model::JointModel& model,
+                                       const std::vector<double>& tau, sim::Level first,
+                                       double u_min, double u_max, double t_f,
+                                       const sim::SimOptions& options);
+
+}  // namespace vsaopt::sto

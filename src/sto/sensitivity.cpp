@@ -1,0 +1,172 @@
+#include "vsaopt/sto/sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace vsaopt::sto {
+namespace {
+
+using model::ConstVectorRef;
+using model::Matrix;
+using model::MatrixRef;
+using model::Mode;
+using model::VectorRef;
+
+/// z = [x; S_0; …; S_{N−1}] with ż = [f(x, u); (∂f/∂x) S_j]. Its Jacobian is block-diagonal in
+/// ∂f/∂x: exact for linear models (so the exact propagator applies), and for nonlinear ones it
+/// omits ∂²f/∂x² S — enough for CVODES' Newton iteration, which only needs an approximation.
+class SensitivityDynamics final : public model::Dynamics {
+ public:
+  SensitivityDynamics(const model::JointModel& base, int count)
+      : base_(base), n_(base.state_dim()), count_(count), fx_(n_, n_), fu_(n_, base.input_dim()) {
+    std::vector<std::string> names = base.layout().names();
+    for (int j = 0; j < count; ++j)
+      for (const std::string& s : base.layout().names()) {
+        std::string name = "S";
+        name.append(std::to_string(j)).append("_").append(s);
+        names.push_back(std::move(name));
+      }
+    layout_ = model::StateLayout(std::move(names));
+  }
+
+  const model::StateLayout& layout() const override { return layout_; }
+  int input_dim() const override { return base_.input_dim(); }
+  bool is_linear() const override { return base_.is_linear(); }
+
+  void f(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode,
+         VectorRef zdot) const override {
+    base_.f(z.head(n_), u, mode, zdot.head(n_));
+    base_.jacobians(z.head(n_), u, mode, fx_, fu_);
+    for (int j = 0; j < count_; ++j)
+      zdot.segment(n_ * (j + 1), n_) = fx_ * z.segment(n_ * (j + 1), n_);
+  }
+  void jacobians(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
+                 MatrixRef fu) const override {
+    fx.setZero();
+    fu.setZero();
+    base_.jacobians(z.head(n_), u, mode, fx_, fu_);
+    for (int j = 0; j <= count_; ++j) fx.block(n_ * j, n_ * j, n_, n_) = fx_;
+    fu.topRows(n_) = fu_;
+  }
+  int event_count() const override { return base_.event_count(); }
+  void events(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode,
+              VectorRef g) const override {
+    base_.events(z.head(n_), u, mode, g);
+  }
+  Mode mode_at(const ConstVectorRef& z, const ConstVectorRef& u) const override {
+    return base_.mode_at(z.head(n_), u);
+  }
+  void on_event(int i, int direction, Mode& mode) const override {
+    base_.on_event(i, direction, mode);
+  }
+
+ private:
+  const model::JointModel& base_;
+  int n_, count_;
+  model::StateLayout layout_;
+  mutable Matrix fx_, fu_;  // scratch, sized once
+};
+
+Vector level_input(const model::JointModel& m, double u) {
+  Vector v(m.input_dim());
+  v[0] = u;
+  if (m.input_dim() > 1) v[1] = m.params().spring.preset();
+  return v;
+}
+
+}  // namespace
+
+SwitchingEvaluation evaluate_switching(const model::JointModel& model,
+                                       const std::vector<double>& tau, sim::Level first,
+                                       double u_min, double u_max, double t_f,
+                                       const sim::SimOptions& options) {
+  SwitchingEvaluation out;
+  if (model.params().spring.friction.coulomb != 0.0) {
+    out.message = "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
+    return out;
+  }
+  const int n = model.state_dim();
+  const int count = static_cast<int>(tau.size());
+  const SensitivityDynamics aug(model, count);
+  const int i_theta = model.theta_index(), i_q = model.q_index(), i_qd = model.q_dot_index();
+
+  // Arc k runs from b[k] to b[k+1] on level k; switch j sits at b[j+1].
+  std::vector<double> b{0.0};
+  for (double t : tau) b.push_back(std::clamp(t, b.back(), t_f));
+  b.push_back(t_f);
+  auto level = [&](int k) {
+    const bool upper = (first == sim::Level::upper) == (k % 2 == 0);
+    return level_input(model, upper ? u_max : u_min);
+  };
+
+  sim::SimOptions o = options;
+  o.samples = 2;
+  o.watch = [&model, n](const Vector& z, const Vector& u) {
+    return model.deflection_rate(z.head(n), u);
+  };
+  o.quadrature = {};
+
+  Vector z = Vector::Zero(n * (count + 1));
+  Vector xdot_before(n), xdot_after(n);
+  // ∂φ/∂τ_j at a point: (e_θ − e_q)ᵀ S_j, plus, where the point is the switch τ_own itself, the
+  // derivative of φ along the arc that the later switch extends (phi_rate).
+  auto phi_gradient = [&](const Vector& zz, int switches_before, int own, double phi_rate) {
+    Vector g = Vector::Zero(count);
+    for (int j = 0; j < switches_before; ++j)
+      g[j] = zz[n * (j + 1) + i_theta] - zz[n * (j + 1) + i_q];
+    if (own >= 0) g[own] = phi_rate;
+    return g;
+  };
+  auto consider = [&](ArcPeak& peak, double t, const Vector& zz, const Vector& grad) {
+    const double phi = zz[i_theta] - zz[i_q];
+    if (std::abs(phi) >= peak.abs_phi) {
+      peak.t = t;
+      peak.abs_phi = std::abs(phi);
+      peak.gradient = (phi >= 0.0 ? 1.0 : -1.0) * grad;
+    }
+  };
+
+  Vector start_gradient = Vector::Zero(count);  // of φ at the current arc's start
+  for (int k = 0; k <= count; ++k) {
+    const Vector u = level(k);
+    ArcPeak peak;
+    peak.gradient = Vector::Zero(count);
+    consider(peak, b[k], z, start_gradient);
+    const double h = b[k + 1] - b[k];
+    if (h > 0.0) {
+      const auto control = sim::ControlSchedule::piecewise_constant({0.0, h}, {u});
+      const sim::SimResult r = sim::simulate(aug, z, control, o);
+      if (!r.ok) {
+        out.message = r.message;
+        return out;
+      }
+      for (const sim::Crossing& c : r.watch_crossings)
+        consider(peak, b[k] + c.t, c.x, phi_gradient(c.x, k, -1, 0.0));
+      z = r.x_final;
+    }
+    const Vector x = z.head(n);
+    if (k < count) {
+      // The switch at b[k+1]: moving it later extends this arc, so φ there moves with φ̇ of
+      // this arc, and every later state shifts by S_k = f(x, u_k) − f(x, u_{k+1}).
+      const Vector u_next = level(k + 1);
+      model.f(x, u, model.mode_at(x, u), xdot_before);
+      model.f(x, u_next, model.mode_at(x, u_next), xdot_after);
+      const double rate = xdot_before[i_theta] - xdot_before[i_q];
+      const Vector end_gradient = phi_gradient(z, k, k, rate);
+      consider(peak, b[k + 1], z, end_gradient);
+      start_gradient = end_gradient;
+      z.segment(n * (k + 1), n) = xdot_before - xdot_after;
+    } else {
+      consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0));
+    }
+    out.peaks.push_back(std::move(peak));
+  }
+  out.q_dot = z[i_qd];
+  out.gradient.resize(count);
+  for (int j = 0; j < count; ++j) out.gradient[j] = z[n * (j + 1) + i_qd];
+  out.ok = std::isfinite(out.q_dot) && out.gradient.allFinite();
+  if (!out.ok) out.message = "non-finite value or gradient";
+  return out;
+}
+
+}  // namespace vsaopt::sto

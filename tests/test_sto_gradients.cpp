@@ -1,0 +1,105 @@
+// Switch-time gradients from forward sensitivities against central differences, on linear and
+// nonlinear (QA spring, torque limit) joints, for the objective and for every arc's peak |φ|.
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "support/derivative_check.hpp"
+#include "support/joint_variants.hpp"
+#include "vsaopt/pmp/linear_pmp.hpp"
+#include "vsaopt/sto/sensitivity.hpp"
+
+namespace vsaopt {
+namespace {
+
+using model::Vector;
+
+struct Case {
+  std::string name;
+  model::JointParams joint;
+  std::vector<double> tau;
+  sim::Level first;
+  double v, t_f;
+};
+
+std::vector<Case> cases() {
+  const double deg = std::numbers::pi / 180.0;
+  return {
+      {"A",
+       testing::linear_joint(model::MotorKind::velocity_source),
+       {0.21, 0.55},
+       sim::Level::upper,
+       1.0,
+       0.9},
+      {"D",
+       testing::linear_joint(model::MotorKind::pt2_jtf),
+       {0.13, 0.42, 0.71},
+       sim::Level::lower,
+       1.0,
+       1.0},
+      {"QA one back-swing", model::qa_joint_preset(), {0.08}, sim::Level::lower, 65 * deg, 0.38},
+      {"QA three switches",
+       model::qa_joint_preset(),
+       {0.05, 0.19, 0.33},
+       sim::Level::upper,
+       100 * deg,
+       0.6},
+  };
+}
+
+// Central differences with h = 1e-6 s on values simulated to rtol 1e-11: truncation ~h²·|f'''|,
+// noise ~1e-11/h ≈ 1e-5 relative at worst; 1e-4 of the gradient's size separates a right
+// gradient from a wrong one (a missing term is O(1)).
+constexpr double kGradientTol = 1e-4;
+
+TEST(StoGradients, ObjectiveAndPeaksMatchCentralDifferences) {
+  for (const Case& c : cases()) {
+    const model::JointModel m(c.joint);
+    sim::SimOptions o;
+    const auto eval = [&](const std::vector<double>& t) {
+      return sto::evaluate_switching(m, t, c.first, -c.v, c.v, c.t_f, o);
+    };
+    const sto::SwitchingEvaluation base = eval(c.tau);
+    ASSERT_TRUE(base.ok) << c.name << ": " << base.message;
+    const Vector x0 =
+        Eigen::Map<const Vector>(c.tau.data(), static_cast<Eigen::Index>(c.tau.size()));
+    auto values = [&](const Vector& x) {
+      const sto::SwitchingEvaluation e = eval(std::vector<double>(x.data(), x.data() + x.size()));
+      Vector v(1 + static_cast<Eigen::Index>(e.peaks.size()));
+      v[0] = e.q_dot;
+      for (std::size_t k = 0; k < e.peaks.size(); ++k)
+        v[static_cast<Eigen::Index>(k) + 1] = e.peaks[k].abs_phi;
+      return v;
+    };
+    const model::Matrix numeric = testing::central_difference(values, x0, 1e-6);
+    model::Matrix analytic(numeric.rows(), numeric.cols());
+    analytic.row(0) = base.gradient.transpose();
+    for (std::size_t k = 0; k < base.peaks.size(); ++k)
+      analytic.row(static_cast<Eigen::Index>(k) + 1) = base.peaks[k].gradient.transpose();
+    for (Eigen::Index r = 0; r < numeric.rows(); ++r) {
+      const double scale = std::max(1e-3, numeric.row(r).cwiseAbs().maxCoeff());
+      EXPECT_LT((analytic.row(r) - numeric.row(r)).cwiseAbs().maxCoeff() / scale, kGradientTol)
+          << c.name << (r == 0 ? " objective" : " peak of arc " + std::to_string(r - 1))
+          << "\n analytic " << analytic.row(r) << "\n numeric  " << numeric.row(r);
+    }
+  }
+}
+
+// At the PMP optimum the gradient of q̇(t_f) with respect to every switch time vanishes
+// (switches sit where s = 0), an independent check that sensitivities and costates agree.
+TEST(StoGradients, VanishAtThePmpOptimum) {
+  ocp::Problem p;
+  p.joint = testing::linear_joint(model::MotorKind::pt2_jtf);
+  p.motor_velocity = {-1.0, 1.0};
+  p.final_time = 1.2;
+  const ocp::Solution opt = pmp::solve_pmp(p);
+  const model::JointModel m(p.joint);
+  const auto e = sto::evaluate_switching(m, opt.switch_times, opt.first_level, -1.0, 1.0, 1.2, {});
+  ASSERT_TRUE(e.ok);
+  EXPECT_NEAR(e.q_dot, opt.objective, 1e-9);
+  EXPECT_LT(e.gradient.cwiseAbs().maxCoeff(), 1e-8) << e.gradient.transpose();
+}
+
+}  // namespace
+}  // namespace vsaopt
