@@ -21,6 +21,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
 find_package(Boost 1.74 REQUIRED)
+find_package(NLopt 2.7 REQUIRED)
 
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "MSVC")
   set(VSAOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)

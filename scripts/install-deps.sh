@@ -10,6 +10,7 @@ packages=(
   libeigen3-dev          # linear algebra, matrix exponential (unsupported/MatrixFunctions)
   libboost-dev           # Boost.Math root finding (header-only)
   libsundials-dev        # CVODES: adaptive integration with root finding and quadratures
+  libnlopt-cxx-dev       # NLopt: Nelder-Mead and SLSQP for switching-time optimization
   # input/output and the command line
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox            # figures

@@ -19,6 +19,7 @@ add_library(vsaopt SHARED
   pmp/linear_pmp.cpp
   pmp/closed_forms.cpp
   sto/sensitivity.cpp
+  sto/switching_time.cpp
   repro/figures.cpp
   io/input_error.cpp
   io/units.cpp
@@ -38,5 +39,5 @@ target_compile_options(vsaopt PRIVATE ${VSAOPT_WARNINGS})
 target_link_libraries(vsaopt
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-          SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+          NLopt::nlopt SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -1,0 +1,103 @@
+// Switching-time optimization against the PMP optimum (linear joints), and on the QA-joint
+// throw with the deflection limit φ ≤ σ: SLSQP with exact gradients against the paper's
+// Nelder–Mead with the penalty (42)–(43).
+
+#include <gtest/gtest.h>
+
+#include <numbers>
+
+#include "support/joint_variants.hpp"
+#include "vsaopt/pmp/linear_pmp.hpp"
+#include "vsaopt/sto/switching_time.hpp"
+
+namespace vsaopt {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+TEST(Sto, ReproducesThePmpOptimumOnLinearJoints) {
+  for (auto kind : {model::MotorKind::velocity_source, model::MotorKind::pt1, model::MotorKind::pt2,
+                    model::MotorKind::pt2_jtf}) {
+    ocp::Problem p;
+    p.joint = testing::linear_joint(kind);
+    p.motor_velocity = {-1.0, 1.0};
+    p.final_time = 1.2;
+    p.simulation.samples = 11;
+    const ocp::Solution exact = pmp::solve_pmp(p);
+    sto::StoOptions o;
+    o.switches = static_cast<int>(exact.switch_times.size());
+    const ocp::Solution sto = sto::solve_switching_time(p, o);
+    ASSERT_EQ(sto.status, ocp::Status::converged) << sto.message;
+    // A local method started from half periods must land on the global optimum here; 1e-9
+    // relative is the PMP's own cross-check tolerance.
+    EXPECT_NEAR(sto.objective, exact.objective, 1e-9 * exact.objective) << model::to_string(kind);
+    ASSERT_EQ(sto.switch_times.size(), exact.switch_times.size());
+    for (std::size_t k = 0; k < exact.switch_times.size(); ++k)
+      EXPECT_NEAR(sto.switch_times[k], exact.switch_times[k], 1e-6) << model::to_string(kind);
+    EXPECT_EQ(sto.first_level, exact.first_level);
+  }
+}
+
+ocp::Problem qa_throw(double v_deg_s, double t_f) {
+  ocp::Problem p;
+  p.source = "test";
+  p.joint = model::qa_joint_preset();
+  p.motor_velocity = {-v_deg_s * kDeg, v_deg_s * kDeg};
+  p.final_time = t_f;
+  p.simulation.samples = 101;
+  return p;
+}
+
+// "Throwing with striking out once" at 65°/s, σ = 9°: the deflection limit is active at the
+// optimum and both optimizers agree; no switch time on a fine grid does better while feasible.
+TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
+  const ocp::Problem p = qa_throw(65.0, 0.38);
+  sto::StoOptions slsqp;
+  slsqp.switches = 1;
+  const ocp::Solution a = sto::solve_switching_time(p, slsqp);
+  ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
+  EXPECT_EQ(a.first_level, sim::Level::lower);
+  EXPECT_LE(a.deflection_excess, 1e-8);
+  EXPECT_GT(a.deflection_excess, -1e-6) << "the limit should be active";
+  sto::StoOptions nm = slsqp;
+  nm.algorithm = sto::Algorithm::nelder_mead;
+  const ocp::Solution b = sto::solve_switching_time(p, nm);
+  ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
+  EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective);
+  EXPECT_LT(a.iterations, b.iterations);  // gradients pay
+
+  // Brute force over the one switch time: nothing feasible beats the optimizer.
+  const model::JointModel m = p.model();
+  double best_feasible = 0.0;
+  for (double tau = 0.0; tau <= 0.2; tau += 0.002) {
+    const ocp::Solution s =
+        ocp::evaluate(p, m,
+                      sim::bang_bang({tau + 1e-9}, sim::Level::lower, p.motor_velocity.min,
+                                     p.motor_velocity.max, p.final_time));
+    if (s.deflection_excess <= 1e-9) best_feasible = std::max(best_feasible, s.objective);
+  }
+  EXPECT_GE(a.objective, best_feasible - 1e-9);
+}
+
+TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
+  const ocp::Problem p = qa_throw(65.0, 0.38);
+  sto::StoOptions one;
+  one.switches = 1;
+  sto::StoOptions automatic;
+  automatic.max_switches = 3;
+  const ocp::Solution s1 = sto::solve_switching_time(p, one);
+  const ocp::Solution sa = sto::solve_switching_time(p, automatic);
+  EXPECT_GE(sa.objective, s1.objective - 1e-9);
+  EXPECT_LE(sa.deflection_excess, 1e-8);
+}
+
+TEST(Sto, FailedSimulationsBecomeAStatus) {
+  ocp::Problem p = qa_throw(65.0, 0.38);
+  p.simulation.max_steps = 10;
+  sto::StoOptions o;
+  o.switches = 1;
+  EXPECT_EQ(sto::solve_switching_time(p, o).status, ocp::Status::failed);
+}
+
+}  // namespace
+}  // namespace vsaopt
