@@ -139,10 +139,27 @@ TEST(Cli, FigureWritesItsCsv) {
   EXPECT_EQ(run("figure 42 --out " + dir.string()).status, 2);
 }
 
+TEST(Cli, SolveNonlinearJointBySwitchingTimeOptimization) {
+  const std::string file = ::testing::TempDir() + "/qa_throw.yaml";
+  {
+    std::ofstream out(file);
+    out << "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
+           "horizon: {final_time: 0.38}\nsolver: {switches: 1}\n";
+  }
+  const CliRun r = run("solve " + file + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "switching_time");
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_EQ(j["first_level"], "lower");
+  EXPECT_LE(j["deflection_excess"].get<double>(), 1e-8);
+  EXPECT_GT(j["speed_gain"].get<double>(), 2.5);
+}
+
 TEST(Cli, SolveWithoutASolverSaysSo) {
   const CliRun r = run("solve " + kExamples + "case_h.yaml");
   EXPECT_EQ(r.status, 3);
-  EXPECT_NE(r.err.find("no solver is available yet"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the stiffness is a second input"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -21,6 +21,7 @@
 #include "vsaopt/pmp/resonant_law.hpp"
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/sto/switching_time.hpp"
 
 namespace {
 
@@ -143,16 +144,30 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   return emit(problem, model, sol, out);
 }
 
-/// The solver `method` resolves to for this problem; nullopt if none exists yet.
+/// The solver `method` resolves to for this problem; nullopt (with the reason) if none exists yet.
 std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why) {
-  const ocp::SolverMethod asked = problem.solver.method;
-  if (asked == ocp::SolverMethod::pmp || asked == ocp::SolverMethod::automatic) {
-    why = pmp::pmp_unsupported_reason(problem);
-    if (why.empty()) return ocp::SolverMethod::pmp;
-    if (asked == ocp::SolverMethod::pmp) return std::nullopt;
+  using ocp::SolverMethod;
+  const SolverMethod asked = problem.solver.method;
+  const std::string pmp_why = pmp::pmp_unsupported_reason(problem);
+  switch (asked) {
+    case SolverMethod::pmp:
+      why = pmp_why;
+      if (pmp_why.empty()) return asked;
+      return std::nullopt;
+    case SolverMethod::switching_time:
+    case SolverMethod::nelder_mead:
+      return asked;  // with an adjustable spring, the stiffness is held at its preset
+    case SolverMethod::automatic:
+      if (pmp_why.empty()) return SolverMethod::pmp;
+      if (problem.model().input_dim() == 1) return SolverMethod::switching_time;
+      why =
+          "the stiffness is a second input: 'auto' will pick collocation once it exists; "
+          "solver.method: switching_time optimizes the motor command at the preset stiffness";
+      return std::nullopt;
+    case SolverMethod::collocation:
+      why = "solver.method 'collocation' is not implemented yet";
+      return std::nullopt;
   }
-  why = "no solver is available yet for solver.method '" + std::string(ocp::to_string(asked)) +
-        "' on this joint" + (why.empty() ? "" : " (" + why + ")");
   return std::nullopt;
 }
 
@@ -161,11 +176,21 @@ int run_solve(const std::string& file, const OutputFlags& out) {
   std::string why;
   const auto method = resolve_method(problem, why);
   if (!method) {
-    std::cerr << "vsaopt solve: " << file << ": " << why
-              << "; 'vsaopt simulate' evaluates a given bang-bang command\n";
+    std::cerr << "vsaopt solve: " << file << ": " << why << '\n';
     return kExitUnsupported;
   }
-  const ocp::Solution sol = pmp::solve_pmp(problem);
+  ocp::Solution sol;
+  if (*method == ocp::SolverMethod::pmp) {
+    sol = pmp::solve_pmp(problem);
+  } else {
+    sto::StoOptions o;
+    o.algorithm = *method == ocp::SolverMethod::nelder_mead ? sto::Algorithm::nelder_mead
+                                                            : sto::Algorithm::slsqp;
+    o.switches = problem.solver.switches;
+    if (!o.switches)
+      std::cerr << "vsaopt solve: trying 1 to " << o.max_switches << " switches ...\n";
+    sol = sto::solve_switching_time(problem, o);
+  }
   return emit(problem, problem.model(), sol, out);
 }
 
