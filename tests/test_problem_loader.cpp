@@ -77,6 +77,20 @@ TEST(ProblemLoader, PresetFillsEverythingNotGiven) {
   EXPECT_EQ(*p.solver.switches, 1);
 }
 
+TEST(ProblemLoader, FinalTimeRangeMakesTfFree) {
+  const ocp::Problem p = parse_problem(
+      "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
+      "horizon: {final_time: [200 ms, 0.8]}\n",
+      "mem.yaml");
+  ASSERT_TRUE(p.final_time_range.has_value());
+  EXPECT_DOUBLE_EQ(p.final_time_range->min, 0.2);
+  EXPECT_DOUBLE_EQ(p.final_time, 0.8);
+  EXPECT_THROW(parse_problem("joint: {preset: qa_joint}\ncontrol: {motor_velocity: 1}\n"
+                             "horizon: {final_time: [0.8, 0.2]}\n",
+                             "mem.yaml"),
+               InputError);
+}
+
 TEST(ProblemLoader, DeflectionTableIsReadAndInterpolated) {
   const ocp::Problem p = parse_problem(R"(
 joint:

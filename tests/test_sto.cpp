@@ -79,6 +79,26 @@ TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
   EXPECT_GE(a.objective, best_feasible - 1e-9);
 }
 
+// The best release instant: with t_f free in [0.25, 0.7] s the one-back-swing throw releases at
+// 0.3800 s; no fixed t_f on a grid does better.
+TEST(Sto, FreeFinalTimeFindsTheBestReleaseInstant) {
+  ocp::Problem p = qa_throw(65.0, 0.7);
+  p.final_time_range = model::Range{0.25, 0.7};
+  sto::StoOptions o;
+  o.switches = 1;
+  const ocp::Solution free = sto::solve_switching_time(p, o);
+  ASSERT_EQ(free.status, ocp::Status::converged) << free.message;
+  EXPECT_GT(free.final_time, 0.25);
+  EXPECT_LT(free.final_time, 0.7);
+  for (double t_f = 0.3; t_f <= 0.66; t_f += 0.06) {
+    ocp::Problem fixed = qa_throw(65.0, t_f);
+    const ocp::Solution s = sto::solve_switching_time(fixed, o);
+    if (s.status == ocp::Status::converged) {
+      EXPECT_GE(free.objective, s.objective - 1e-7) << "t_f = " << t_f;
+    }
+  }
+}
+
 TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
   const ocp::Problem p = qa_throw(65.0, 0.38);
   sto::StoOptions one;

@@ -86,6 +86,26 @@ TEST(StoGradients, ObjectiveAndPeaksMatchCentralDifferences) {
   }
 }
 
+// ∂/∂t_f of the objective and of the last arc's peak (which sits at t_f when the deflection
+// still grows there).
+TEST(StoGradients, FinalTimeDerivativesMatchCentralDifferences) {
+  for (const Case& c : cases()) {
+    const model::JointModel m(c.joint);
+    auto eval = [&](double t_f) {
+      return sto::evaluate_switching(m, c.tau, c.first, -c.v, c.v, t_f, {});
+    };
+    const sto::SwitchingEvaluation e = eval(c.t_f);
+    const double h = 1e-6;
+    const sto::SwitchingEvaluation up = eval(c.t_f + h), down = eval(c.t_f - h);
+    const double numeric = (up.q_dot - down.q_dot) / (2 * h);
+    EXPECT_NEAR(e.d_final_time, numeric, kGradientTol * std::max(1.0, std::abs(numeric))) << c.name;
+    const double peak_numeric = (up.peaks.back().abs_phi - down.peaks.back().abs_phi) / (2 * h);
+    EXPECT_NEAR(e.peaks.back().d_final_time, peak_numeric,
+                kGradientTol * std::max(1e-3, std::abs(peak_numeric)))
+        << c.name;
+  }
+}
+
 // At the PMP optimum the gradient of q̇(t_f) with respect to every switch time vanishes
 // (switches sit where s = 0), an independent check that sensitivities and costates agree.
 TEST(StoGradients, VanishAtThePmpOptimum) {

@@ -291,7 +291,18 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   {
     MapReader h = top.map("horizon");
     h.expect_keys({"final_time"});
-    p.final_time = h.number("final_time", kTime);
+    const YAML::Node tf = h.has("final_time") ? h.node()["final_time"] : YAML::Node();
+    if (tf.IsSequence()) {
+      h.get("final_time");
+      if (tf.size() != 2) h.fail(tf, "final_time", "expected t_f or a range [t_min, t_max] [s]");
+      const model::Range r{h.number_at(tf[0], "final_time[0]", kTime),
+                           h.number_at(tf[1], "final_time[1]", kTime)};
+      if (!(r.min < r.max)) h.fail(tf, "final_time", "expected t_min < t_max");
+      p.final_time_range = r;
+      p.final_time = r.max;
+    } else {
+      p.final_time = h.number("final_time", kTime);
+    }
     h.finish();
   }
   if (top.has("objective")) top.word("objective", {"link_velocity"});

@@ -131,6 +131,10 @@ std::string pmp_unsupported_reason(const ocp::Problem& problem) {
     return "the joint is nonlinear (QA spring, torque limit, Coulomb friction or adjustable "
            "stiffness); PMP here covers the linear cases A-D";
   if (m.input_dim() != 1) return "PMP here handles one bounded input";
+  if (problem.final_time_range &&
+      !(problem.motor_velocity.min <= 0.0 && problem.motor_velocity.max >= 0.0))
+    return "a free final time is only covered when the command bounds contain 0 (then J* grows "
+           "with t_f and the upper end is optimal)";
   if (problem.joint.deflection_limit.kind != model::DeflectionLimit::Kind::none)
     return "the deflection limit is a state constraint (Sec. 4), which this PMP solver does not "
            "handle";

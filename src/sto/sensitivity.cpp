@@ -79,14 +79,15 @@ Vector level_input(const model::JointModel& m, double u) {
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
-                                       const sim::SimOptions& options) {
+                                       const sim::SimOptions& options, bool with_gradients) {
   SwitchingEvaluation out;
   if (model.params().spring.friction.coulomb != 0.0) {
     out.message = "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
     return out;
   }
   const int n = model.state_dim();
-  const int count = static_cast<int>(tau.size());
+  const int count = with_gradients ? static_cast<int>(tau.size()) : 0;
+  const int switches = static_cast<int>(tau.size());
   const SensitivityDynamics aug(model, count);
   const int i_theta = model.theta_index(), i_q = model.q_index(), i_qd = model.q_dot_index();
 
@@ -117,17 +118,20 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     if (own >= 0) g[own] = phi_rate;
     return g;
   };
-  auto consider = [&](ArcPeak& peak, double t, const Vector& zz, const Vector& grad) {
+  auto consider = [&](ArcPeak& peak, double t, const Vector& zz, const Vector& grad,
+                      double d_final_time = 0.0) {
     const double phi = zz[i_theta] - zz[i_q];
     if (std::abs(phi) >= peak.abs_phi) {
+      const double sign = phi >= 0.0 ? 1.0 : -1.0;
       peak.t = t;
       peak.abs_phi = std::abs(phi);
-      peak.gradient = (phi >= 0.0 ? 1.0 : -1.0) * grad;
+      peak.gradient = sign * grad;
+      peak.d_final_time = sign * d_final_time;
     }
   };
 
   Vector start_gradient = Vector::Zero(count);  // of φ at the current arc's start
-  for (int k = 0; k <= count; ++k) {
+  for (int k = 0; k <= switches; ++k) {
     const Vector u = level(k);
     ArcPeak peak;
     peak.gradient = Vector::Zero(count);
@@ -141,23 +145,28 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
         return out;
       }
       for (const sim::Crossing& c : r.watch_crossings)
-        consider(peak, b[k] + c.t, c.x, phi_gradient(c.x, k, -1, 0.0));
+        consider(peak, b[k] + c.t, c.x, phi_gradient(c.x, std::min(k, count), -1, 0.0));
       z = r.x_final;
     }
     const Vector x = z.head(n);
-    if (k < count) {
+    if (k < switches) {
       // The switch at b[k+1]: moving it later extends this arc, so φ there moves with φ̇ of
       // this arc, and every later state shifts by S_k = f(x, u_k) − f(x, u_{k+1}).
       const Vector u_next = level(k + 1);
       model.f(x, u, model.mode_at(x, u), xdot_before);
       model.f(x, u_next, model.mode_at(x, u_next), xdot_after);
       const double rate = xdot_before[i_theta] - xdot_before[i_q];
-      const Vector end_gradient = phi_gradient(z, k, k, rate);
+      const Vector end_gradient =
+          with_gradients ? phi_gradient(z, k, k, rate) : Vector::Zero(0).eval();
       consider(peak, b[k + 1], z, end_gradient);
       start_gradient = end_gradient;
-      z.segment(n * (k + 1), n) = xdot_before - xdot_after;
+      if (with_gradients) z.segment(n * (k + 1), n) = xdot_before - xdot_after;
     } else {
-      consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0));
+      // t_f itself: a later release extends the last arc.
+      model.f(x, u, model.mode_at(x, u), xdot_before);
+      out.d_final_time = xdot_before[i_qd];
+      consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0),
+               xdot_before[i_theta] - xdot_before[i_q]);
     }
     out.peaks.push_back(std::move(peak));
   }

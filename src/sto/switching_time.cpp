@@ -37,19 +37,26 @@ struct Context {
   const model::JointModel* model = nullptr;
   sim::Level first = sim::Level::upper;
   bool gradients = true;
+  int switches = 0;
+  bool free_final_time = false;  // x = [τ_1 … τ_N, t_f]
   double phi_max = std::numeric_limits<double>::infinity();
   int evaluations = 0;
   std::vector<double> last_x;
   SwitchingEvaluation last;
   std::string failure;
 
+  double final_time(const std::vector<double>& x) const {
+    return free_final_time ? x[static_cast<std::size_t>(switches)] : problem->final_time;
+  }
+
   const SwitchingEvaluation& at(const std::vector<double>& x) {
     if (x != last_x || !last.ok) {
-      std::vector<double> tau = x;
+      std::vector<double> tau(x.begin(), x.begin() + switches);
       if (!gradients) std::sort(tau.begin(), tau.end());  // Nelder–Mead may leave the order
+      const double t_f = final_time(x);
+      for (double& t : tau) t = std::min(t, t_f);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
-                                problem->motor_velocity.max, problem->final_time,
-                                problem->simulation, gradients);
+                                problem->motor_velocity.max, t_f, problem->simulation, gradients);
       last_x = x;
       ++evaluations;
       if (!last.ok) failure = last.message;
@@ -62,8 +69,10 @@ double objective_slsqp(unsigned n, const double* x, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
   if (!e.ok) throw nlopt::forced_stop();
-  if (grad)
-    for (unsigned j = 0; j < n; ++j) grad[j] = e.gradient[j];
+  if (grad) {
+    for (int j = 0; j < c.switches; ++j) grad[j] = e.gradient[j];
+    if (c.free_final_time) grad[c.switches] = e.d_final_time;
+  }
   return e.q_dot;
 }
 
@@ -75,12 +84,16 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
   if (!e.ok) throw nlopt::forced_stop();
   for (unsigned i = 0; i < m; ++i) {
     result[i] = e.peaks[i].abs_phi - c.phi_max;
-    if (grad)
-      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = e.peaks[i].gradient[j];
+    if (grad) {
+      for (int j = 0; j < c.switches; ++j)
+        grad[i * n + static_cast<unsigned>(j)] = e.peaks[i].gradient[j];
+      if (c.free_final_time)
+        grad[i * n + static_cast<unsigned>(c.switches)] = e.peaks[i].d_final_time;
+    }
   }
 }
 
-/// τ_j − τ_{j+1} ≤ 0.
+/// τ_j − τ_{j+1} ≤ 0 (and τ_N − t_f ≤ 0 when t_f is a variable: the same form).
 void ordering_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                           void*) {
   for (unsigned i = 0; i < m; ++i) {
@@ -122,25 +135,40 @@ ocp::Status status_of(nlopt::result r) {
 
 /// One optimization with a fixed number of switches.
 ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int switches,
-                          const StoOptions& o) {
+                          const StoOptions& o, double start_final_time = 0.0) {
   Context c;
   c.problem = &p;
   c.model = &m;
   c.first = first_level_for(switches);
   c.gradients = o.algorithm == Algorithm::slsqp;
+  c.switches = switches;
+  c.free_final_time = p.final_time_range.has_value();
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);
+
+  // Start: t_f mid-range if free; switch times from case A's law back from it.
+  ocp::Problem start = p;
+  if (c.free_final_time)
+    start.final_time = start_final_time > 0.0
+                           ? start_final_time
+                           : 0.5 * (p.final_time_range->min + p.final_time_range->max);
   std::vector<double> x = o.initial_switch_times.size() == static_cast<std::size_t>(switches)
                               ? o.initial_switch_times
-                              : initial_guess(p, m, switches);
+                              : initial_guess(start, m, switches);
+  if (c.free_final_time) x.push_back(start.final_time);
+  const auto dim = static_cast<unsigned>(x.size());
   ocp::Status status = ocp::Status::converged;
   std::string message;
-  if (switches > 0) {
-    nlopt::opt opt(c.gradients ? nlopt::LD_SLSQP : nlopt::LN_NELDERMEAD,
-                   static_cast<unsigned>(switches));
-    opt.set_lower_bounds(std::vector<double>(static_cast<std::size_t>(switches), 0.0));
-    opt.set_upper_bounds(std::vector<double>(static_cast<std::size_t>(switches), p.final_time));
+  if (dim > 0) {
+    nlopt::opt opt(c.gradients ? nlopt::LD_SLSQP : nlopt::LN_NELDERMEAD, dim);
+    std::vector<double> lower(dim, 0.0), upper(dim, p.final_time);
+    if (c.free_final_time) {
+      lower.back() = p.final_time_range->min;
+      upper.back() = p.final_time_range->max;
+    }
+    opt.set_lower_bounds(lower);
+    opt.set_upper_bounds(upper);
     opt.set_xtol_abs(o.x_tolerance);
     opt.set_ftol_rel(o.f_tolerance);
     opt.set_maxeval(o.max_evaluations);
@@ -151,10 +179,9 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
         opt.add_inequality_mconstraint(
             peak_constraints, &c,
             std::vector<double>(static_cast<std::size_t>(switches) + 1, o.constraint_tolerance));
-      if (switches > 1)
-        opt.add_inequality_mconstraint(
-            ordering_constraints, nullptr,
-            std::vector<double>(static_cast<std::size_t>(switches) - 1, 0.0));
+      if (dim > 1)
+        opt.add_inequality_mconstraint(ordering_constraints, nullptr,
+                                       std::vector<double>(dim - 1, 0.0));
     } else {
       opt.set_min_objective(objective_nelder_mead, &c);
       opt.set_initial_step(0.05 * p.final_time);
@@ -172,33 +199,30 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
       status = ocp::Status::failed;
       message = std::string("NLopt: ") + e.what();
     }
-    std::sort(x.begin(), x.end());
   }
+  const double t_f = c.final_time(x);
+  std::vector<double> tau(x.begin(), x.begin() + switches);
+  std::sort(tau.begin(), tau.end());
   // The answer is re-simulated on its own (dense grid, exact peaks) so every method's numbers
-  // come from the same evaluation.
-  std::vector<double> inside;
-  for (double t : x)
-    if (t > 0.0 && t < p.final_time) inside.push_back(t);
-  // Switches pushed onto 0 or t_f vanish; the first level flips for each one dropped at 0.
-  const int dropped_at_start =
-      static_cast<int>(std::count_if(x.begin(), x.end(), [](double t) { return t <= 0.0; }));
+  // come from the same evaluation. Switches pushed onto 0 or t_f vanish (one dropped at 0 flips
+  // the first level), and coinciding ones cancel pairwise.
   sim::Level first = c.first;
-  if (dropped_at_start % 2 == 1)
-    first = first == sim::Level::upper ? sim::Level::lower : sim::Level::upper;
-  const std::optional<double> s =
-      m.input_dim() > 1 ? std::optional<double>(p.joint.spring.preset()) : std::nullopt;
-  // Coinciding switch times cancel pairwise.
   std::vector<double> distinct;
-  for (double t : inside) {
-    if (!distinct.empty() && t - distinct.back() <= 1e-12) {
-      distinct.pop_back();
-    } else {
-      distinct.push_back(t);
+  for (double t : tau) {
+    if (t <= 0.0) {
+      first = first == sim::Level::upper ? sim::Level::lower : sim::Level::upper;
+    } else if (t < t_f) {
+      if (!distinct.empty() && t - distinct.back() <= 1e-12) {
+        distinct.pop_back();
+      } else {
+        distinct.push_back(t);
+      }
     }
   }
+  const std::optional<double> s =
+      m.input_dim() > 1 ? std::optional<double>(p.joint.spring.preset()) : std::nullopt;
   ocp::Solution sol = ocp::evaluate(
-      p, m,
-      sim::bang_bang(distinct, first, p.motor_velocity.min, p.motor_velocity.max, p.final_time, s));
+      p, m, sim::bang_bang(distinct, first, p.motor_velocity.min, p.motor_velocity.max, t_f, s));
   sol.method = o.algorithm == Algorithm::slsqp ? "switching_time" : "nelder_mead";
   sol.switch_times = distinct;
   sol.first_level = first;
@@ -222,6 +246,32 @@ bool better(const ocp::Solution& a, const ocp::Solution& b) {
   return a.objective > b.objective;
 }
 
+/// With t_f free, a local method started anywhere can settle on a poor arrangement (no back-swing
+/// and an early release is a KKT point). So first solve at fixed t_f on a coarse grid over the
+/// range, then free t_f from the best of those.
+ocp::Solution solve_with_free_final_time(const ocp::Problem& p, const model::JointModel& m,
+                                         int switches, const StoOptions& o, int& evaluations) {
+  constexpr int kGrid = 5;
+  ocp::Problem fixed = p;
+  fixed.final_time_range.reset();
+  ocp::Solution best;
+  for (int i = 0; i < kGrid; ++i) {
+    fixed.final_time = p.final_time_range->min +
+                       (p.final_time_range->max - p.final_time_range->min) * (i + 0.5) / kGrid;
+    ocp::Solution s = solve_fixed(fixed, m, switches, o);
+    evaluations += s.iterations;
+    if (i == 0 || better(s, best)) best = std::move(s);
+  }
+  if (best.switch_times.size() != static_cast<std::size_t>(switches)) return best;
+  StoOptions from_best = o;
+  from_best.initial_switch_times = best.switch_times;
+  ocp::Problem start = p;
+  start.final_time_range = model::Range{p.final_time_range->min, p.final_time_range->max};
+  ocp::Solution s = solve_fixed(start, m, switches, from_best, best.final_time);
+  evaluations += s.iterations;
+  return better(s, best) ? s : best;
+}
+
 }  // namespace
 
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options) {
@@ -231,8 +281,13 @@ ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions
   int total = 0;
   const int lo = options.switches.value_or(1), hi = options.switches.value_or(options.max_switches);
   for (int n = lo; n <= hi; ++n) {
-    ocp::Solution s = solve_fixed(problem, m, n, options);
-    total += s.iterations;
+    ocp::Solution s;
+    if (problem.final_time_range) {
+      s = solve_with_free_final_time(problem, m, n, options, total);
+    } else {
+      s = solve_fixed(problem, m, n, options);
+      total += s.iterations;
+    }
     if (n == lo || better(s, best)) best = std::move(s);
   }
   best.iterations = total;

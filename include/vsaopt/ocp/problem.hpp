@@ -27,7 +27,10 @@ struct Problem {
   std::string source;  ///< the file it came from, for messages
   model::JointParams joint;
   model::Range motor_velocity;  ///< bounds on u = θ̇_d [rad/s]
-  double final_time = 0.0;      ///< t_f [s]
+  double final_time = 0.0;      ///< t_f [s]; with a range, its upper end
+  /// If set, t_f is free within this range (the best release instant); methods that cannot
+  /// optimize it use `final_time` (= the upper end).
+  std::optional<model::Range> final_time_range;
   Objective objective = Objective::link_velocity;
   SolverSettings solver;
   sim::SimOptions simulation;  ///< tolerances, output grid

@@ -18,7 +18,8 @@ using model::Vector;
 struct ArcPeak {
   double t = 0.0;
   double abs_phi = 0.0;
-  Vector gradient;  ///< ∂|φ(t)|/∂τ_j for every switch time τ_j
+  Vector gradient;            ///< ∂|φ(t)|/∂τ_j for every switch time τ_j
+  double d_final_time = 0.0;  ///< ∂|φ(t)|/∂t_f (non-zero only when the peak is at t_f)
 };
 
 struct SwitchingEvaluation {
@@ -26,6 +27,7 @@ struct SwitchingEvaluation {
   std::string message;
   double q_dot = 0.0;          ///< q̇(t_f) [rad/s]
   Vector gradient;             ///< ∂q̇(t_f)/∂τ_j
+  double d_final_time = 0.0;   ///< ∂q̇(t_f)/∂t_f = q̈(t_f) = τ_J(t_f)/M
   std::vector<ArcPeak> peaks;  ///< one per arc, in order
 };
 
@@ -37,9 +39,11 @@ struct SwitchingEvaluation {
 /// extremum φ̇ = 0, so ∂φ(t_peak)/∂τ_j = (e_θ − e_q)ᵀ S_j(t_peak); at an arc's end the end's own
 /// motion adds φ̇ there. Models with Coulomb friction are refused (their state jumps in f would
 /// need saltation matrices).
+/// Without `with_gradients` only the values are computed (no sensitivity states): what a
+/// derivative-free method such as Nelder–Mead needs.
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
-                                       const sim::SimOptions& options);
+                                       const sim::SimOptions& options, bool with_gradients = true);
 
 }  // namespace vsaopt::sto
