@@ -8,6 +8,7 @@
 
 #include "support/joint_variants.hpp"
 #include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/sim/joint_work.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt {
@@ -45,12 +46,7 @@ TEST(EnergyBalance, HoldsOnEveryVariant) {
       const auto control = random_ramped_control(rng, m, 0.6 + 0.2 * trial);
       sim::SimOptions o;
       o.samples = 11;
-      o.quadrature.size = 3;
-      o.quadrature.integrand = [&m](const Vector& x, const Vector& u, const Vector& rate,
-                                    const model::Mode& mode, model::VectorRef out) {
-        const model::JointPower p = m.power(x, u, rate, mode);
-        out << p.input, p.dissipated, p.stiffness;
-      };
+      o.quadrature = sim::joint_work_quadrature(m);
       const sim::SimResult r = sim::simulate(m, Vector::Zero(m.state_dim()), control, o);
       ASSERT_TRUE(r.ok) << variant.name << ": " << r.message;
       const double stored =

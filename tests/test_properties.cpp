@@ -12,6 +12,7 @@
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/sim/exact_propagator.hpp"
+#include "vsaopt/sim/joint_work.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt {
@@ -148,12 +149,7 @@ RC_GTEST_PROP(Properties, EnergyBalancesOnRandomModels, ()) {
   const auto control = sim::bang_bang(*switch_times(t_f), sim::Level::upper, -v, v, t_f);
   sim::SimOptions o;
   o.samples = 2;
-  o.quadrature.size = 2;
-  o.quadrature.integrand = [&m](const Vector& x, const Vector& u, const Vector& rate,
-                                const model::Mode& mode, model::VectorRef out) {
-    const model::JointPower pw = m.power(x, u, rate, mode);
-    out << pw.input, pw.dissipated;
-  };
+  o.quadrature = sim::joint_work_quadrature(m);
   const sim::SimResult r = sim::simulate(m, Vector::Zero(m.state_dim()), control, o);
   RC_ASSERT(r.ok);
   const double stored = m.energy(r.x_final, p.spring.preset()).total();

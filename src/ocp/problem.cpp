@@ -1,11 +1,10 @@
 #include "vsaopt/ocp/problem.hpp"
 
-#include <array>
-#include <utility>
+#include "enum_names.hpp"
 
 namespace vsaopt::ocp {
 namespace {
-constexpr std::array<std::pair<SolverMethod, std::string_view>, 5> kMethods{{
+constexpr detail::EnumNames<SolverMethod, 5> kMethods{{
     {SolverMethod::automatic, "auto"},
     {SolverMethod::pmp, "pmp"},
     {SolverMethod::switching_time, "switching_time"},
@@ -15,15 +14,11 @@ constexpr std::array<std::pair<SolverMethod, std::string_view>, 5> kMethods{{
 }  // namespace
 
 std::string_view to_string(SolverMethod method) {
-  for (const auto& [m, name] : kMethods)
-    if (m == method) return name;
-  return "auto";
+  return detail::name_of(kMethods, method, "auto");
 }
 
 std::optional<SolverMethod> solver_method_from_string(std::string_view text) {
-  for (const auto& [m, name] : kMethods)
-    if (name == text) return m;
-  return std::nullopt;
+  return detail::value_of(kMethods, text);
 }
 
 }  // namespace vsaopt::ocp

@@ -1,11 +1,10 @@
 #include "vsaopt/ocp/status.hpp"
 
-#include <array>
-#include <utility>
+#include "enum_names.hpp"
 
 namespace vsaopt::ocp {
 namespace {
-constexpr std::array<std::pair<Status, std::string_view>, 6> kNames{{
+constexpr detail::EnumNames<Status, 6> kNames{{
     {Status::optimal, "optimal"},
     {Status::converged, "converged"},
     {Status::max_iterations, "max_iterations"},
@@ -15,16 +14,10 @@ constexpr std::array<std::pair<Status, std::string_view>, 6> kNames{{
 }};
 }  // namespace
 
-std::string_view to_string(Status status) {
-  for (const auto& [s, name] : kNames)
-    if (s == status) return name;
-  return "failed";
-}
+std::string_view to_string(Status status) { return detail::name_of(kNames, status, "failed"); }
 
 std::optional<Status> status_from_string(std::string_view text) {
-  for (const auto& [s, name] : kNames)
-    if (name == text) return s;
-  return std::nullopt;
+  return detail::value_of(kNames, text);
 }
 
 }  // namespace vsaopt::ocp
