@@ -22,9 +22,15 @@ find_package(CLI11 REQUIRED)
 find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
 find_package(Boost 1.74 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
+find_package(TBB REQUIRED)
 
 if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "MSVC")
   set(VSAOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor)
+endif()
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  # GCC 12 reports -Wrestrict inside libstdc++ for plain std::string concatenation at -O2/-O3
+  # (GCC bug 105651, fixed in 13); the warning says nothing about this code.
+  list(APPEND VSAOPT_WARNINGS -Wno-restrict)
 endif()
 
 add_subdirectory(src)

@@ -21,6 +21,8 @@ add_library(vsaopt SHARED
   pmp/closed_forms.cpp
   sto/sensitivity.cpp
   sto/switching_time.cpp
+  solve/solve.cpp
+  sweep/sweep.cpp
   repro/figures.cpp
   io/input_error.cpp
   io/units.cpp
@@ -40,5 +42,5 @@ target_compile_options(vsaopt PRIVATE ${VSAOPT_WARNINGS})
 target_link_libraries(vsaopt
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-          NLopt::nlopt SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+          NLopt::nlopt TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -156,6 +156,30 @@ TEST(Cli, SolveNonlinearJointBySwitchingTimeOptimization) {
   EXPECT_GT(j["speed_gain"].get<double>(), 2.5);
 }
 
+TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_sweep";
+  fs::remove_all(dir);
+  const CliRun r = run("sweep " + kExamples +
+                       "case_d.yaml --set horizon.final_time=0.4:1.2:0.4 "
+                       "--set control.motor_velocity=1,2 --out " +
+                       dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(dir / "sweep.csv");
+  int lines = 0;
+  for (std::string line; std::getline(csv, line);) ++lines;
+  EXPECT_EQ(lines, 1 + 6);
+  EXPECT_NE(r.err.find("6/6 points"), std::string::npos) << r.err;
+  const fs::path bad_dir = fs::path(::testing::TempDir()) / "vsaopt_cli_sweep_bad";
+  fs::remove_all(bad_dir);
+  const CliRun bad =
+      run("sweep " + kExamples + "case_d.yaml --set horizon.final_tme=1 --out " + bad_dir.string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_NE(bad.err.find("horizon.final_tme: unknown key; did you mean 'final_time'?"),
+            std::string::npos)
+      << bad.err;
+  EXPECT_FALSE(fs::exists(bad_dir));
+}
+
 TEST(Cli, SolveWithoutASolverSaysSo) {
   const CliRun r = run("solve " + kExamples + "case_h.yaml");
   EXPECT_EQ(r.status, 3);

@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <optional>
 #include <sstream>
@@ -21,7 +23,8 @@
 #include "vsaopt/pmp/resonant_law.hpp"
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
-#include "vsaopt/sto/switching_time.hpp"
+#include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace {
 
@@ -144,54 +147,59 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   return emit(problem, model, sol, out);
 }
 
-/// The solver `method` resolves to for this problem; nullopt (with the reason) if none exists yet.
-std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why) {
-  using ocp::SolverMethod;
-  const SolverMethod asked = problem.solver.method;
-  const std::string pmp_why = pmp::pmp_unsupported_reason(problem);
-  switch (asked) {
-    case SolverMethod::pmp:
-      why = pmp_why;
-      if (pmp_why.empty()) return asked;
-      return std::nullopt;
-    case SolverMethod::switching_time:
-    case SolverMethod::nelder_mead:
-      return asked;  // with an adjustable spring, the stiffness is held at its preset
-    case SolverMethod::automatic:
-      if (pmp_why.empty()) return SolverMethod::pmp;
-      if (problem.model().input_dim() == 1) return SolverMethod::switching_time;
-      why =
-          "the stiffness is a second input: 'auto' will pick collocation once it exists; "
-          "solver.method: switching_time optimizes the motor command at the preset stiffness";
-      return std::nullopt;
-    case SolverMethod::collocation:
-      why = "solver.method 'collocation' is not implemented yet";
-      return std::nullopt;
-  }
-  return std::nullopt;
-}
-
 int run_solve(const std::string& file, const OutputFlags& out) {
   const ocp::Problem problem = io::load_problem(file);
   std::string why;
-  const auto method = resolve_method(problem, why);
-  if (!method) {
+  if (!solve::resolve_method(problem, why)) {
     std::cerr << "vsaopt solve: " << file << ": " << why << '\n';
     return kExitUnsupported;
   }
-  ocp::Solution sol;
-  if (*method == ocp::SolverMethod::pmp) {
-    sol = pmp::solve_pmp(problem);
-  } else {
-    sto::StoOptions o;
-    o.algorithm = *method == ocp::SolverMethod::nelder_mead ? sto::Algorithm::nelder_mead
-                                                            : sto::Algorithm::slsqp;
-    o.switches = problem.solver.switches;
-    if (!o.switches)
-      std::cerr << "vsaopt solve: trying 1 to " << o.max_switches << " switches ...\n";
-    sol = sto::solve_switching_time(problem, o);
+  if (problem.solver.method != ocp::SolverMethod::pmp && !problem.solver.switches &&
+      !pmp::pmp_unsupported_reason(problem).empty())
+    std::cerr << "vsaopt solve: trying 1 to 4 switches ...\n";
+  return emit(problem, problem.model(), solve::solve(problem), out);
+}
+
+int run_sweep(const std::string& file, const std::vector<std::string>& sets,
+              const std::string& out_dir) {
+  const ocp::Problem base = io::load_problem(file);  // the file itself must be valid
+  std::vector<sweep::Axis> axes;
+  for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::vector<sweep::Point> points = sweep::expand(text.str(), file, axes);
+  std::cerr << "vsaopt sweep: " << points.size() << " points of " << base.source << '\n';
+  const auto start = std::chrono::steady_clock::now();
+  int next_report = 1;
+  const auto rows = sweep::run(points, [&](int done, int total) {
+    if (done * 10 >= next_report * total || done == total) {
+      const double s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      std::fprintf(stderr, "vsaopt sweep: %d/%d points, %.1f s\n", done, total, s);
+      while (next_report * total <= done * 10) ++next_report;
+    }
+  });
+  io::write_files_atomically(out_dir, {{"sweep.csv", sweep::to_csv(axes, rows)}});
+  int ok = 0;
+  const sweep::Row* best = nullptr;
+  for (const auto& r : rows) {
+    const bool good =
+        r.solution.status == ocp::Status::optimal || r.solution.status == ocp::Status::converged;
+    ok += good;
+    if (good && (!best || r.speed_gain > best->speed_gain)) best = &r;
   }
-  return emit(problem, problem.model(), sol, out);
+  std::cout << "  points         " << rows.size() << " (" << ok << " solved, " << rows.size() - ok
+            << " not)\n";
+  if (best) {
+    std::string where;
+    for (std::size_t a = 0; a < axes.size(); ++a)
+      where += (a ? ", " : "") + axes[a].key + " = " + best->values[a];
+    std::printf("  best gain      %.4g at %s (q_dot(t_f) %.6g rad/s)\n", best->speed_gain,
+                where.c_str(), best->solution.objective);
+  }
+  std::cout << "  wrote          " << out_dir << "/sweep.csv\n";
+  return ok == static_cast<int>(rows.size()) ? 0 : kExitFailed;
 }
 
 int run_figure(int number, const std::string& out_dir) {
@@ -242,6 +250,20 @@ int main(int argc, char** argv) {
   solve->add_option("FILE", file, "Problem file (YAML)")->required();
   add_output_flags(solve, out);
 
+  std::vector<std::string> sweep_sets;
+  std::string sweep_out = "out/sweep";
+  CLI::App* sweep_cmd =
+      app.add_subcommand("sweep", "Solve a grid of variants of a problem in parallel");
+  sweep_cmd->add_option("FILE", file, "Problem file (YAML)")->required();
+  sweep_cmd
+      ->add_option(
+          "--set", sweep_sets,
+          "KEY=VALUES: a key path and a list (3,6,9deg) or range (20deg/s:140deg/s:5deg/s)")
+      ->required();
+  sweep_cmd->add_option("--out", sweep_out, "Output folder for sweep.csv")
+      ->type_name("DIR")
+      ->capture_default_str();
+
   int figure_number = 0;
   std::string figure_out = "out/figures";
   CLI::App* figure =
@@ -267,6 +289,7 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return run_simulate(file, sim_flags, out);
     if (solve->parsed()) return run_solve(file, out);
     if (figure->parsed()) return run_figure(figure_number, figure_out);
+    if (sweep_cmd->parsed()) return run_sweep(file, sweep_sets, sweep_out);
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;

@@ -1,0 +1,53 @@
+#pragma once
+/// @file
+/// Parameter sweeps: a problem file, some keys set to lists or ranges of values, every grid point
+/// solved (in parallel) and recorded — failed points too, as rows with their status.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/solution.hpp"
+
+namespace vsaopt::sweep {
+
+/// One swept key: a problem-file key path ("control.motor_velocity") and its values as text,
+/// units kept ("65 deg/s"), so that the loader checks them like any file value.
+struct Axis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+/// Parses "KEY=VALUES". VALUES is a list "3,6,9deg" or a range "20deg/s:140deg/s:5deg/s"
+/// (start:stop:step, stop included when it falls on the grid); a unit written only on the last
+/// list item applies to every item. Throws io::InputError naming "--set" for anything else.
+Axis parse_axis(const std::string& spec);
+
+struct Point {
+  std::vector<std::string> values;  ///< one per axis
+  ocp::Problem problem;
+};
+
+/// Every combination of the axes' values applied to the problem text; each point is parsed and
+/// validated here, so a bad value stops the sweep before any solve (io::InputError).
+std::vector<Point> expand(const std::string& problem_text, const std::string& source,
+                          const std::vector<Axis>& axes);
+
+struct Row {
+  std::vector<std::string> values;
+  ocp::Solution solution;
+  double speed_gain = 0.0;
+};
+
+/// Solves every point in parallel (TBB); `progress(done, total)` is called from worker threads
+/// under a lock. Never throws for a failing point: its row carries the status and message.
+std::vector<Row> run(const std::vector<Point>& points,
+                     const std::function<void(int, int)>& progress = {});
+
+/// The rows as CSV: the swept keys, then status, method, objective [rad/s], objective_deg_s,
+/// speed_gain, final_time [s], switches, switch_times [s, space-separated],
+/// max_abs_deflection [rad], deflection_excess [rad], solve_time_s, iterations, message.
+std::string to_csv(const std::vector<Axis>& axes, const std::vector<Row>& rows);
+
+}  // namespace vsaopt::sweep

@@ -1,0 +1,179 @@
+#include "vsaopt/sweep/sweep.hpp"
+
+#include <tbb/parallel_for.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <mutex>
+#include <numbers>
+#include <sstream>
+
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/solve/solve.hpp"
+
+namespace vsaopt::sweep {
+namespace {
+
+std::string trim(std::string s) {
+  const auto b = s.find_first_not_of(" \t");
+  const auto e = s.find_last_not_of(" \t");
+  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
+}
+
+/// "65deg/s" → (65, "deg/s"); fails unless the text starts with a finite number.
+std::pair<double, std::string> split_number(const std::string& spec, const std::string& item) {
+  const std::string t = trim(item);
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (end == t.c_str() || !std::isfinite(v))
+    throw io::InputError("--set", 0, "", "'" + spec + "': expected numbers, got '" + t + "'");
+  return {v, trim(std::string(end))};
+}
+
+std::string format(double v, const std::string& unit) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.12g", v);
+  return unit.empty() ? std::string(buf) : std::string(buf) + " " + unit;
+}
+
+std::vector<std::string> split(const std::string& s, char sep) {
+  std::vector<std::string> parts;
+  std::stringstream in(s);
+  for (std::string p; std::getline(in, p, sep);) parts.push_back(p);
+  return parts;
+}
+
+}  // namespace
+
+Axis parse_axis(const std::string& spec) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    throw io::InputError("--set", 0, "",
+                         "'" + spec +
+                             "': expected KEY=VALUES, e.g. "
+                             "control.motor_velocity=20deg/s:140deg/s:5deg/s");
+  Axis axis;
+  axis.key = trim(spec.substr(0, eq));
+  const std::string values = spec.substr(eq + 1);
+  if (values.find(':') != std::string::npos) {
+    const auto parts = split(values, ':');
+    if (parts.size() != 3)
+      throw io::InputError("--set", 0, "", "'" + spec + "': a range is start:stop:step");
+    const auto [start, u0] = split_number(spec, parts[0]);
+    const auto [stop, u1] = split_number(spec, parts[1]);
+    const auto [step, u2] = split_number(spec, parts[2]);
+    const std::string unit = !u0.empty() ? u0 : (!u1.empty() ? u1 : u2);
+    for (const std::string& u : {u0, u1, u2})
+      if (!u.empty() && u != unit)
+        throw io::InputError("--set", 0, "", "'" + spec + "': one unit for start, stop and step");
+    if (!(step > 0.0) || !(stop >= start))
+      throw io::InputError("--set", 0, "", "'" + spec + "': expected start <= stop and step > 0");
+    const double count = std::floor((stop - start) / step + 1e-9) + 1;
+    if (count > 100000) throw io::InputError("--set", 0, "", "'" + spec + "': over 100000 values");
+    for (int i = 0; i < static_cast<int>(count); ++i)
+      axis.values.push_back(format(start + i * step, unit));
+    return axis;
+  }
+  const auto items = split(values, ',');
+  std::vector<std::pair<double, std::string>> parsed;
+  for (const std::string& item : items) parsed.push_back(split_number(spec, item));
+  // "3,6,9deg": a unit on the last item only applies to all.
+  const std::string last_unit = parsed.back().second;
+  bool only_last = !last_unit.empty();
+  for (std::size_t i = 0; i + 1 < parsed.size(); ++i)
+    only_last = only_last && parsed[i].second.empty();
+  for (const auto& [v, u] : parsed) axis.values.push_back(format(v, only_last ? last_unit : u));
+  return axis;
+}
+
+std::vector<Point> expand(const std::string& problem_text, const std::string& source,
+                          const std::vector<Axis>& axes) {
+  std::vector<Point> points;
+  std::vector<std::size_t> index(axes.size(), 0);
+  for (;;) {
+    YAML::Node root = YAML::Load(problem_text);
+    Point point;
+    std::string label;
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      YAML::Node node = root;
+      for (const std::string& part : split(axes[a].key, '.')) {
+        if (!node.IsMap() && node.IsDefined() && !node.IsNull())
+          throw io::InputError(source, 0, axes[a].key,
+                               "--set names a key inside a value that is not a map");
+        YAML::Node child = node[part];
+        node.reset(child);
+      }
+      node = axes[a].values[index[a]];
+      point.values.push_back(axes[a].values[index[a]]);
+      label += (label.empty() ? "" : ", ") + axes[a].key + "=" + axes[a].values[index[a]];
+    }
+    YAML::Emitter out;
+    out << root;
+    point.problem = io::parse_problem(out.c_str(), source + " [" + label + "]");
+    point.problem.source = source;
+    points.push_back(std::move(point));
+    std::size_t a = 0;  // odometer over the axes, last axis fastest
+    for (a = axes.size(); a-- > 0;) {
+      if (++index[a] < axes[a].values.size()) break;
+      index[a] = 0;
+    }
+    if (a == static_cast<std::size_t>(-1) || axes.empty()) break;
+  }
+  return points;
+}
+
+std::vector<Row> run(const std::vector<Point>& points,
+                     const std::function<void(int, int)>& progress) {
+  std::vector<Row> rows(points.size());
+  std::mutex lock;
+  int done = 0;
+  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+    Row row;
+    row.values = points[i].values;
+    try {
+      row.solution = solve::solve(points[i].problem);
+    } catch (const std::exception& e) {  // a sweep records failures, it never aborts on one
+      row.solution = ocp::Solution{};
+      row.solution.message = e.what();
+    }
+    row.speed_gain = row.solution.speed_gain(points[i].problem);
+    rows[i] = std::move(row);
+    const std::lock_guard<std::mutex> guard(lock);
+    ++done;
+    if (progress) progress(done, static_cast<int>(points.size()));
+  });
+  return rows;
+}
+
+std::string to_csv(const std::vector<Axis>& axes, const std::vector<Row>& rows) {
+  std::ostringstream out;
+  for (const Axis& a : axes) out << a.key << ',';
+  out << "status,method,objective,objective_deg_s,speed_gain,final_time,switches,switch_times,"
+         "max_abs_deflection,deflection_excess,solve_time_s,iterations,message\n";
+  char buf[40];
+  auto num = [&](double v) {
+    std::snprintf(buf, sizeof buf, "%.12g", v);
+    return std::string(buf);
+  };
+  for (const Row& r : rows) {
+    for (const std::string& v : r.values) out << v << ',';
+    const ocp::Solution& s = r.solution;
+    std::string times;
+    for (double t : s.switch_times) times += (times.empty() ? "" : " ") + num(t);
+    std::string message = s.message;
+    for (char& ch : message)
+      if (ch == '"' || ch == '\n') ch = '\'';
+    out << ocp::to_string(s.status) << ',' << s.method << ',' << num(s.objective) << ','
+        << num(s.objective * 180.0 / std::numbers::pi) << ',' << num(r.speed_gain) << ','
+        << num(s.final_time) << ',' << s.switch_times.size() << ',' << times << ','
+        << num(s.max_abs_deflection) << ','
+        << num(std::isfinite(s.deflection_excess) ? s.deflection_excess : std::nan("")) << ','
+        << num(s.solve_time_s) << ',' << s.iterations << ",\"" << message << "\"\n";
+  }
+  return out.str();
+}
+
+}  // namespace vsaopt::sweep

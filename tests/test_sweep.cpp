@@ -1,0 +1,79 @@
+// Sweeps: value syntax, grid expansion through the loader, parallel runs that record failures.
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/sweep/sweep.hpp"
+
+namespace vsaopt::sweep {
+namespace {
+
+TEST(Sweep, ListsAndRangesKeepTheirUnits) {
+  const Axis a = parse_axis("joint.spring.sigma=3,6,9deg");
+  EXPECT_EQ(a.key, "joint.spring.sigma");
+  EXPECT_EQ(a.values, (std::vector<std::string>{"3 deg", "6 deg", "9 deg"}));
+  const Axis r = parse_axis("control.motor_velocity=20deg/s:140deg/s:40deg/s");
+  EXPECT_EQ(r.values, (std::vector<std::string>{"20 deg/s", "60 deg/s", "100 deg/s", "140 deg/s"}));
+  EXPECT_EQ(parse_axis("horizon.final_time=0.1:0.3:0.1").values.size(), 3u);  // stop included
+  EXPECT_EQ(parse_axis("x=1 rad,2 deg").values, (std::vector<std::string>{"1 rad", "2 deg"}));
+}
+
+TEST(Sweep, BadSpecificationsAreInputErrors) {
+  for (const char* bad :
+       {"no_equals", "=1,2", "k=", "k=a,b", "k=1:2", "k=2:1:0.5", "k=1:2:0", "k=1deg:2rad:1deg"})
+    EXPECT_THROW(parse_axis(bad), io::InputError) << bad;
+}
+
+const std::string kQaThrow =
+    "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
+    "horizon: {final_time: 0.38}\nsolver: {switches: 1}\nsimulation: {samples: 11}\n";
+
+TEST(Sweep, GridPointsAreValidatedProblems) {
+  const auto points = expand(kQaThrow, "qa.yaml",
+                             {parse_axis("control.motor_velocity=40,80deg/s"),
+                              parse_axis("joint.spring.sigma=3,9,15deg")});
+  ASSERT_EQ(points.size(), 6u);
+  EXPECT_EQ(points[0].values, (std::vector<std::string>{"40 deg/s", "3 deg"}));
+  EXPECT_EQ(points[5].values, (std::vector<std::string>{"80 deg/s", "15 deg"}));
+  EXPECT_DOUBLE_EQ(points[5].problem.motor_velocity.max, 80 * std::numbers::pi / 180);
+  EXPECT_DOUBLE_EQ(points[5].problem.joint.spring.sigma, 15 * std::numbers::pi / 180);
+  EXPECT_THROW(expand(kQaThrow, "qa.yaml", {parse_axis("horizon.final_time=0.3,-1")}),
+               io::InputError);
+  EXPECT_THROW(expand(kQaThrow, "qa.yaml", {parse_axis("joint.spring.sigmaa=3deg")}),
+               io::InputError);
+}
+
+TEST(Sweep, FailedPointsAreRowsNotAborts) {
+  const auto points = expand(kQaThrow, "qa.yaml", {parse_axis("simulation.max_steps=10,200000")});
+  const auto rows = run(points);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].solution.status, ocp::Status::failed);
+  EXPECT_TRUE(std::isnan(rows[0].solution.objective));
+  EXPECT_EQ(rows[1].solution.status, ocp::Status::converged) << rows[1].solution.message;
+  EXPECT_GT(rows[1].speed_gain, 2.5);
+  const std::string csv = to_csv({parse_axis("simulation.max_steps=10,200000")}, rows);
+  std::istringstream in(csv);
+  std::string header, first;
+  std::getline(in, header);
+  std::getline(in, first);
+  EXPECT_EQ(header.rfind("simulation.max_steps,status,method,objective,", 0), 0u) << header;
+  EXPECT_EQ(first.rfind("10,failed,", 0), 0u) << first;
+}
+
+// Parallel and serial give the same numbers: the points share nothing.
+TEST(Sweep, ParallelRunsMatchOneByOne) {
+  const auto axis = parse_axis("control.motor_velocity=50,60,70,80deg/s");
+  const auto points = expand(kQaThrow, "qa.yaml", {axis});
+  const auto together = run(points);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto alone = run({points[i]});
+    EXPECT_EQ(alone[0].solution.objective, together[i].solution.objective) << i;
+  }
+}
+
+}  // namespace
+}  // namespace vsaopt::sweep
