@@ -230,6 +230,11 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
   if (sol.status == ocp::Status::failed) return sol;
   sol.status = status;
   if (!message.empty()) sol.message = message;
+  const double v = std::max(std::abs(p.motor_velocity.min), std::abs(p.motor_velocity.max));
+  if (sol.status == ocp::Status::converged && sol.objective < v)
+    sol.message = "the best command with " + std::to_string(switches) +
+                  " switches does not even reach the motor velocity within the deflection "
+                  "limit (outside the joint's velocity window?)";
   if (sol.deflection_excess > 10 * o.constraint_tolerance) {
     sol.status = ocp::Status::infeasible;
     sol.message = "the best command found exceeds the deflection limit by " +
