@@ -4,6 +4,7 @@ add_library(vsaopt SHARED
   model/spring.cpp
   model/joint_model.cpp
   model/presets.cpp
+  model/stiffness_law.cpp
   sim/control_schedule.cpp
   sim/trajectory.cpp
   sim/exact_propagator.cpp
@@ -21,6 +22,7 @@ add_library(vsaopt SHARED
   pmp/closed_forms.cpp
   sto/sensitivity.cpp
   sto/switching_time.cpp
+  sto/stiffness_adjustment.cpp
   solve/solve.cpp
   sweep/sweep.cpp
   repro/figures.cpp

@@ -31,6 +31,7 @@ vsaopt_test(test_section3_claims)
 vsaopt_test(test_sto_gradients)
 vsaopt_test(test_sto)
 vsaopt_test(test_sweep)
+vsaopt_test(test_stiffness_adjustment)
 vsaopt_test(test_figures)
 # A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
