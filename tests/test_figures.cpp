@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 
 #include "vsaopt/repro/figures.hpp"
 
@@ -51,7 +52,54 @@ TEST(Figures, Fig4Pt1IsFirstOrderAndTorqueFeedbackBarelyMatters) {
   EXPECT_GT(max_jtf_effect, 0.0);
 }
 
-TEST(Figures, UnknownFigureIsRejected) { EXPECT_THROW(figure(99), std::invalid_argument); }
+TEST(Figures, UnknownFigureIsRejected) { EXPECT_THROW(figure("99"), std::invalid_argument); }
+
+}  // namespace
+}  // namespace vsaopt::repro
+
+namespace vsaopt::repro {
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+double column_max_abs(const FigureData& f, const std::string& name) {
+  const int c = column(f, name);
+  double m = 0.0;
+  for (const auto& row : f.rows) m = std::max(m, std::abs(row[static_cast<std::size_t>(c)]));
+  return m;
+}
+
+// Fig. 9: both throws keep φ ≤ σ and end about twice as fast as the motor (the paper: "at final
+// time the velocity is approximately twice the motor velocity").
+TEST(Figures, Fig9ThrowsStayWithinTheLimitAndDoubleTheMotorVelocity) {
+  const FigureData f = figure_9();
+  EXPECT_LE(column_max_abs(f, "phi_a"), 3 * kDeg + 1e-9);
+  EXPECT_LE(column_max_abs(f, "phi_b"), 11 * kDeg + 1e-9);
+  const auto& last = f.rows.back();
+  const double gain_a = last[static_cast<std::size_t>(column(f, "q_dot_a"))] / (60 * kDeg);
+  const double gain_b = last[static_cast<std::size_t>(column(f, "q_dot_b"))] / (100 * kDeg);
+  EXPECT_GT(gain_a, 1.7);
+  EXPECT_LT(gain_a, 2.5);
+  EXPECT_GT(gain_b, 1.7);
+  EXPECT_LT(gain_b, 2.5);
+}
+
+// Fig. 10/11/A.1: the adjusted throw is faster, its σ follows φ during release, and λ* ends at 1/M.
+TEST(Figures, Fig10To11AndA1DescribeOneAdjustmentExperiment) {
+  const FigureData f10 = figure_10();
+  const auto& last = f10.rows.back();
+  EXPECT_GT(last[static_cast<std::size_t>(column(f10, "q_dot_adjusted"))],
+            1.2 * last[static_cast<std::size_t>(column(f10, "q_dot_constant"))]);
+  const FigureData f11 = figure_11();
+  EXPECT_LE(column_max_abs(f11, "phi_constant"), 9 * kDeg + 1e-9);
+  for (const auto& row : f11.rows) {
+    EXPECT_LE(row[static_cast<std::size_t>(column(f11, "phi_adjusted"))],
+              row[static_cast<std::size_t>(column(f11, "sigma_adjusted"))] + 1e-9);
+  }
+  const FigureData a1 = figure_a1();
+  EXPECT_NEAR(a1.rows.back()[static_cast<std::size_t>(column(a1, "lambda_star"))], 1.0 / 1.2,
+              1e-12);
+}
 
 }  // namespace
 }  // namespace vsaopt::repro

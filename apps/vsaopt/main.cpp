@@ -202,17 +202,16 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
   return ok == static_cast<int>(rows.size()) ? 0 : kExitFailed;
 }
 
-int run_figure(int number, const std::string& out_dir) {
-  const auto known = repro::figure_numbers();
-  if (std::find(known.begin(), known.end(), number) == known.end()) {
+int run_figure(const std::string& name, const std::string& out_dir) {
+  const auto known = repro::figure_names();
+  if (std::find(known.begin(), known.end(), name) == known.end()) {
     std::string list;
-    for (int n : known) list += (list.empty() ? "" : ", ") + std::to_string(n);
-    throw io::InputError(
-        "figure", 0, "",
-        "no data for figure " + std::to_string(number) + " yet; available: " + list);
+    for (const std::string& n : known) list += (list.empty() ? "" : ", ") + n;
+    throw io::InputError("figure", 0, "",
+                         "no data for figure " + name + " yet; available: " + list);
   }
-  std::cerr << "vsaopt figure: computing Fig. " << number << " ...\n";
-  const repro::FigureData f = repro::figure(number);
+  std::cerr << "vsaopt figure: computing Fig. " << name << " ...\n";
+  const repro::FigureData f = repro::figure(name);
   io::write_files_atomically(out_dir, {{f.file_name, f.to_csv()}});
   std::cout << f.caption << "\n  wrote " << out_dir << "/" << f.file_name << " (" << f.rows.size()
             << " rows)\n";
@@ -264,11 +263,11 @@ int main(int argc, char** argv) {
       ->type_name("DIR")
       ->capture_default_str();
 
-  int figure_number = 0;
+  std::string figure_name;
   std::string figure_out = "out/figures";
   CLI::App* figure =
       app.add_subcommand("figure", "Write the data (CSV) of one of the paper's figures");
-  figure->add_option("N", figure_number, "Figure number (3 or 4 so far)")->required();
+  figure->add_option("N", figure_name, "Figure: 3, 4, 9, 10, 11 or A1")->required();
   figure->add_option("--out", figure_out, "Output folder")->type_name("DIR")->capture_default_str();
 
   try {
@@ -288,7 +287,7 @@ int main(int argc, char** argv) {
     if (check->parsed()) return run_check(file);
     if (simulate->parsed()) return run_simulate(file, sim_flags, out);
     if (solve->parsed()) return run_solve(file, out);
-    if (figure->parsed()) return run_figure(figure_number, figure_out);
+    if (figure->parsed()) return run_figure(figure_name, figure_out);
     if (sweep_cmd->parsed()) return run_sweep(file, sweep_sets, sweep_out);
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';

@@ -1,11 +1,14 @@
 #include "vsaopt/repro/figures.hpp"
 
 #include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/sim/simulate.hpp"
+#include "vsaopt/sto/stiffness_adjustment.hpp"
+#include "vsaopt/sto/switching_time.hpp"
 
 namespace vsaopt::repro {
 
@@ -83,17 +86,128 @@ FigureData figure_4() {
   return f;
 }
 
-std::vector<int> figure_numbers() { return {3, 4}; }
+namespace {
 
-FigureData figure(int number) {
-  switch (number) {
-    case 3:
-      return figure_3();
-    case 4:
-      return figure_4();
-    default:
-      throw std::invalid_argument("no figure " + std::to_string(number));
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+ocp::Problem qa_throw(double v_deg_s, double sigma_deg) {
+  ocp::Problem p;
+  p.source = "preset qa_joint";
+  p.joint = model::qa_joint_preset();
+  p.joint.spring.sigma = sigma_deg * kDeg;
+  p.motor_velocity = {-v_deg_s * kDeg, v_deg_s * kDeg};
+  p.final_time_range = model::Range{0.15, 0.8};
+  p.final_time = 0.8;
+  p.simulation.samples = 601;
+  return p;
+}
+
+ocp::Solution best_throw(const ocp::Problem& p) {
+  sto::StoOptions o;
+  o.switches = 1;
+  ocp::Solution s = sto::solve_switching_time(p, o);
+  if (s.status != ocp::Status::converged)
+    throw std::runtime_error("QA throw: " + std::string(ocp::to_string(s.status)) + " " +
+                             s.message);
+  return s;
+}
+
+/// The σ = 9°, 100°/s throw with and without (47), the data of Fig. 10, 11 and A.1.
+sto::AdjustmentResult adjustment_experiment() {
+  const ocp::Problem p = qa_throw(100.0, 9.0);
+  const ocp::Solution constant = best_throw(p);
+  ocp::Problem q = p;
+  q.final_time_range.reset();
+  q.final_time = constant.final_time;
+  q.joint.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
+  sto::AdjustmentResult r =
+      sto::stiffness_adjustment(q, constant.switch_times, constant.first_level, 0.0, 601);
+  if (!r.ok) throw std::runtime_error("stiffness adjustment: " + r.message);
+  return r;
+}
+
+}  // namespace
+
+FigureData figure_9() {
+  FigureData f;
+  f.file_name = "fig09.csv";
+  f.caption = "Fig. 9: QA throws, 60 deg/s at sigma 3 deg (a) and 100 deg/s at sigma 11 deg (b)";
+  f.columns = {"t_a", "q_dot_a", "phi_a", "tau_j_a", "t_b", "q_dot_b", "phi_b", "tau_j_b"};
+  const ocp::Problem pa = qa_throw(60.0, 3.0), pb = qa_throw(100.0, 11.0);
+  const ocp::Solution a = best_throw(pa), b = best_throw(pb);
+  const model::JointModel ma = pa.model(), mb = pb.model();
+  for (int j = 0; j < a.trajectory.size(); ++j) {
+    const model::Vector xa = a.trajectory.x.row(j).transpose(),
+                        ua = a.trajectory.u.row(j).transpose();
+    const model::Vector xb = b.trajectory.x.row(j).transpose(),
+                        ub = b.trajectory.u.row(j).transpose();
+    f.rows.push_back({a.trajectory.t[static_cast<std::size_t>(j)], xa[ma.q_dot_index()],
+                      ma.deflection(xa), ma.joint_torque(xa, ua, ma.mode_at(xa, ua)),
+                      b.trajectory.t[static_cast<std::size_t>(j)], xb[mb.q_dot_index()],
+                      mb.deflection(xb), mb.joint_torque(xb, ub, mb.mode_at(xb, ub))});
   }
+  return f;
+}
+
+FigureData figure_10() {
+  const sto::AdjustmentResult r = adjustment_experiment();
+  FigureData f;
+  f.file_name = "fig10.csv";
+  f.caption =
+      "Fig. 10: link velocity with and without stiffness adjustment (sigma 9 deg, 100 deg/s)";
+  f.columns = {"t_constant", "q_dot_constant", "t_adjusted", "q_dot_adjusted"};
+  const int n = std::min(r.constant.size(), r.adjusted.size());
+  for (int j = 0; j < n; ++j)
+    f.rows.push_back({r.constant.t[static_cast<std::size_t>(j)], r.constant.x(j, 4),
+                      r.adjusted.t[static_cast<std::size_t>(j)], r.adjusted.x(j, 4)});
+  return f;
+}
+
+FigureData figure_11() {
+  const sto::AdjustmentResult r = adjustment_experiment();
+  const model::JointModel m(model::qa_joint_preset());
+  model::JointParams adjustable = model::qa_joint_preset();
+  adjustable.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
+  const model::JointModel ma(adjustable);
+  FigureData f;
+  f.file_name = "fig11.csv";
+  f.caption = "Fig. 11: deflection, joint torque and sigma with and without adjustment";
+  f.columns = {"t_constant",   "phi_constant",   "tau_j_constant", "t_adjusted",
+               "phi_adjusted", "tau_j_adjusted", "sigma_adjusted"};
+  const int n = std::min(r.constant.size(), r.adjusted.size());
+  for (int j = 0; j < n; ++j) {
+    const model::Vector xc = r.constant.x.row(j).transpose();
+    const model::Vector uc = r.constant.u.row(j).transpose().head(1);
+    const model::Vector xa = r.adjusted.x.row(j).transpose(), ua = r.adjusted.u.row(j).transpose();
+    f.rows.push_back({r.constant.t[static_cast<std::size_t>(j)], m.deflection(xc),
+                      m.joint_torque(xc, uc, m.mode_at(xc, uc)),
+                      r.adjusted.t[static_cast<std::size_t>(j)], ma.deflection(xa),
+                      ma.joint_torque(xa, ua, ma.mode_at(xa, ua)), ua[1]});
+  }
+  return f;
+}
+
+FigureData figure_a1() {
+  const sto::AdjustmentResult r = adjustment_experiment();
+  FigureData f;
+  f.file_name = "figA1.csv";
+  f.caption = "Fig. A.1: lambda* = lambda_q_dot/M - lambda_theta_dot/B during the adjustment";
+  f.columns = {"t", "lambda_star", "dH_dsigma"};
+  for (std::size_t k = 0; k < r.check_t.size(); ++k)
+    f.rows.push_back({r.check_t[k], r.lambda_star[k], r.dh_dsigma[k]});
+  return f;
+}
+
+std::vector<std::string> figure_names() { return {"3", "4", "9", "10", "11", "A1"}; }
+
+FigureData figure(const std::string& name) {
+  if (name == "3") return figure_3();
+  if (name == "4") return figure_4();
+  if (name == "9") return figure_9();
+  if (name == "10") return figure_10();
+  if (name == "11") return figure_11();
+  if (name == "A1" || name == "a1") return figure_a1();
+  throw std::invalid_argument("no figure " + name);
 }
 
 }  // namespace vsaopt::repro

@@ -27,9 +27,24 @@ FigureData figure_3();
 /// compares the three models' switching lag, and what its conclusions discuss.)
 FigureData figure_4();
 
-/// The figures `vsaopt figure N` knows, by number.
-std::vector<int> figure_numbers();
-/// Throws std::invalid_argument for an unknown number.
-FigureData figure(int number);
+/// Fig. 9: the QA-joint's one-back-swing throw (t_f free in [0.15, 0.8] s, φ ≤ σ) at
+/// θ̇_d = 60°/s, σ = 3° (columns *_a) and 100°/s, σ = 11° (*_b): link velocity, deflection,
+/// joint torque over time.
+FigureData figure_9();
+
+/// Fig. 10: link velocity at σ = 9° (preset), 100°/s, with and without the stiffness law (47)
+/// (ideal stiffness actuator), each released at its best instant.
+FigureData figure_10();
+
+/// Fig. 11: deflection, joint torque and σ for the same two throws.
+FigureData figure_11();
+
+/// Fig. A.1: λ* = λ_q̇/M − λ_θ̇/B and ∂H/∂σ over [t_b, t_release] of the adjusted throw.
+FigureData figure_a1();
+
+/// The figures `vsaopt figure N` knows: "3", "4", "9", "10", "11", "A1".
+std::vector<std::string> figure_names();
+/// Throws std::invalid_argument for an unknown name.
+FigureData figure(const std::string& name);
 
 }  // namespace vsaopt::repro
