@@ -23,6 +23,7 @@ add_library(vsaopt SHARED
   sto/sensitivity.cpp
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp
+  sto/velocity_window.cpp
   solve/solve.cpp
   sweep/sweep.cpp
   repro/figures.cpp

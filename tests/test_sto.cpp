@@ -9,6 +9,7 @@
 #include "support/joint_variants.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/sto/switching_time.hpp"
+#include "vsaopt/sto/velocity_window.hpp"
 
 namespace vsaopt {
 namespace {
@@ -109,6 +110,19 @@ TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
   const ocp::Solution sa = sto::solve_switching_time(p, automatic);
   EXPECT_GE(sa.objective, s1.objective - 1e-9);
   EXPECT_LE(sa.deflection_excess, 1e-8);
+}
+
+// Sec. 6.1's velocity window for σ = 9° with t_f free: the 5°/s grid of the sweep puts the
+// limit first reached between 35 and 40°/s and last kept between 105 and 110°/s.
+TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {
+  ocp::Problem p = qa_throw(65.0, 0.8);
+  p.final_time_range = model::Range{0.15, 0.8};
+  const sto::VelocityWindow w = sto::velocity_window(p, 10 * kDeg, 200 * kDeg, 1 * kDeg);
+  ASSERT_TRUE(w.ok) << w.message;
+  EXPECT_GT(w.v_min, 35 * kDeg);
+  EXPECT_LT(w.v_min, 40 * kDeg);
+  EXPECT_GT(w.v_max, 105 * kDeg);
+  EXPECT_LT(w.v_max, 110 * kDeg);
 }
 
 TEST(Sto, FailedSimulationsBecomeAStatus) {

@@ -2,4 +2,4 @@ add_executable(vsaopt_cli main.cpp)
 set_target_properties(vsaopt_cli PROPERTIES OUTPUT_NAME vsaopt
                                             RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_compile_options(vsaopt_cli PRIVATE ${VSAOPT_WARNINGS})
-target_link_libraries(vsaopt_cli PRIVATE vsaopt CLI11::CLI11)
+target_link_libraries(vsaopt_cli PRIVATE vsaopt CLI11::CLI11 nlohmann_json::nlohmann_json)

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 
@@ -24,6 +25,7 @@
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
 #include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sto/velocity_window.hpp"
 #include "vsaopt/sweep/sweep.hpp"
 
 namespace {
@@ -202,6 +204,50 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
   return ok == static_cast<int>(rows.size()) ? 0 : kExitFailed;
 }
 
+int run_window(const std::string& file, const std::string& from, const std::string& to,
+               const std::string& resolution, bool json) {
+  const ocp::Problem problem = io::load_problem(file);
+  auto velocity = [](const std::string& flag, const std::string& text) {
+    const auto v = io::parse_quantity(text, io::Dimension::angular_velocity);
+    if (!v || !(*v > 0.0))
+      throw io::InputError(flag, 0, "", "expected a positive angular velocity, got '" + text + "'");
+    return *v;
+  };
+  const double lo = velocity("--from", from), hi = velocity("--to", to);
+  const double res = velocity("--resolution", resolution);
+  if (!(lo < hi)) throw io::InputError("--from", 0, "", "expected --from below --to");
+  std::cerr << "vsaopt window: bisecting one-back-swing throws between " << from << " and " << to
+            << " ...\n";
+  const auto start = std::chrono::steady_clock::now();
+  const sto::VelocityWindow w = sto::velocity_window(problem, lo, hi, res);
+  const double secs =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  constexpr double kDegPerRad = 180.0 / 3.14159265358979323846;
+  if (json) {
+    const nlohmann::json j = {{"problem", problem.source},
+                              {"ok", w.ok},
+                              {"v_min", w.v_min},
+                              {"v_max", w.v_max},
+                              {"v_min_deg_s", w.v_min * kDegPerRad},
+                              {"v_max_deg_s", w.v_max * kDegPerRad},
+                              {"solves", w.solves},
+                              {"time_s", secs},
+                              {"message", w.message},
+                              {"units", {{"v_min", "rad/s"}, {"v_max", "rad/s"}}}};
+    std::cout << j.dump(2) << '\n';
+  } else if (w.ok) {
+    std::printf("  velocity window  %.4g to %.4g deg/s  (%.6g to %.6g rad/s)\n",
+                w.v_min * kDegPerRad, w.v_max * kDegPerRad, w.v_min, w.v_max);
+    std::printf(
+        "  meaning          below: one back-swing does not reach the deflection limit;\n"
+        "                   above: no one-back-swing throw keeps it\n");
+    std::printf("  solves           %d throws in %.3g s\n", w.solves, secs);
+  } else {
+    std::cout << "  no window: " << w.message << '\n';
+  }
+  return w.ok ? 0 : kExitFailed;
+}
+
 int run_figure(const std::string& name, const std::string& out_dir) {
   const auto known = repro::figure_names();
   if (std::find(known.begin(), known.end(), name) == known.end()) {
@@ -263,6 +309,17 @@ int main(int argc, char** argv) {
       ->type_name("DIR")
       ->capture_default_str();
 
+  std::string window_from = "5 deg/s", window_to = "300 deg/s", window_resolution = "0.5 deg/s";
+  bool window_json = false;
+  CLI::App* window = app.add_subcommand(
+      "window", "Motor velocities at which one back-swing reaches and keeps the deflection limit");
+  window->add_option("FILE", file, "Problem file (YAML); its t_f or t_f range is used")->required();
+  window->add_option("--from", window_from, "Lowest velocity tried")->capture_default_str();
+  window->add_option("--to", window_to, "Highest velocity tried")->capture_default_str();
+  window->add_option("--resolution", window_resolution, "Bisection resolution")
+      ->capture_default_str();
+  window->add_flag("--json", window_json, "Print one JSON object");
+
   std::string figure_name;
   std::string figure_out = "out/figures";
   CLI::App* figure =
@@ -289,6 +346,8 @@ int main(int argc, char** argv) {
     if (solve->parsed()) return run_solve(file, out);
     if (figure->parsed()) return run_figure(figure_name, figure_out);
     if (sweep_cmd->parsed()) return run_sweep(file, sweep_sets, sweep_out);
+    if (window->parsed())
+      return run_window(file, window_from, window_to, window_resolution, window_json);
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;

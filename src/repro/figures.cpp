@@ -1,5 +1,6 @@
 #include "vsaopt/repro/figures.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <stdexcept>
@@ -9,6 +10,7 @@
 #include "vsaopt/sim/simulate.hpp"
 #include "vsaopt/sto/stiffness_adjustment.hpp"
 #include "vsaopt/sto/switching_time.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::repro {
 
@@ -128,6 +130,48 @@ sto::AdjustmentResult adjustment_experiment() {
 
 }  // namespace
 
+namespace {
+
+/// The Fig. 7/8 grid, solved in parallel; `gain` selects speed gain (Fig. 8) or q̇ in deg/s.
+FigureData velocity_grid(double step_deg_s, bool gain) {
+  const std::vector<double> sigmas{3, 6, 9, 12, 15};
+  std::vector<double> velocities;
+  for (double v = 20.0; v <= 140.0 + 1e-9; v += step_deg_s) velocities.push_back(v);
+  std::vector<sweep::Point> points;
+  for (double v : velocities)
+    for (double s : sigmas) {
+      sweep::Point pt;
+      pt.problem = qa_throw(v, s);
+      pt.problem.solver.switches = 1;
+      pt.problem.simulation.samples = 11;
+      points.push_back(std::move(pt));
+    }
+  const std::vector<sweep::Row> rows = sweep::run(points);
+  FigureData f;
+  f.file_name = gain ? "fig08.csv" : "fig07.csv";
+  f.caption = gain ? "Fig. 8: speed gain over motor velocity, sigma = 3 ... 15 deg"
+                   : "Fig. 7: final link velocity over motor velocity, sigma = 3 ... 15 deg";
+  f.columns = {"motor_velocity_deg_s"};
+  for (double s : sigmas)
+    f.columns.push_back((gain ? "gain_sigma_" : "q_dot_deg_s_sigma_") + std::to_string(int(s)));
+  for (std::size_t i = 0; i < velocities.size(); ++i) {
+    std::vector<double> row{velocities[i]};
+    for (std::size_t k = 0; k < sigmas.size(); ++k) {
+      const sweep::Row& r = rows[i * sigmas.size() + k];
+      const bool usable = r.solution.status == ocp::Status::converged && r.speed_gain >= 1.0;
+      const double value = gain ? r.speed_gain : r.solution.objective / kDeg;
+      row.push_back(usable ? value : std::nan(""));
+    }
+    f.rows.push_back(std::move(row));
+  }
+  return f;
+}
+
+}  // namespace
+
+FigureData figure_7(double step_deg_s) { return velocity_grid(step_deg_s, false); }
+FigureData figure_8(double step_deg_s) { return velocity_grid(step_deg_s, true); }
+
 FigureData figure_9() {
   FigureData f;
   f.file_name = "fig09.csv";
@@ -198,11 +242,13 @@ FigureData figure_a1() {
   return f;
 }
 
-std::vector<std::string> figure_names() { return {"3", "4", "9", "10", "11", "A1"}; }
+std::vector<std::string> figure_names() { return {"3", "4", "7", "8", "9", "10", "11", "A1"}; }
 
 FigureData figure(const std::string& name) {
   if (name == "3") return figure_3();
   if (name == "4") return figure_4();
+  if (name == "7") return figure_7();
+  if (name == "8") return figure_8();
   if (name == "9") return figure_9();
   if (name == "10") return figure_10();
   if (name == "11") return figure_11();

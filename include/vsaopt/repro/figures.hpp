@@ -27,6 +27,13 @@ FigureData figure_3();
 /// compares the three models' switching lag, and what its conclusions discuss.)
 FigureData figure_4();
 
+/// Fig. 7 and 8: final link velocity (7) and speed gain (8) over the motor velocity for
+/// σ = 3, 6, 9, 12, 15°: the best one-back-swing throw with t_f free in [0.15, 0.8] s and φ ≤ σ,
+/// at motor velocities from 20°/s to 140°/s in steps of `step_deg_s`. NaN where no feasible
+/// throw releases the link faster than the motor (outside the velocity window).
+FigureData figure_7(double step_deg_s = 5.0);
+FigureData figure_8(double step_deg_s = 5.0);
+
 /// Fig. 9: the QA-joint's one-back-swing throw (t_f free in [0.15, 0.8] s, φ ≤ σ) at
 /// θ̇_d = 60°/s, σ = 3° (columns *_a) and 100°/s, σ = 11° (*_b): link velocity, deflection,
 /// joint torque over time.
@@ -42,7 +49,7 @@ FigureData figure_11();
 /// Fig. A.1: λ* = λ_q̇/M − λ_θ̇/B and ∂H/∂σ over [t_b, t_release] of the adjusted throw.
 FigureData figure_a1();
 
-/// The figures `vsaopt figure N` knows: "3", "4", "9", "10", "11", "A1".
+/// The figures `vsaopt figure N` knows: "3", "4", "7", "8", "9", "10", "11", "A1".
 std::vector<std::string> figure_names();
 /// Throws std::invalid_argument for an unknown name.
 FigureData figure(const std::string& name);
