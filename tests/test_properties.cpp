@@ -14,6 +14,7 @@
 #include "vsaopt/sim/exact_propagator.hpp"
 #include "vsaopt/sim/joint_work.hpp"
 #include "vsaopt/sim/simulate.hpp"
+#include "vsaopt/sto/sensitivity.hpp"
 
 namespace vsaopt {
 namespace {
@@ -132,6 +133,33 @@ RC_GTEST_PROP(Properties, LinearOptimumScalesWithVAndGrowsWithFinalTime, ()) {
   p.motor_velocity = {-v, v};
   p.final_time += extra;
   RC_ASSERT(pmp::solve_pmp(p, fast).objective >= base.objective * (1 - 1e-12) - 1e-12);
+}
+
+// Switch-time gradients (forward sensitivities) equal central differences on random linear
+// joints and random commands: exact propagation makes the differences clean (h = 1e-6 s; error
+// ~h^2 times the third derivative plus rounding/h), so 1e-5 of the gradient's scale is tight.
+RC_GTEST_PROP(Properties, SwitchTimeGradientsEqualCentralDifferences, ()) {
+  const model::JointModel m(*linear_joint());
+  const double t_f = *in_range(0.2, 1.2);
+  std::vector<double> tau = *switch_times(t_f);
+  RC_PRE(!tau.empty() && tau.size() <= 6);
+  for (std::size_t k = 0; k + 1 < tau.size(); ++k) RC_PRE(tau[k + 1] - tau[k] > 3e-6);
+  RC_PRE(tau.front() > 3e-6 && tau.back() < t_f - 3e-6);
+  const sto::SwitchingEvaluation e =
+      sto::evaluate_switching(m, tau, sim::Level::upper, -1.0, 1.0, t_f, {});
+  RC_ASSERT(e.ok);
+  const double scale = std::max(1.0, e.gradient.cwiseAbs().maxCoeff());
+  for (std::size_t j = 0; j < tau.size(); ++j) {
+    const double h = 1e-6;
+    std::vector<double> up = tau, down = tau;
+    up[j] += h;
+    down[j] -= h;
+    const double numeric =
+        (sto::evaluate_switching(m, up, sim::Level::upper, -1.0, 1.0, t_f, {}, false).q_dot -
+         sto::evaluate_switching(m, down, sim::Level::upper, -1.0, 1.0, t_f, {}, false).q_dot) /
+        (2 * h);
+    RC_ASSERT(std::abs(e.gradient[static_cast<Eigen::Index>(j)] - numeric) <= 1e-5 * scale);
+  }
 }
 
 RC_GTEST_PROP(Properties, EnergyBalancesOnRandomModels, ()) {
