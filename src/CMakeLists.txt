@@ -20,6 +20,7 @@ add_library(vsaopt SHARED
   pmp/linear_costates.cpp
   pmp/linear_pmp.cpp
   pmp/closed_forms.cpp
+  pmp/costates_along.cpp
   sto/sensitivity.cpp
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp

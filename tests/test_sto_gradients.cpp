@@ -106,6 +106,21 @@ TEST(StoGradients, FinalTimeDerivativesMatchCentralDifferences) {
   }
 }
 
+// Pontryagin's form λ(τ_j)ᵀ(f(u⁻) − f(u⁺)) with λ integrated backwards along the trajectory gives
+// the same gradient as the forward sensitivities — the costate formula, held against the
+// method the optimizer uses. Magnus steps of t_f/2000 per arc are second order: 1e-3 relative.
+TEST(StoGradients, CostateFormEqualsSensitivities) {
+  for (const Case& c : cases()) {
+    const model::JointModel m(c.joint);
+    const auto e = sto::evaluate_switching(m, c.tau, c.first, -c.v, c.v, c.t_f, {});
+    const Vector g = sto::costate_gradient(m, c.tau, c.first, -c.v, c.v, c.t_f, {});
+    const double scale = std::max(1e-3, e.gradient.cwiseAbs().maxCoeff());
+    EXPECT_LT((g - e.gradient).cwiseAbs().maxCoeff() / scale, 1e-3)
+        << c.name << "\n costates      " << g.transpose() << "\n sensitivities "
+        << e.gradient.transpose();
+  }
+}
+
 // At the PMP optimum the gradient of q̇(t_f) with respect to every switch time vanishes
 // (switches sit where s = 0), an independent check that sensitivities and costates agree.
 TEST(StoGradients, VanishAtThePmpOptimum) {

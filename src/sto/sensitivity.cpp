@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "vsaopt/pmp/costates_along.hpp"
+
 namespace vsaopt::sto {
 namespace {
 
@@ -176,6 +178,84 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   out.ok = std::isfinite(out.q_dot) && out.gradient.allFinite();
   if (!out.ok) out.message = "non-finite value or gradient";
   return out;
+}
+
+Vector costate_gradient(const model::JointModel& model, const std::vector<double>& tau,
+                        sim::Level first, double u_min, double u_max, double t_f,
+                        const sim::SimOptions& options, int samples_per_arc) {
+  const int n = model.state_dim();
+  std::vector<double> b{0.0};
+  for (double t : tau) b.push_back(t);
+  b.push_back(t_f);
+  auto level = [&](int k) {
+    const bool upper = (first == sim::Level::upper) == (k % 2 == 0);
+    return level_input(model, upper ? u_max : u_min);
+  };
+  // Each arc on its own grid, so every switch is a sample; rows are concatenated (a switch
+  // appears twice, with the inputs before and after it; the zero-length step between is exact).
+  sim::Trajectory all;
+  std::vector<int> switch_row;
+  Vector x = Vector::Zero(n);
+  std::vector<sim::Trajectory> arcs;
+  int rows = 0;
+  for (std::size_t k = 0; k + 1 < b.size(); ++k) {
+    sim::SimOptions o = options;
+    o.samples = samples_per_arc;
+    const auto control = sim::ControlSchedule::piecewise_constant({0.0, b[k + 1] - b[k]},
+                                                                  {level(static_cast<int>(k))});
+    const sim::SimResult r = sim::simulate(model, x, control, o);
+    if (!r.ok) return Vector::Constant(static_cast<Eigen::Index>(tau.size()), std::nan(""));
+    // The model's kinks (torque saturation) become samples too: a Magnus step across one would
+    // use one branch's Jacobian for both sides, an O(h·K_P/B) error.
+    sim::Trajectory arc;
+    const auto& g = r.trajectory;
+    arc.x.resize(g.size() + static_cast<Eigen::Index>(r.events.size()), n);
+    arc.u.resize(arc.x.rows(), model.input_dim());
+    std::size_t e = 0;
+    int out_row = 0;
+    auto push = [&](double t, const Vector& xs, const Eigen::RowVectorXd& us) {
+      arc.t.push_back(t + b[k]);
+      arc.x.row(out_row) = xs.transpose();
+      arc.u.row(out_row) = us;
+      ++out_row;
+    };
+    for (int j = 0; j < g.size(); ++j) {
+      for (; e < r.events.size() && r.events[e].t < g.t[static_cast<std::size_t>(j)]; ++e)
+        push(r.events[e].t, r.events[e].x, g.u.row(j));
+      push(g.t[static_cast<std::size_t>(j)], g.x.row(j).transpose(), g.u.row(j));
+    }
+    arc.x.conservativeResize(out_row, n);
+    arc.u.conservativeResize(out_row, model.input_dim());
+    rows += out_row;
+    arcs.push_back(std::move(arc));
+    x = r.x_final;
+  }
+  all.t.reserve(static_cast<std::size_t>(rows));
+  all.x.resize(rows, n);
+  all.u.resize(rows, model.input_dim());
+  int row = 0;
+  for (const sim::Trajectory& a : arcs) {
+    for (int j = 0; j < a.size(); ++j, ++row) {
+      all.t.push_back(a.t[static_cast<std::size_t>(j)]);
+      all.x.row(row) = a.x.row(j);
+      all.u.row(row) = a.u.row(j);
+    }
+    switch_row.push_back(row - 1);  // the last row of each arc is the switch (or t_f)
+  }
+  Vector c = Vector::Zero(n);
+  c[model.q_dot_index()] = 1.0;
+  const Matrix lambda = pmp::costates_along(model, all, 0, rows - 1, c);
+  Vector g(static_cast<Eigen::Index>(tau.size()));
+  Vector f_before(n), f_after(n);
+  for (std::size_t j = 0; j < tau.size(); ++j) {
+    const int r = switch_row[j];
+    const Vector xs = all.x.row(r).transpose();
+    const Vector ub = level(static_cast<int>(j)), ua = level(static_cast<int>(j) + 1);
+    model.f(xs, ub, model.mode_at(xs, ub), f_before);
+    model.f(xs, ua, model.mode_at(xs, ua), f_after);
+    g[static_cast<Eigen::Index>(j)] = lambda.row(r).dot(f_before - f_after);
+  }
+  return g;
 }
 
 }  // namespace vsaopt::sto

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <unsupported/Eigen/MatrixFunctions>
 
 #include "vsaopt/model/stiffness_law.hpp"
+#include "vsaopt/pmp/costates_along.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::sto {
@@ -12,27 +12,6 @@ namespace {
 
 using model::Matrix;
 using model::Vector;
-
-/// Costates of `m` along the samples (t_k, x_k, u_k), k = first … last, backwards from
-/// λ(t_last) = c: λ_k = exp(A_{k+½}ᵀ h) λ_{k+1}, A at the mid state (a second-order Magnus step,
-/// stable for the stiff motor modes where explicit Runge–Kutta would need tiny steps).
-Matrix costates_along(const model::JointModel& m, const sim::Trajectory& tr, int first, int last,
-                      const Vector& c) {
-  const int n = m.state_dim();
-  Matrix lambda(last - first + 1, n);
-  Vector l = c;
-  lambda.row(last - first) = l.transpose();
-  Matrix fx(n, n), fu(n, m.input_dim());
-  for (int k = last - 1; k >= first; --k) {
-    const Vector x = 0.5 * (tr.x.row(k) + tr.x.row(k + 1)).transpose();
-    const Vector u = 0.5 * (tr.u.row(k) + tr.u.row(k + 1)).transpose();
-    m.jacobians(x, u, m.mode_at(x, u), fx, fu);
-    const double h = tr.t[static_cast<std::size_t>(k) + 1] - tr.t[static_cast<std::size_t>(k)];
-    l = (fx.transpose() * h).exp() * l;
-    lambda.row(k - first) = l.transpose();
-  }
-  return lambda;
-}
 
 }  // namespace
 
@@ -157,7 +136,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   Vector c = Vector::Zero(5);
   c[m.q_dot_index()] = 1.0;
   const int last = out.adjusted.size() - 1;
-  out.check_costates = costates_along(m, out.adjusted, first_check, last, c);
+  out.check_costates = pmp::costates_along(m, out.adjusted, first_check, last, c);
   const double M = problem.joint.link_inertia, B = problem.joint.motor.inertia;
   Matrix fx(5, 5), fu(5, 2);
   out.lambda_star_min = std::numeric_limits<double>::infinity();

@@ -46,4 +46,13 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        double u_min, double u_max, double t_f,
                                        const sim::SimOptions& options, bool with_gradients = true);
 
+/// The costate form of the same gradient, as Pontryagin's principle writes it:
+/// ∂q̇(t_f)/∂τ_j = λ(τ_j)ᵀ (f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺)), with λ integrated backwards from
+/// λ(t_f) = e_q̇ along the stored trajectory with the model's own Jacobian
+/// (pmp::costates_along, `samples_per_arc` Magnus steps per arc). Slower and only second-order
+/// accurate in the step; kept as the independent check of the sensitivities.
+Vector costate_gradient(const model::JointModel& model, const std::vector<double>& tau,
+                        sim::Level first, double u_min, double u_max, double t_f,
+                        const sim::SimOptions& options, int samples_per_arc = 2000);
+
 }  // namespace vsaopt::sto
