@@ -136,21 +136,25 @@ RC_GTEST_PROP(Properties, LinearOptimumScalesWithVAndGrowsWithFinalTime, ()) {
 }
 
 // Switch-time gradients (forward sensitivities) equal central differences on random linear
-// joints and random commands: exact propagation makes the differences clean (h = 1e-6 s; error
-// ~h^2 times the third derivative plus rounding/h), so 1e-5 of the gradient's scale is tight.
+// joints and random commands. The differences carry the exponential's rounding, ~ε‖A t_f‖|q̇|,
+// divided by h — for the stiffest random motors (‖A‖ up to ~2e6 1/s²) that, not the truncation
+// (ρh)²/6 ≈ 4e-7, is what limits them (the seed found a case at 5e-5 of the gradient). So the
+// bar is 1e-5 of the gradient plus that rounding term.
 RC_GTEST_PROP(Properties, SwitchTimeGradientsEqualCentralDifferences, ()) {
   const model::JointModel m(*linear_joint());
   const double t_f = *in_range(0.2, 1.2);
   std::vector<double> tau = *switch_times(t_f);
   RC_PRE(!tau.empty() && tau.size() <= 6);
-  for (std::size_t k = 0; k + 1 < tau.size(); ++k) RC_PRE(tau[k + 1] - tau[k] > 3e-6);
-  RC_PRE(tau.front() > 3e-6 && tau.back() < t_f - 3e-6);
+  for (std::size_t k = 0; k + 1 < tau.size(); ++k) RC_PRE(tau[k + 1] - tau[k] > 1e-6);
+  RC_PRE(tau.front() > 1e-6 && tau.back() < t_f - 1e-6);
   const sto::SwitchingEvaluation e =
       sto::evaluate_switching(m, tau, sim::Level::upper, -1.0, 1.0, t_f, {});
   RC_ASSERT(e.ok);
   const double scale = std::max(1.0, e.gradient.cwiseAbs().maxCoeff());
+  const double h = 1e-6;
+  const double noise =
+      rounding_bound(sim::ExactPropagator(m).A(), t_f) * std::max(1.0, std::abs(e.q_dot)) / h;
   for (std::size_t j = 0; j < tau.size(); ++j) {
-    const double h = 1e-6;
     std::vector<double> up = tau, down = tau;
     up[j] += h;
     down[j] -= h;
@@ -158,7 +162,7 @@ RC_GTEST_PROP(Properties, SwitchTimeGradientsEqualCentralDifferences, ()) {
         (sto::evaluate_switching(m, up, sim::Level::upper, -1.0, 1.0, t_f, {}, false).q_dot -
          sto::evaluate_switching(m, down, sim::Level::upper, -1.0, 1.0, t_f, {}, false).q_dot) /
         (2 * h);
-    RC_ASSERT(std::abs(e.gradient[static_cast<Eigen::Index>(j)] - numeric) <= 1e-5 * scale);
+    RC_ASSERT(std::abs(e.gradient[static_cast<Eigen::Index>(j)] - numeric) <= 1e-5 * scale + noise);
   }
 }
 
