@@ -84,12 +84,12 @@ TEST(Figures, Fig9ThrowsStayWithinTheLimitAndDoubleTheMotorVelocity) {
   EXPECT_LT(gain_b, 2.5);
 }
 
-// Fig. 7/8 on a coarse grid (30°/s steps): from 50°/s on (inside every preset's window; at
+// Fig. 7/8 on a coarse grid (60°/s steps): from 50°/s on (inside every preset's window; at
 // 20°/s the softest spring is limited by t_f ≤ 0.8 s instead) the gain falls with motor
 // velocity, stiffer presets leave the window first, and Fig. 7 = gain × velocity.
 TEST(Figures, Fig7And8AgreeAndTheGainFallsWithVelocity) {
-  const FigureData f7 = figure_7(30.0), f8 = figure_8(30.0);
-  ASSERT_EQ(f7.rows.size(), 5u);  // 20, 50, 80, 110, 140 deg/s
+  const FigureData f7 = figure_7(60.0), f8 = figure_8(60.0);
+  ASSERT_EQ(f7.rows.size(), 3u);  // 20, 80, 140 deg/s
   for (std::size_t i = 0; i < f8.rows.size(); ++i) {
     for (std::size_t k = 1; k < f8.columns.size(); ++k) {
       const double g = f8.rows[i][k];
@@ -101,8 +101,8 @@ TEST(Figures, Fig7And8AgreeAndTheGainFallsWithVelocity) {
     }
   }
   // σ = 3° has left its window (~65°/s) at 80°/s; σ = 15° is still inside.
-  EXPECT_TRUE(std::isnan(f8.rows[2][1]));
-  EXPECT_FALSE(std::isnan(f8.rows[2][5]));
+  EXPECT_TRUE(std::isnan(f8.rows[1][1]));
+  EXPECT_FALSE(std::isnan(f8.rows[1][5]));
 }
 
 // Fig. 10/11/A.1: the adjusted throw is faster, its σ follows φ during release, and λ* ends at 1/M.

@@ -117,7 +117,9 @@ TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
 TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {
   ocp::Problem p = qa_throw(65.0, 0.8);
   p.final_time_range = model::Range{0.15, 0.8};
-  const sto::VelocityWindow w = sto::velocity_window(p, 10 * kDeg, 200 * kDeg, 1 * kDeg);
+  // 2.5°/s resolution keeps the run short and still lands inside the grid's 5°/s brackets
+  // (v_min ≈ 36.7°/s, v_max ≈ 109.0°/s at 0.5°/s resolution).
+  const sto::VelocityWindow w = sto::velocity_window(p, 30 * kDeg, 120 * kDeg, 2.5 * kDeg);
   ASSERT_TRUE(w.ok) << w.message;
   EXPECT_GT(w.v_min, 35 * kDeg);
   EXPECT_LT(w.v_min, 40 * kDeg);
