@@ -88,7 +88,7 @@ TEST(Figures, Fig9ThrowsStayWithinTheLimitAndDoubleTheMotorVelocity) {
 // 20°/s the softest spring is limited by t_f ≤ 0.8 s instead) the gain falls with motor
 // velocity, stiffer presets leave the window first, and Fig. 7 = gain × velocity.
 TEST(Figures, Fig7And8AgreeAndTheGainFallsWithVelocity) {
-  const FigureData f7 = figure_7(60.0), f8 = figure_8(60.0);
+  const auto [f7, f8] = figures_7_and_8(60.0);
   ASSERT_EQ(f7.rows.size(), 3u);  // 20, 80, 140 deg/s
   for (std::size_t i = 0; i < f8.rows.size(); ++i) {
     for (std::size_t k = 1; k < f8.columns.size(); ++k) {

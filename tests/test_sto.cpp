@@ -117,13 +117,13 @@ TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
 TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {
   ocp::Problem p = qa_throw(65.0, 0.8);
   p.final_time_range = model::Range{0.15, 0.8};
-  // 2.5°/s resolution keeps the run short and still lands inside the grid's 5°/s brackets
-  // (v_min ≈ 36.7°/s, v_max ≈ 109.0°/s at 0.5°/s resolution).
-  const sto::VelocityWindow w = sto::velocity_window(p, 30 * kDeg, 120 * kDeg, 2.5 * kDeg);
+  // 5°/s resolution keeps the run short (it also runs under ASan); bisection returns v_min
+  // within 5°/s above and v_max within 5°/s below the 0.5°/s values (36.7 and 109.0°/s).
+  const sto::VelocityWindow w = sto::velocity_window(p, 30 * kDeg, 120 * kDeg, 5 * kDeg);
   ASSERT_TRUE(w.ok) << w.message;
   EXPECT_GT(w.v_min, 35 * kDeg);
-  EXPECT_LT(w.v_min, 40 * kDeg);
-  EXPECT_GT(w.v_max, 105 * kDeg);
+  EXPECT_LT(w.v_min, 42 * kDeg);
+  EXPECT_GT(w.v_max, 103 * kDeg);
   EXPECT_LT(w.v_max, 110 * kDeg);
 }
 

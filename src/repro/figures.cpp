@@ -132,8 +132,8 @@ sto::AdjustmentResult adjustment_experiment() {
 
 namespace {
 
-/// The Fig. 7/8 grid, solved in parallel; `gain` selects speed gain (Fig. 8) or q̇ in deg/s.
-FigureData velocity_grid(double step_deg_s, bool gain) {
+/// The Fig. 7/8 grid, solved in parallel once: (Fig. 7: q̇ in deg/s, Fig. 8: speed gain).
+std::pair<FigureData, FigureData> velocity_grid(double step_deg_s) {
   const std::vector<double> sigmas{3, 6, 9, 12, 15};
   std::vector<double> velocities;
   for (double v = 20.0; v <= 140.0 + 1e-9; v += step_deg_s) velocities.push_back(v);
@@ -147,30 +147,37 @@ FigureData velocity_grid(double step_deg_s, bool gain) {
       points.push_back(std::move(pt));
     }
   const std::vector<sweep::Row> rows = sweep::run(points);
-  FigureData f;
-  f.file_name = gain ? "fig08.csv" : "fig07.csv";
-  f.caption = gain ? "Fig. 8: speed gain over motor velocity, sigma = 3 ... 15 deg"
-                   : "Fig. 7: final link velocity over motor velocity, sigma = 3 ... 15 deg";
-  f.columns = {"motor_velocity_deg_s"};
-  for (double s : sigmas)
-    f.columns.push_back((gain ? "gain_sigma_" : "q_dot_deg_s_sigma_") + std::to_string(int(s)));
+  FigureData f7, f8;
+  f7.file_name = "fig07.csv";
+  f8.file_name = "fig08.csv";
+  f7.caption = "Fig. 7: final link velocity over motor velocity, sigma = 3 ... 15 deg";
+  f8.caption = "Fig. 8: speed gain over motor velocity, sigma = 3 ... 15 deg";
+  f7.columns = f8.columns = {"motor_velocity_deg_s"};
+  for (double s : sigmas) {
+    f7.columns.push_back("q_dot_deg_s_sigma_" + std::to_string(static_cast<int>(s)));
+    f8.columns.push_back("gain_sigma_" + std::to_string(static_cast<int>(s)));
+  }
   for (std::size_t i = 0; i < velocities.size(); ++i) {
-    std::vector<double> row{velocities[i]};
+    std::vector<double> r7{velocities[i]}, r8{velocities[i]};
     for (std::size_t k = 0; k < sigmas.size(); ++k) {
       const sweep::Row& r = rows[i * sigmas.size() + k];
       const bool usable = r.solution.status == ocp::Status::converged && r.speed_gain >= 1.0;
-      const double value = gain ? r.speed_gain : r.solution.objective / kDeg;
-      row.push_back(usable ? value : std::nan(""));
+      r7.push_back(usable ? r.solution.objective / kDeg : std::nan(""));
+      r8.push_back(usable ? r.speed_gain : std::nan(""));
     }
-    f.rows.push_back(std::move(row));
+    f7.rows.push_back(std::move(r7));
+    f8.rows.push_back(std::move(r8));
   }
-  return f;
+  return {f7, f8};
 }
 
 }  // namespace
 
-FigureData figure_7(double step_deg_s) { return velocity_grid(step_deg_s, false); }
-FigureData figure_8(double step_deg_s) { return velocity_grid(step_deg_s, true); }
+FigureData figure_7(double step_deg_s) { return velocity_grid(step_deg_s).first; }
+FigureData figure_8(double step_deg_s) { return velocity_grid(step_deg_s).second; }
+std::pair<FigureData, FigureData> figures_7_and_8(double step_deg_s) {
+  return velocity_grid(step_deg_s);
+}
 
 FigureData figure_9() {
   FigureData f;

@@ -3,6 +3,7 @@
 /// The data behind the paper's figures, computed on the built-in presets.
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace vsaopt::repro {
@@ -33,6 +34,8 @@ FigureData figure_4();
 /// throw releases the link faster than the motor (outside the velocity window).
 FigureData figure_7(double step_deg_s = 5.0);
 FigureData figure_8(double step_deg_s = 5.0);
+/// Both from one run of the grid.
+std::pair<FigureData, FigureData> figures_7_and_8(double step_deg_s = 5.0);
 
 /// Fig. 9: the QA-joint's one-back-swing throw (t_f free in [0.15, 0.8] s, φ ≤ σ) at
 /// θ̇_d = 60°/s, σ = 3° (columns *_a) and 100°/s, σ = 11° (*_b): link velocity, deflection,
