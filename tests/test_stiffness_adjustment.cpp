@@ -46,6 +46,16 @@ TEST(StiffnessLaw, KeepsTheDeflectionAtItsLimitAndRaisesTheReleaseVelocity) {
   }
 }
 
+// A QA spring on another motor has no λ* (and fewer states): refused with a reason, not run.
+TEST(StiffnessLaw, RefusesMotorsWithoutTorqueFeedback) {
+  ocp::Problem p = adjustable_qa(65.0, 0.38);
+  p.joint.motor.kind = model::MotorKind::velocity_source;
+  const sto::AdjustmentResult r =
+      sto::stiffness_adjustment(p, {0.0932614}, sim::Level::lower, 0.0, 101);
+  EXPECT_FALSE(r.ok);
+  EXPECT_NE(r.message.find("pt2_jtf"), std::string::npos) << r.message;
+}
+
 TEST(StiffnessLaw, ASlowerStiffnessActuatorGainsLess) {
   double previous = throw_65(0.0).q_dot_adjusted;
   for (double lag : {0.005, 0.02, 0.05}) {

@@ -25,6 +25,7 @@
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
 #include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sto/switching_time.hpp"
 #include "vsaopt/sto/velocity_window.hpp"
 #include "vsaopt/sweep/sweep.hpp"
 
@@ -158,7 +159,8 @@ int run_solve(const std::string& file, const OutputFlags& out) {
   }
   if (problem.solver.method != ocp::SolverMethod::pmp && !problem.solver.switches &&
       !pmp::pmp_unsupported_reason(problem).empty())
-    std::cerr << "vsaopt solve: trying 1 to 4 switches ...\n";
+    std::cerr << "vsaopt solve: trying 1 to " << sto::StoOptions{}.max_switches
+              << " switches ...\n";
   return emit(problem, problem.model(), solve::solve(problem), out);
 }
 

@@ -8,12 +8,9 @@
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::sto {
-namespace {
 
 using model::Matrix;
 using model::Vector;
-
-}  // namespace
 
 AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
                                       const std::vector<double>& switch_times, sim::Level first,
@@ -24,6 +21,12 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
     out.message = "stiffness adjustment needs the QA spring with joint.spring.adjustable";
     return out;
   }
+  // λ* of eq. (45) is λ_q̇/M − λ_θ̇/B: it exists for the PT2 motor with torque feedback (37).
+  if (problem.joint.motor.kind != model::MotorKind::pt2_jtf) {
+    out.message = "the adjoint check of Appendix A needs motor model pt2_jtf (eq. 37)";
+    return out;
+  }
+  const int n = m.state_dim();
   const double t_f = problem.final_time;
   const double preset = problem.joint.spring.preset();
   const auto control = sim::bang_bang(switch_times, first, problem.motor_velocity.min,
@@ -31,7 +34,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   sim::SimOptions o = problem.simulation;
   o.samples = samples;
   o.watch = [&m](const Vector& x, const Vector& u) { return m.deflection_rate(x, u); };
-  const sim::SimResult constant = sim::simulate(m, Vector::Zero(5), control, o);
+  const sim::SimResult constant = sim::simulate(m, Vector::Zero(n), control, o);
   if (!constant.ok) {
     out.message = constant.message;
     return out;
@@ -64,20 +67,20 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   sim::SimOptions before = problem.simulation;
   const int head_samples = std::max(2, static_cast<int>(samples * out.t_b / t_f));
   before.samples = head_samples;
-  const sim::SimResult to_tb = sim::simulate(m, Vector::Zero(5), head, before);
+  const sim::SimResult to_tb = sim::simulate(m, Vector::Zero(n), head, before);
   if (!to_tb.ok) {
     out.message = to_tb.message;
     return out;
   }
   const model::StiffnessLawJoint law(m, time_constant);
-  Vector z0(6);
-  z0.head(5) = to_tb.x_final;
-  z0[5] = preset;
+  Vector z0(n + 1);  // [x; σ]
+  z0.head(n) = to_tb.x_final;
+  z0[n] = preset;
   const double u_release = control.value(control.segment_count() - 1)[0];
   const Vector u_tail = Vector::Constant(1, u_release);
   sim::SimOptions search = problem.simulation;
   search.samples = 2;
-  search.watch = [&m](const Vector& z, const Vector&) { return m.deflection(z.head(5)); };
+  search.watch = [&m, n](const Vector& z, const Vector&) { return m.deflection(z.head(n)); };
   const double horizon = 2.0 * (t_f - out.t_b);
   const sim::SimResult probe = sim::simulate(
       law, z0, sim::ControlSchedule::piecewise_constant({0.0, horizon}, {u_tail}), search);
@@ -111,7 +114,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   const auto& rt = released.trajectory;
   const int rows = ht.size() + rt.size() - 1;
   out.adjusted.t.resize(static_cast<std::size_t>(rows));
-  out.adjusted.x.resize(rows, 5);
+  out.adjusted.x.resize(rows, n);
   out.adjusted.u.resize(rows, 2);
   for (int j = 0; j < ht.size(); ++j) {
     out.adjusted.t[static_cast<std::size_t>(j)] = ht.t[static_cast<std::size_t>(j)];
@@ -123,7 +126,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
     const int j = first_check + k;
     const Vector z = rt.x.row(k).transpose();
     out.adjusted.t[static_cast<std::size_t>(j)] = out.t_b + rt.t[static_cast<std::size_t>(k)];
-    out.adjusted.x.row(j) = z.head(5).transpose();
+    out.adjusted.x.row(j) = z.head(n).transpose();
     out.adjusted.u(j, 0) = u_release;
     out.adjusted.u(j, 1) = law.stiffness(z, law.mode_at(z, u_tail));
   }
@@ -133,12 +136,12 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   }
 
   // Appendix A: λ* along the adjusted motion on [t_b, t_release].
-  Vector c = Vector::Zero(5);
+  Vector c = Vector::Zero(n);
   c[m.q_dot_index()] = 1.0;
   const int last = out.adjusted.size() - 1;
   out.check_costates = pmp::costates_along(m, out.adjusted, first_check, last, c);
   const double M = problem.joint.link_inertia, B = problem.joint.motor.inertia;
-  Matrix fx(5, 5), fu(5, 2);
+  Matrix fx(n, n), fu(n, 2);
   out.lambda_star_min = std::numeric_limits<double>::infinity();
   for (int j = first_check; j <= last; ++j) {
     const Vector l = out.check_costates.row(j - first_check).transpose();
