@@ -11,6 +11,7 @@ packages=(
   libboost-dev           # Boost.Math root finding (header-only)
   libsundials-dev        # CVODES: adaptive integration with root finding and quadratures
   libnlopt-cxx-dev       # NLopt: Nelder-Mead and SLSQP for switching-time optimization
+  coinor-libipopt-dev    # IPOPT (with MUMPS): the sparse NLP solver of direct collocation
   libtbb-dev             # parallel sweeps
   # input/output and the command line
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev

@@ -25,6 +25,10 @@ add_library(vsaopt SHARED
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp
   sto/velocity_window.cpp
+  collocation/mesh.cpp
+  collocation/hermite_simpson.cpp
+  collocation/ipopt_adapter.cpp
+  collocation/collocation.cpp
   solve/solve.cpp
   sweep/sweep.cpp
   repro/figures.cpp
@@ -46,5 +50,5 @@ target_compile_options(vsaopt PRIVATE ${VSAOPT_WARNINGS})
 target_link_libraries(vsaopt
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-          NLopt::nlopt TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
+          NLopt::nlopt PkgConfig::IPOPT TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)

@@ -33,6 +33,7 @@ vsaopt_test(test_sto)
 vsaopt_test(test_sweep)
 vsaopt_test(test_stiffness_adjustment)
 vsaopt_test(test_figures)
+vsaopt_test(test_collocation)
 # A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
 target_link_libraries(test_properties PRIVATE rapidcheck)

@@ -180,10 +180,36 @@ TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
   EXPECT_FALSE(fs::exists(bad_dir));
 }
 
-TEST(Cli, SolveWithoutASolverSaysSo) {
-  const CliRun r = run("solve " + kExamples + "case_h.yaml");
+TEST(Cli, SolveWithAMethodThatCannotTakeTheProblemSaysWhy) {
+  const std::string file = ::testing::TempDir() + "/case_e_pmp.yaml";
+  {
+    std::ofstream out(file);
+    out << "joint: {motor: {model: velocity_source}, link_inertia: 1, "
+           "spring: {model: linear, stiffness: 100}, deflection_limit: 0.1}\n"
+           "control: {motor_velocity: 1}\nhorizon: {final_time: 1}\nsolver: {method: pmp}\n";
+  }
+  const CliRun r = run("solve " + file);
   EXPECT_EQ(r.status, 3);
-  EXPECT_NE(r.err.find("the stiffness is a second input"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("state constraint"), std::string::npos) << r.err;
+}
+
+// Two inputs (case H: σ as the second input) go to collocation under `auto`, and the JSON says
+// what the command reaches when simulated.
+TEST(Cli, SolveTwoInputJointByCollocation) {
+  const std::string file = ::testing::TempDir() + "/case_f_small.yaml";
+  {
+    std::ofstream out(file);
+    out << "joint: {motor: {model: velocity_source}, link_inertia: 1, spring: {model: linear, "
+           "stiffness: 100, adjustable: {min: 25, max: 400}}}\n"
+           "control: {motor_velocity: 1}\nhorizon: {final_time: 0.5}\nsolver: {intervals: 40}\n";
+  }
+  const CliRun r = run("solve " + file + " --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "collocation");
+  EXPECT_EQ(j["status"], "converged");
+  EXPECT_NEAR(j["objective_simulated"].get<double>(), j["objective"].get<double>(),
+              1e-2 * j["objective"].get<double>());
 }
 
 }  // namespace

@@ -67,6 +67,47 @@ TEST(JointModel, JacobiansMatchCentralDifferencesOnEveryVariantAndBranch) {
   }
 }
 
+// Event functions are affine in (x, u) here, so central differences are exact up to rounding;
+// 1e-6 relative is the same bar as for f. The signs must agree with the branch mode_at picks.
+TEST(JointModel, EventJacobiansAndSignsMatchTheEventFunctions) {
+  std::mt19937 rng(7);
+  int checked = 0;
+  for (const auto& variant : testing::all_variants()) {
+    const JointModel m(variant.params);
+    const int ne = m.event_count();
+    if (ne == 0) continue;
+    for (int trial = 0; trial < 20; ++trial) {
+      const Vector x = random_vector(rng, m.state_dim(), 0.2);
+      const Vector u = random_input(rng, m);
+      const Mode mode = m.mode_at(x, u);
+      model::Matrix gx(ne, m.state_dim()), gu(ne, m.input_dim());
+      m.event_jacobians(x, u, mode, gx, gu);
+      auto g_of_x = [&](const Vector& xx) {
+        Vector g(ne);
+        m.events(xx, u, mode, g);
+        return g;
+      };
+      auto g_of_u = [&](const Vector& uu) {
+        Vector g(ne);
+        m.events(x, uu, mode, g);
+        return g;
+      };
+      EXPECT_LT(testing::jacobian_error(gx, testing::central_difference(g_of_x, x)), 1e-6)
+          << variant.name;
+      EXPECT_LT(testing::jacobian_error(gu, testing::central_difference(g_of_u, u)), 1e-6)
+          << variant.name;
+      const Vector g = g_of_x(x);
+      for (int i = 0; i < ne; ++i) {
+        const int sign = m.event_sign(i, mode);
+        ASSERT_NE(sign, 0) << variant.name;
+        EXPECT_GE(sign * g[i], 0.0) << variant.name << " event " << i;
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
 // Table 2, row 3, typed in from the paper as an independent statement of cases A–D.
 Vector table2_row3(model::MotorKind kind, const model::JointParams& p, const Vector& x, double u) {
   const double w2 = p.spring.stiffness / p.link_inertia;

@@ -55,10 +55,12 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["solve_time_s"] = s.solve_time_s;
   j["iterations"] = s.iterations;
   if (!std::isnan(s.objective_adjoint)) j["objective_adjoint"] = s.objective_adjoint;
+  if (!std::isnan(s.objective_simulated)) j["objective_simulated"] = s.objective_simulated;
   j["units"] = {
       {"objective", "rad/s"},       {"final_time", "s"},           {"switch_times", "s"},
       {"motor_velocity", "rad/s"},  {"max_abs_deflection", "rad"}, {"deflection_limit", "rad"},
-      {"deflection_excess", "rad"}, {"solve_time_s", "s"},         {"objective_adjoint", "rad/s"}};
+      {"deflection_excess", "rad"}, {"solve_time_s", "s"},         {"objective_adjoint", "rad/s"},
+      {"objective_simulated", "rad/s"}};
   return j.dump(2) + "\n";
 }
 

@@ -206,7 +206,7 @@ void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
 }
 
 void read_solver(MapReader s, ocp::SolverSettings& settings) {
-  s.expect_keys({"method", "switches"});
+  s.expect_keys({"method", "switches", "intervals", "refinements", "verbose"});
   if (s.has("method")) {
     std::vector<std::string> names;
     for (auto m :
@@ -224,6 +224,10 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
       settings.switches = static_cast<int>(s.integer("switches", 0, 1000));
     }
   }
+  if (s.has("intervals")) settings.intervals = static_cast<int>(s.integer("intervals", 2, 20000));
+  if (s.has("refinements"))
+    settings.refinements = static_cast<int>(s.integer("refinements", 0, 10));
+  if (s.has("verbose")) settings.verbose = s.word("verbose", {"true", "false"}) == "true";
   s.finish();
 }
 

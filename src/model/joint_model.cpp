@@ -194,6 +194,44 @@ void JointModel::events(const ConstVectorRef& x, const ConstVectorRef& u, const 
   }
 }
 
+void JointModel::event_jacobians(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/,
+                                 const Mode& /*mode*/, MatrixRef gx, MatrixRef gu) const {
+  gx.setZero();
+  gu.setZero();
+  const MotorParams& m = params_.motor;
+  for (std::size_t k = 0; k < events_.size(); ++k) {
+    const auto i = static_cast<Eigen::Index>(k);
+    if (events_[k] == EventKind::friction) {  // g = φ̇ = θ̇ − q̇
+      if (pd_motor()) gx(i, i_theta_dot_) = 1.0;
+      else gu(i, 0) = 1.0;
+      gx(i, i_q_dot_) = -1.0;
+      continue;
+    }
+    // Both torque events are τ_m,d ∓ limit.
+    if (m.kind == MotorKind::pt1) {
+      gx(i, i_theta_dot_) = -m.kp;
+      gu(i, 0) = m.kp;
+    } else {
+      gx(i, i_theta_dot_) = -m.kd;
+      gx(i, i_theta_d_) = m.kp;
+      gx(i, i_theta_) = -m.kp;
+      gu(i, 0) = m.kd;
+    }
+  }
+}
+
+int JointModel::event_sign(int i, const Mode& mode) const {
+  switch (events_.at(static_cast<std::size_t>(i))) {
+    case EventKind::torque_upper:  // τ_m,d − limit ≥ 0 exactly when saturated at +limit
+      return mode.branch[0] == 1 ? 1 : -1;
+    case EventKind::torque_lower:
+      return mode.branch[0] == -1 ? -1 : 1;
+    case EventKind::friction:
+      return mode.branch[1];
+  }
+  return 0;
+}
+
 Mode JointModel::mode_at(const ConstVectorRef& x, const ConstVectorRef& u) const {
   Mode mode;
   if (pd_motor() && params_.motor.torque_limit) {

@@ -26,6 +26,24 @@ double DeflectionLimit::at(double s) const {
   return std::numeric_limits<double>::infinity();
 }
 
+double DeflectionLimit::slope(double s) const {
+  switch (kind) {
+    case Kind::none:
+    case Kind::constant:
+      return 0.0;
+    case Kind::equals_sigma:
+      return 1.0;
+    case Kind::table: {
+      if (s < table.front().first || s >= table.back().first) return 0.0;
+      const auto hi = std::upper_bound(table.begin(), table.end(), s,
+                                       [](double v, const auto& p) { return v < p.first; });
+      const auto lo = hi - 1;
+      return (hi->second - lo->second) / (hi->first - lo->first);
+    }
+  }
+  return 0.0;
+}
+
 std::string_view to_string(MotorKind kind) {
   switch (kind) {
     case MotorKind::velocity_source:

@@ -9,6 +9,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cstdlib>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -193,6 +194,15 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
     while (t < t1) {
       const bool to_sample = j < last && grid[static_cast<std::size_t>(j)] < t1;
       const double t_out = to_sample ? grid[static_cast<std::size_t>(j)] : t1;
+      // A sample or breakpoint within rounding of t (sums of interval lengths rarely land
+      // exactly on a grid point): CVODES refuses such a step (CV_TOO_CLOSE); the state there
+      // is the current one to working precision.
+      if (t_out - t <= 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, t_out)) {
+        if (!to_sample) break;
+        rec.record(j, x, cb.u0 + (t - t0) * cb.rate, &quad);
+        ++j;
+        continue;
+      }
       const int flag = CVode(cv.mem, t_out, cv.y, &t, CV_NORMAL);
       if (flag < 0)
         return fail("integration failed at t = " + std::to_string(t) + " s: " + flag_name(flag));

@@ -1,5 +1,6 @@
 #include "vsaopt/solve/solve.hpp"
 
+#include "vsaopt/collocation/collocation.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
@@ -20,12 +21,10 @@ std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std
     case SolverMethod::automatic:
       if (pmp_why.empty()) return SolverMethod::pmp;
       if (problem.model().input_dim() == 1) return SolverMethod::switching_time;
-      why =
-          "the stiffness is a second input: 'auto' will pick collocation once it exists; "
-          "solver.method: switching_time optimizes the motor command at the preset stiffness";
-      return std::nullopt;
+      return SolverMethod::collocation;  // two inputs: no specialized solver covers them
     case SolverMethod::collocation:
-      why = "solver.method 'collocation' is not implemented yet";
+      why = collocation::collocation_unsupported_reason(problem);
+      if (why.empty()) return asked;
       return std::nullopt;
   }
   return std::nullopt;
@@ -42,6 +41,13 @@ ocp::Solution solve(const ocp::Problem& problem) {
     return sol;
   }
   if (*method == ocp::SolverMethod::pmp) return pmp::solve_pmp(problem);
+  if (*method == ocp::SolverMethod::collocation) {
+    collocation::CollocationOptions c;
+    if (problem.solver.intervals) c.intervals = *problem.solver.intervals;
+    if (problem.solver.refinements) c.refinements = *problem.solver.refinements;
+    if (problem.solver.verbose) c.ipopt.print_level = 5;
+    return collocation::solve_collocation(problem, c);
+  }
   sto::StoOptions o;
   o.algorithm = *method == ocp::SolverMethod::nelder_mead ? sto::Algorithm::nelder_mead
                                                           : sto::Algorithm::slsqp;

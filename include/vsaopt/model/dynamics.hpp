@@ -51,6 +51,13 @@ class Dynamics {
   /// g_i(x, u) for every event; a zero crossing means the branch changes.
   virtual void events(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/,
                       const Mode& /*mode*/, VectorRef /*g*/) const {}
+  /// ∂g/∂x (events × n) and ∂g/∂u (events × m) of the event functions on branch `mode`.
+  virtual void event_jacobians(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/,
+                               const Mode& /*mode*/, MatrixRef /*gx*/, MatrixRef /*gu*/) const {}
+  /// The sign event function `i` keeps while branch `mode` holds: +1 (g ≥ 0), −1 (g ≤ 0) or 0
+  /// (no restriction). A direct method that fixes the branch at a point imposes these, so the
+  /// point is a true state of the piecewise model.
+  virtual int event_sign(int /*i*/, const Mode& /*mode*/) const { return 0; }
   /// The branch that holds at (x, u); where an event function is exactly zero, the branch the
   /// trajectory is about to enter.
   virtual Mode mode_at(const ConstVectorRef& /*x*/, const ConstVectorRef& /*u*/) const {

@@ -53,6 +53,9 @@ class JointModel final : public Dynamics {
   int event_count() const override { return static_cast<int>(events_.size()); }
   void events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
               VectorRef g) const override;
+  void event_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                       MatrixRef gx, MatrixRef gu) const override;
+  int event_sign(int i, const Mode& mode) const override;
   Mode mode_at(const ConstVectorRef& x, const ConstVectorRef& u) const override;
   void on_event(int i, int direction, Mode& mode) const override;
 

@@ -72,6 +72,8 @@ struct DeflectionLimit {
 
   /// φ_max for stiffness variable s; +∞ for Kind::none.
   double at(double s) const;
+  /// dφ_max/ds: 0, 1 (= σ), or the table's slope (right-hand at a table point); 0 for none.
+  double slope(double s) const;
 };
 
 struct JointParams {

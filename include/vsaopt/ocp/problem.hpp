@@ -20,6 +20,10 @@ std::optional<SolverMethod> solver_method_from_string(std::string_view text);
 struct SolverSettings {
   SolverMethod method = SolverMethod::automatic;
   std::optional<int> switches;  ///< nullopt = auto
+  // Collocation only (nullopt = the solver's default):
+  std::optional<int> intervals;    ///< of the first, uniform mesh
+  std::optional<int> refinements;  ///< rounds of mesh refinement near switches
+  bool verbose = false;            ///< let the NLP solver print its iteration log
 };
 
 struct Problem {

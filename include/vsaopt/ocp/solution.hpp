@@ -34,6 +34,10 @@ struct Solution {
   /// The objective computed backwards from the costates (∫ s u dt), if the method has it [rad/s].
   double objective_adjoint = std::numeric_limits<double>::quiet_NaN();
 
+  /// Methods whose objective comes from a discretization (collocation): the returned command
+  /// simulated by the accurate integrator, the value a real joint would reach [rad/s].
+  double objective_simulated = std::numeric_limits<double>::quiet_NaN();
+
   /// q̇(t_f) / max |u|: the paper's speed gain (footnote 8).
   double speed_gain(const Problem& problem) const;
 };

@@ -11,8 +11,9 @@
 namespace vsaopt::solve {
 
 /// The method `solver.method` resolves to: `auto` is `pmp` for linear joints without a
-/// deflection limit, `switching_time` for other one-input joints; nullopt, with the reason in
-/// `why`, where nothing implements the request yet (two inputs under `auto`, `collocation`).
+/// deflection limit, `switching_time` for other one-input joints, `collocation` for two inputs
+/// (the stiffness as a control); nullopt, with the reason in `why`, where the requested method
+/// cannot take the problem.
 std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why);
 
 /// Solves with the resolved method; a problem no solver covers yet gets status `failed` with the

@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// Direct collocation (Hermite–Simpson + IPOPT) for any link-velocity problem: one or two inputs,
+/// deflection limits, the torque clip, fixed or free t_f (paper Sec. 4–5; docs/theory.md §9).
+
+#include <string>
+
+#include "vsaopt/collocation/ipopt_adapter.hpp"
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/solution.hpp"
+
+namespace vsaopt::collocation {
+
+struct CollocationOptions {
+  int intervals = 100;  ///< of the first, uniform mesh
+  /// Rounds of refinement: each splits the intervals where the command leaves its bounds, a
+  /// switching function changes sign or the branch changes, into `refine_pieces`.
+  int refinements = 2;
+  int refine_pieces = 4;
+  int max_intervals = 2000;   ///< refinement stops before the mesh grows past this
+  int max_mode_updates = 12;  ///< re-solves after branch changes of the piecewise model
+  /// ρ of the smoothing term ρ Σ |Δu/range|² (hermite_simpson.hpp): a full-range jump costs
+  /// ρ/2, so a bang-bang optimum moves by ~ρ per switch, far below the discretization error.
+  double smoothing = 1e-5;
+  IpoptSettings ipopt;
+  /// Also simulate the returned command with the accurate integrator (objective_simulated,
+  /// exact max |φ| and deflection excess).
+  bool resimulate = true;
+};
+
+/// Why collocation cannot take this problem (empty if it can).
+std::string collocation_unsupported_reason(const ocp::Problem& problem);
+
+/// Solves the problem by collocation. Costates (from the defect multipliers) and the switching
+/// function of the motor command come with the trajectory; the stiffness input is the trajectory's
+/// second input column. Never throws.
+ocp::Solution solve_collocation(const ocp::Problem& problem,
+                                const CollocationOptions& options = {});
+
+}  // namespace vsaopt::collocation

@@ -1,0 +1,116 @@
+#pragma once
+/// @file
+/// Hermite–Simpson transcription (separated form) of a link-velocity problem into an `Nlp`.
+///
+/// Points j = 0 … 2N on the mesh: nodes at even j, interval midpoints at odd j; each carries the
+/// state x_j and the input u_j (motor velocity, and the stiffness if it is an input). Per
+/// interval k with nodes a, b, midpoint m and h_k = t_f w_k:
+///
+///   Simpson:  x_b − x_a − h_k/6 (f_a + 4 f_m + f_b) = 0
+///   Hermite:  x_m − (x_a + x_b)/2 − h_k/8 (f_a − f_b) = 0
+///
+/// plus |φ_j| ≤ φ_max(s_j) at every point (eq. 14, 44) and, for piecewise models, the branch of
+/// each point held fixed with its event signs imposed (so the torque clip (38) is exact, see
+/// docs/theory.md §9). Objective: minimize −q̇(t_f) (eq. 4) plus ρ Σ_j |Δu_j / range|², a
+/// smoothing term far below the objective's scale that picks, among the many commands that are
+/// equally good where the costates vanish, a smooth one (theory.md §9). With a t_f range, t_f is
+/// the last variable.
+
+#include <optional>
+#include <vector>
+
+#include "vsaopt/collocation/mesh.hpp"
+#include "vsaopt/collocation/nlp.hpp"
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/sim/trajectory.hpp"
+
+namespace vsaopt::collocation {
+
+class HermiteSimpson final : public Nlp {
+ public:
+  /// `modes` holds the branch of every point (2N + 1 entries); `smoothing` is ρ.
+  HermiteSimpson(const ocp::Problem& problem, const model::JointModel& model, Mesh mesh,
+                 std::vector<model::Mode> modes, double smoothing = 0.0);
+
+  int variable_count() const override;
+  int constraint_count() const override { return rows_; }
+  void variable_bounds(Vector& lo, Vector& hi) const override;
+  void constraint_bounds(Vector& lo, Vector& hi) const override;
+  double objective(const Vector& z) const override;
+  void objective_gradient(const Vector& z, Vector& gradient) const override;
+  void constraints(const Vector& z, Vector& g) const override;
+  const std::vector<SparseEntry>& jacobian_structure() const override { return jacobian_; }
+  void jacobian_values(const Vector& z, double* values) const override;
+  /// Exact Hessian: zero for linear models at fixed t_f; otherwise ∇²f by central differences of
+  /// the model's analytic Jacobians, point by point (docs/theory.md §9 says why not L-BFGS).
+  bool has_hessian() const override { return true; }
+  const std::vector<SparseEntry>& hessian_structure() const override { return hessian_; }
+  void hessian_values(const Vector& z, double objective_factor, const Vector& multipliers,
+                      double* values) const override;
+
+  // --- layout and decoding ---
+  const Mesh& mesh() const { return mesh_; }
+  const std::vector<model::Mode>& modes() const { return modes_; }
+  int points() const { return points_; }
+  int x_index(int point, int i) const { return point * stride_ + i; }
+  int u_index(int point, int j) const { return point * stride_ + n_ + j; }
+  /// Index of t_f among the variables, or −1 when t_f is fixed.
+  int final_time_index() const { return free_final_time_ ? points_ * stride_ : -1; }
+  double final_time(const Vector& z) const;
+  /// q̇(t_f), the value being maximized (without the smoothing term).
+  double final_link_velocity(const Vector& z) const;
+
+  /// x, u on the points, at their times.
+  sim::Trajectory trajectory(const Vector& z) const;
+  /// Costate estimates λ(t_j) (row j) from the Simpson-defect multipliers: μ_k ≈ λ(t_{k+½})
+  /// (theory.md §9), interpolated to the nodes and extrapolated to the ends.
+  model::Matrix costates(const Vector& multipliers) const;
+  /// ∂H/∂u_i = λᵀ ∂f/∂u_i at every point (row j, column i).
+  model::Matrix switching_functions(const Vector& z, const model::Matrix& costates) const;
+  /// The branches after a solve: a point whose event constraint is active with a non-zero
+  /// multiplier (the optimizer pushes against its branch) moves to the neighbouring branch.
+  std::vector<model::Mode> updated_modes(const Vector& z, const Vector& multipliers) const;
+
+  /// The all-at-rest starting point: x = x(0) = 0, motor command 0 (or the nearest bound),
+  /// stiffness at its preset, t_f at the top of its range.
+  Vector rest_guess() const;
+
+ private:
+  struct EventRow {
+    int point;
+    int event;
+    int sign;
+  };
+  using Pattern = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
+  void find_derivative_patterns();
+  const Pattern& pattern_of(int point) const {
+    return patterns_[static_cast<std::size_t>(pattern_index_[static_cast<std::size_t>(point)])];
+  }
+  void point_derivatives(const Vector& z, int p, model::VectorRef f, model::MatrixRef fx,
+                         model::MatrixRef fu) const;
+  template <class Emit>
+  void walk_jacobian(const Vector* z, Emit&& emit) const;
+
+  const model::JointModel& model_;
+  Mesh mesh_;
+  std::vector<model::Mode> modes_;
+  std::vector<double> tau_;
+  int n_, m_, stride_, points_;
+  bool free_final_time_;
+  double final_time_;
+  model::Range final_time_range_{};
+  model::Vector u_lo_, u_hi_;
+  bool deflection_limited_;
+  bool linear_;
+  double smoothing_;
+  std::vector<EventRow> event_rows_;
+  int rows_ = 0, path_row0_ = 0, event_row0_ = 0;
+  std::vector<SparseEntry> jacobian_, hessian_;
+  // Non-zero pattern of [f_x f_u] per distinct branch, and each point's entry.
+  std::vector<model::Mode> pattern_modes_;
+  std::vector<Pattern> patterns_;
+  std::vector<int> pattern_index_;
+};
+
+}  // namespace vsaopt::collocation

@@ -1,0 +1,274 @@
+#include "vsaopt/collocation/collocation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include "vsaopt/collocation/hermite_simpson.hpp"
+
+namespace vsaopt::collocation {
+namespace {
+
+/// A command this close to a bound (relative to the input range) counts as on it.
+constexpr double kOnBound = 1e-3;
+/// A switching function below this fraction of its largest magnitude counts as zero.
+constexpr double kNegligibleSwitching = 1e-4;
+
+/// The starting point on `to` taken from a solution on `from`: x and u interpolated linearly in
+/// time between the old points; the branch of the old point at or before each new one.
+struct Resampled {
+  Vector z;
+  std::vector<model::Mode> modes;
+};
+
+Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh& to_mesh,
+                   const HermiteSimpson& to_layout_hint, int n, int m) {
+  const std::vector<double> old_tau = from.mesh().point_fractions();
+  const std::vector<double> new_tau = to_mesh.point_fractions();
+  Resampled out;
+  out.z = Vector::Zero(to_layout_hint.variable_count());
+  std::size_t j = 0;
+  for (std::size_t p = 0; p < new_tau.size(); ++p) {
+    const double t = new_tau[p];
+    while (j + 2 < old_tau.size() && old_tau[j + 1] <= t) ++j;
+    const double w = std::clamp((t - old_tau[j]) / (old_tau[j + 1] - old_tau[j]), 0.0, 1.0);
+    const int pi = static_cast<int>(p);
+    const int a = static_cast<int>(j), b = a + 1;
+    for (int i = 0; i < n + m; ++i)
+      out.z[pi * (n + m) + i] = (1 - w) * z_from[a * (n + m) + i] + w * z_from[b * (n + m) + i];
+    out.modes.push_back(from.modes()[w < 1.0 ? j : j + 1]);
+  }
+  if (from.final_time_index() >= 0)
+    out.z[to_layout_hint.final_time_index()] = z_from[from.final_time_index()];
+  return out;
+}
+
+/// Intervals whose resolution limits the answer: the motor or stiffness command is off its
+/// bounds or changes bound, a switching function changes sign, or the branch changes.
+std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const ocp::Problem& problem,
+                                      const sim::Trajectory& tr, const model::Matrix& switching) {
+  const int N = nlp.mesh().intervals();
+  std::vector<bool> flag(static_cast<std::size_t>(N), false);
+  std::vector<model::Range> ranges{problem.motor_velocity};
+  if (tr.u.cols() == 2) ranges.push_back(*problem.joint.spring.adjustable);
+  auto bound_of = [&](double u, const model::Range& r) {
+    const double tol = kOnBound * (r.max - r.min);
+    return u >= r.max - tol ? 1 : (u <= r.min + tol ? -1 : 0);
+  };
+  // Where a switching function is negligible the command does not matter to first order (the
+  // optimum is not unique there, case E before the limit is reached, or the arc is singular):
+  // refining would only chase noise.
+  model::Vector negligible(switching.cols());
+  for (Eigen::Index i = 0; i < switching.cols(); ++i)
+    negligible[i] = kNegligibleSwitching * switching.col(i).cwiseAbs().maxCoeff();
+  for (int k = 0; k < N; ++k) {
+    const int a = 2 * k, b = a + 2;
+    bool f = nlp.modes()[static_cast<std::size_t>(a)] != nlp.modes()[static_cast<std::size_t>(b)];
+    for (int i = 0; i < tr.u.cols() && !f; ++i) {
+      const double sa = switching(a, i), sb = switching(b, i), sm = switching(a + 1, i);
+      if (std::max({std::abs(sa), std::abs(sm), std::abs(sb)}) <= negligible[i]) continue;
+      const auto& r = ranges[static_cast<std::size_t>(i)];
+      const int ba = bound_of(tr.u(a, i), r);
+      f = ba == 0 || bound_of(tr.u(a + 1, i), r) != ba || bound_of(tr.u(b, i), r) != ba;
+      f = f || sa * sm < 0 || sm * sb < 0;
+    }
+    flag[static_cast<std::size_t>(k)] = f;
+  }
+  return flag;
+}
+
+/// Times where the motor command crosses the middle of its range (linear interpolation).
+std::vector<double> command_switches(const sim::Trajectory& tr, const model::Range& r) {
+  const double mid = 0.5 * (r.min + r.max);
+  std::vector<double> s;
+  // The command at t_f has no influence on q̇(t_f) (its switching function vanishes there), so
+  // the last point is left out: its value is arbitrary.
+  for (int j = 0; j + 2 < tr.size(); ++j) {
+    const double a = tr.u(j, 0) - mid, b = tr.u(j + 1, 0) - mid;
+    if ((a < 0) != (b < 0) && a != b) {
+      const double t0 = tr.t[static_cast<std::size_t>(j)],
+                   t1 = tr.t[static_cast<std::size_t>(j + 1)];
+      const double t = t0 + (t1 - t0) * a / (a - b);
+      if (t > 0 && t < tr.t.back()) s.push_back(t);
+    }
+  }
+  return s;
+}
+
+/// The command as Hermite–Simpson sees it: on each interval the quadratic through its node,
+/// midpoint and node values (clamped to the bounds), sampled `kSamplesPerInterval` times and
+/// held linearly between samples, so a simulation integrates the control the NLP optimized.
+constexpr int kSamplesPerInterval = 8;
+
+sim::ControlSchedule interpolated_command(const sim::Trajectory& tr, const ocp::Problem& problem) {
+  const Eigen::Index m = tr.u.cols();
+  model::Vector lo(m), hi(m);
+  lo[0] = problem.motor_velocity.min;
+  hi[0] = problem.motor_velocity.max;
+  if (m == 2) {
+    lo[1] = problem.joint.spring.adjustable->min;
+    hi[1] = problem.joint.spring.adjustable->max;
+  }
+  std::vector<double> times;
+  std::vector<model::Vector> values;
+  for (int a = 0; a + 2 < tr.size(); a += 2) {
+    const double t0 = tr.t[static_cast<std::size_t>(a)], t1 = tr.t[static_cast<std::size_t>(a + 2)];
+    const model::Vector ua = tr.u.row(a).transpose(), um = tr.u.row(a + 1).transpose(),
+                        ub = tr.u.row(a + 2).transpose();
+    for (int i = 0; i < kSamplesPerInterval; ++i) {
+      const double s = static_cast<double>(i) / kSamplesPerInterval;  // Lagrange basis on 0, ½, 1
+      const model::Vector u =
+          (2 * (s - 0.5) * (s - 1)) * ua + (-4 * s * (s - 1)) * um + (2 * s * (s - 0.5)) * ub;
+      times.push_back(t0 + s * (t1 - t0));
+      values.push_back(u.cwiseMax(lo).cwiseMin(hi));
+    }
+  }
+  times.push_back(tr.t.back());
+  values.push_back(tr.u.row(tr.size() - 1).transpose().cwiseMax(lo).cwiseMin(hi));
+  return sim::ControlSchedule::sampled(times, values, sim::Hold::linear);
+}
+
+std::string fmt(const char* format, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+}  // namespace
+
+std::string collocation_unsupported_reason(const ocp::Problem& problem) {
+  if (problem.final_time_range && problem.final_time_range->min <= 0.0)
+    return "collocation needs a positive lower end of horizon.final_time";
+  return "";
+}
+
+ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOptions& options) {
+  const auto start_clock = std::chrono::steady_clock::now();
+  ocp::Solution sol;
+  sol.method = "collocation";
+  sol.final_time = problem.final_time;
+  if (const std::string why = collocation_unsupported_reason(problem); !why.empty()) {
+    sol.message = why;
+    return sol;
+  }
+  try {
+    const model::JointModel model = problem.model();
+    const int n = model.state_dim(), m = model.input_dim();
+    Mesh mesh = uniform_mesh(options.intervals);
+    std::vector<model::Mode> modes;
+    {
+      const Vector x0 = Vector::Zero(n);
+      Vector u0(m);
+      u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
+      if (m == 2) u0[1] = problem.joint.spring.preset();
+      modes.assign(static_cast<std::size_t>(2 * mesh.intervals() + 1), model.mode_at(x0, u0));
+    }
+    auto nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing);
+    NlpPoint start{nlp->rest_guess(), {}, {}, {}};
+    NlpResult result;
+    int refinements = 0, mode_updates = 0, total_iterations = 0;
+    std::string notes;
+    bool warm = false;
+    for (;;) {
+      IpoptSettings settings = options.ipopt;
+      settings.warm_start = warm;
+      warm = false;
+      result = solve_with_ipopt(*nlp, start, settings);
+      total_iterations += result.iterations;
+      if (result.status != ocp::Status::converged) break;
+      const std::vector<model::Mode> new_modes =
+          nlp->updated_modes(result.point.z, result.point.multipliers);
+      if (new_modes != nlp->modes()) {
+        if (mode_updates++ < options.max_mode_updates) {
+          nlp =
+              std::make_unique<HermiteSimpson>(problem, model, mesh, new_modes, options.smoothing);
+          // Same mesh: the multipliers still fit, so IPOPT starts next to the last optimum.
+          start = result.point;
+          warm = start.multipliers.size() == nlp->constraint_count();
+          continue;
+        }
+        notes += "; branches still changing after " + std::to_string(options.max_mode_updates) +
+                 " re-solves";
+      }
+      if (refinements >= options.refinements) break;
+      const sim::Trajectory tr = nlp->trajectory(result.point.z);
+      const model::Matrix lambda = nlp->costates(result.point.multipliers);
+      const std::vector<bool> split =
+          intervals_to_refine(*nlp, problem, tr, nlp->switching_functions(result.point.z, lambda));
+      const int flagged = static_cast<int>(std::count(split.begin(), split.end(), true));
+      if (flagged == 0) break;
+      if (mesh.intervals() + flagged * (options.refine_pieces - 1) > options.max_intervals) {
+        notes += "; refinement stopped at " + std::to_string(mesh.intervals()) +
+                 " intervals (max_intervals)";
+        break;
+      }
+      Mesh finer = refine(mesh, split, options.refine_pieces);
+      // The new layout only fixes sizes; its modes are replaced right below.
+      HermiteSimpson layout(
+          problem, model, finer,
+          std::vector<model::Mode>(static_cast<std::size_t>(2 * finer.intervals() + 1)));
+      Resampled resampled = resample(*nlp, result.point.z, finer, layout, n, m);
+      mesh = std::move(finer);
+      nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, std::move(resampled.modes),
+                                             options.smoothing);
+      start = NlpPoint{std::move(resampled.z), {}, {}, {}};
+      ++refinements;
+    }
+    sol.iterations = total_iterations;
+    sol.status = result.status;
+    if (result.point.z.size() != nlp->variable_count()) {
+      sol.message = result.message;
+      return sol;
+    }
+    const Vector& z = result.point.z;
+    sol.final_time = nlp->final_time(z);
+    sol.objective = nlp->final_link_velocity(z);
+    sol.trajectory = nlp->trajectory(z);
+    sol.costates = nlp->costates(result.point.multipliers);
+    sol.switching_function = nlp->switching_functions(z, sol.costates).col(0);
+    sol.switch_times = command_switches(sol.trajectory, problem.motor_velocity);
+    sol.first_level =
+        sol.trajectory.u(1, 0) >= 0.5 * (problem.motor_velocity.min + problem.motor_velocity.max)
+            ? sim::Level::upper
+            : sim::Level::lower;
+    double max_phi = 0.0, excess = -std::numeric_limits<double>::infinity();
+    for (int j = 0; j < sol.trajectory.size(); ++j) {
+      const model::Vector x = sol.trajectory.x.row(j).transpose();
+      const model::Vector u = sol.trajectory.u.row(j).transpose();
+      max_phi = std::max(max_phi, std::abs(model.deflection(x)));
+      excess = std::max(excess, std::abs(model.deflection(x)) - model.deflection_limit(u));
+    }
+    sol.max_abs_deflection = max_phi;
+    sol.deflection_excess = excess;
+    std::string message = "Hermite-Simpson, " + std::to_string(mesh.intervals()) +
+                          " intervals after " + std::to_string(refinements) + " refinement(s), " +
+                          std::to_string(mode_updates) + " branch update(s)" + notes;
+    if (!result.message.empty()) message += "; " + result.message;
+    if (options.resimulate) {
+      const auto command = interpolated_command(sol.trajectory, problem);
+      const ocp::Solution check = ocp::evaluate(problem, model, command);
+      if (check.status == ocp::Status::converged) {
+        sol.objective_simulated = check.objective;
+        sol.max_abs_deflection = check.max_abs_deflection;
+        sol.deflection_excess = check.deflection_excess;
+        message += fmt("; the command simulated: q_dot(t_f) = %.8g rad/s", check.objective);
+        if (check.deflection_excess > ocp::kDeflectionTolerance)
+          message += fmt(", |phi| exceeds the limit by %.3g rad between collocation points",
+                         check.deflection_excess);
+      } else {
+        message += "; simulating the command failed: " + check.message;
+      }
+    }
+    sol.message = message;
+  } catch (const std::exception& e) {
+    sol.status = ocp::Status::failed;
+    sol.message = std::string("collocation: ") + e.what();
+  }
+  sol.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start_clock).count();
+  return sol;
+}
+
+}  // namespace vsaopt::collocation

@@ -1,0 +1,219 @@
+#include "vsaopt/collocation/ipopt_adapter.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <mutex>
+
+namespace vsaopt::collocation {
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+Eigen::Map<const Vector> view(const Number* p, Index n) { return {p, n}; }
+
+/// IPOPT's callback interface over an `Nlp`; copies the final iterate out.
+class TnlpBridge final : public Ipopt::TNLP {
+ public:
+  TnlpBridge(const Nlp& nlp, const NlpPoint& start, bool warm)
+      : nlp_(nlp), start_(start), warm_(warm) {}
+
+  NlpPoint result;
+  double result_objective = 0.0;
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.variable_count();
+    m = nlp_.constraint_count();
+    nnz_jac = static_cast<Index>(nlp_.jacobian_structure().size());
+    nnz_h = static_cast<Index>(nlp_.hessian_structure().size());
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    Vector lo, hi;
+    nlp_.variable_bounds(lo, hi);
+    std::copy_n(lo.data(), n, x_l);
+    std::copy_n(hi.data(), n, x_u);
+    nlp_.constraint_bounds(lo, hi);
+    std::copy_n(lo.data(), m, g_l);
+    std::copy_n(hi.data(), m, g_u);
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* z_l, Number* z_u,
+                          Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) std::copy_n(start_.z.data(), n, x);
+    if (init_z) {
+      if (!warm_ || start_.bound_lower.size() != n) return false;
+      std::copy_n(start_.bound_lower.data(), n, z_l);
+      std::copy_n(start_.bound_upper.data(), n, z_u);
+    }
+    if (init_lambda) {
+      if (!warm_ || start_.multipliers.size() != m) return false;
+      std::copy_n(start_.multipliers.data(), m, lambda);
+    }
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = nlp_.objective(view(x, n));
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    scratch_.resize(n);
+    nlp_.objective_gradient(view(x, n), scratch_);
+    std::copy_n(scratch_.data(), n, grad);
+    return true;
+  }
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    scratch_.resize(m);
+    nlp_.constraints(view(x, n), scratch_);
+    std::copy_n(scratch_.data(), m, g);
+    return scratch_.allFinite();
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index, Index* rows, Index* cols,
+                  Number* values) override {
+    if (values == nullptr) {
+      const auto& s = nlp_.jacobian_structure();
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        rows[k] = s[k].row;
+        cols[k] = s[k].col;
+      }
+      return true;
+    }
+    nlp_.jacobian_values(view(x, n), values);
+    return true;
+  }
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m, const Number* lambda,
+              bool, Index, Index* rows, Index* cols, Number* values) override {
+    if (values == nullptr) {
+      const auto& s = nlp_.hessian_structure();
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        rows[k] = s[k].row;
+        cols[k] = s[k].col;
+      }
+      return true;
+    }
+    nlp_.hessian_values(view(x, n), obj_factor, view(lambda, m), values);
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
+                         const Number* z_u, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    result.z = view(x, n);
+    result.bound_lower = view(z_l, n);
+    result.bound_upper = view(z_u, n);
+    result.multipliers = view(lambda, m);
+    result_objective = obj;
+  }
+
+ private:
+  const Nlp& nlp_;
+  const NlpPoint& start_;
+  bool warm_;
+  Vector scratch_;
+};
+
+std::string describe(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+      return "";
+    case Ipopt::Solved_To_Acceptable_Level:
+      return "IPOPT: solved to acceptable level only";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "IPOPT: the constraints are infeasible";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "IPOPT: search direction too small";
+    case Ipopt::Diverging_Iterates:
+      return "IPOPT: diverging iterates";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "IPOPT: iteration limit reached";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "IPOPT: time limit reached";
+    case Ipopt::Restoration_Failed:
+      return "IPOPT: restoration phase failed";
+    case Ipopt::Error_In_Step_Computation:
+      return "IPOPT: error in step computation";
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return "IPOPT: not enough degrees of freedom";
+    case Ipopt::Invalid_Number_Detected:
+      return "IPOPT: a model evaluation returned NaN/Inf";
+    default:
+      return "IPOPT failed with return code " + std::to_string(static_cast<int>(s));
+  }
+}
+
+ocp::Status map_status(Ipopt::ApplicationReturnStatus s) {
+  switch (s) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      return ocp::Status::converged;
+    case Ipopt::Infeasible_Problem_Detected:
+      return ocp::Status::infeasible;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return ocp::Status::max_iterations;
+    default:
+      return ocp::Status::failed;
+  }
+}
+
+}  // namespace
+
+NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSettings& settings) {
+  // Debian's IPOPT uses the sequential MUMPS, whose fake-MPI layer keeps global state; running
+  // two factorizations at once from parallel sweeps is not safe, so solves take turns.
+  static std::mutex one_at_a_time;
+  const std::lock_guard lock(one_at_a_time);
+
+  NlpResult out;
+  try {
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+    auto& o = *app->Options();
+    o.SetIntegerValue("print_level", settings.print_level);
+    o.SetStringValue("sb", "yes");  // no banner
+    o.SetNumericValue("tol", settings.tolerance);
+    o.SetIntegerValue("max_iter", settings.max_iterations);
+    o.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+    o.SetStringValue("mu_strategy", "adaptive");
+    o.SetStringValue("hessian_approximation", nlp.has_hessian() ? "exact" : "limited-memory");
+    if (settings.warm_start) {
+      o.SetStringValue("warm_start_init_point", "yes");
+      o.SetNumericValue("warm_start_bound_push", 1e-9);
+      o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
+      o.SetNumericValue("mu_init", 1e-6);
+    }
+    if (app->Initialize() != Ipopt::Solve_Succeeded) {
+      out.message = "IPOPT could not be initialized";
+      return out;
+    }
+    Ipopt::SmartPtr<TnlpBridge> bridge = new TnlpBridge(nlp, start, settings.warm_start);
+    const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(bridge);
+    out.status = map_status(rc);
+    out.message = describe(rc);
+    out.point = bridge->result;
+    out.objective = bridge->result_objective;
+    if (const auto stats = app->Statistics(); Ipopt::IsValid(stats))
+      out.iterations = stats->IterationCount();
+    if (out.point.z.size() != nlp.variable_count()) {
+      out.status = ocp::Status::failed;
+      if (out.message.empty()) out.message = "IPOPT returned no iterate";
+    }
+  } catch (const std::exception& e) {
+    out.status = ocp::Status::failed;
+    out.message = std::string("IPOPT: ") + e.what();
+  } catch (...) {
+    out.status = ocp::Status::failed;
+    out.message = "IPOPT threw an unknown exception";
+  }
+  return out;
+}
+
+}  // namespace vsaopt::collocation
