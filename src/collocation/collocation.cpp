@@ -17,14 +17,15 @@ constexpr double kOnBound = 1e-3;
 constexpr double kNegligibleSwitching = 1e-4;
 
 /// The starting point on `to` taken from a solution on `from`: x and u interpolated linearly in
-/// time between the old points; the branch of the old point at or before each new one.
+/// time between the old points; the branch from the model at each interpolated point.
 struct Resampled {
   Vector z;
   std::vector<model::Mode> modes;
 };
 
 Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh& to_mesh,
-                   const HermiteSimpson& to_layout_hint, int n, int m) {
+                   const HermiteSimpson& to_layout_hint, const model::JointModel& model) {
+  const int n = model.state_dim(), m = model.input_dim();
   const std::vector<double> old_tau = from.mesh().point_fractions();
   const std::vector<double> new_tau = to_mesh.point_fractions();
   Resampled out;
@@ -38,7 +39,10 @@ Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh&
     const int a = static_cast<int>(j), b = a + 1;
     for (int i = 0; i < n + m; ++i)
       out.z[pi * (n + m) + i] = (1 - w) * z_from[a * (n + m) + i] + w * z_from[b * (n + m) + i];
-    out.modes.push_back(from.modes()[w < 1.0 ? j : j + 1]);
+    // The branch the interpolated point is on; where that is inconsistent with the dynamics the
+    // re-solve fails and the driver keeps the coarser solution.
+    out.modes.push_back(
+        model.mode_at(out.z.segment(pi * (n + m), n), out.z.segment(pi * (n + m) + n, m)));
   }
   if (from.final_time_index() >= 0)
     out.z[to_layout_hint.final_time_index()] = z_from[from.final_time_index()];
@@ -100,7 +104,7 @@ std::vector<double> command_switches(const sim::Trajectory& tr, const model::Ran
 /// The command as Hermite–Simpson sees it: on each interval the quadratic through its node,
 /// midpoint and node values (clamped to the bounds), sampled `kSamplesPerInterval` times and
 /// held linearly between samples, so a simulation integrates the control the NLP optimized.
-constexpr int kSamplesPerInterval = 8;
+constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
 sim::ControlSchedule interpolated_command(const sim::Trajectory& tr, const ocp::Problem& problem) {
   const Eigen::Index m = tr.u.cols();
@@ -155,11 +159,11 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
   }
   try {
     const model::JointModel model = problem.model();
-    const int n = model.state_dim(), m = model.input_dim();
+    const int m = model.input_dim();
     Mesh mesh = uniform_mesh(options.intervals);
     std::vector<model::Mode> modes;
     {
-      const Vector x0 = Vector::Zero(n);
+      const Vector x0 = Vector::Zero(model.state_dim());
       Vector u0(m);
       u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
       if (m == 2) u0[1] = problem.joint.spring.preset();
@@ -167,7 +171,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     }
     auto nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing);
     NlpPoint start{nlp->rest_guess(), {}, {}, {}};
-    NlpResult result;
+    NlpResult result, accepted_result;
+    std::unique_ptr<HermiteSimpson> accepted;
     int refinements = 0, mode_updates = 0, total_iterations = 0;
     std::string notes;
     bool warm = false;
@@ -177,7 +182,19 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
       warm = false;
       result = solve_with_ipopt(*nlp, start, settings);
       total_iterations += result.iterations;
-      if (result.status != ocp::Status::converged) break;
+      if (result.status != ocp::Status::converged) {
+        if (!accepted) break;
+        // A re-solve on new branches or a finer mesh failed: the last converged one stands.
+        notes += "; a re-solve after " + std::to_string(mode_updates) + " branch update(s) and " +
+                 std::to_string(refinements) + " refinement(s) did not converge (" +
+                 result.message + "), the previous solution is returned";
+        nlp = std::move(accepted);
+        result = std::move(accepted_result);
+        mesh = nlp->mesh();
+        break;
+      }
+      accepted = std::make_unique<HermiteSimpson>(*nlp);
+      accepted_result = result;
       const std::vector<model::Mode> new_modes =
           nlp->updated_modes(result.point.z, result.point.multipliers);
       if (new_modes != nlp->modes()) {
@@ -189,8 +206,9 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
           warm = start.multipliers.size() == nlp->constraint_count();
           continue;
         }
-        notes += "; branches still changing after " + std::to_string(options.max_mode_updates) +
-                 " re-solves";
+        if (notes.find("branches") == std::string::npos)
+          notes += "; branches still changing after " + std::to_string(options.max_mode_updates) +
+                   " re-solves";
       }
       if (refinements >= options.refinements) break;
       const sim::Trajectory tr = nlp->trajectory(result.point.z);
@@ -209,7 +227,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
       HermiteSimpson layout(
           problem, model, finer,
           std::vector<model::Mode>(static_cast<std::size_t>(2 * finer.intervals() + 1)));
-      Resampled resampled = resample(*nlp, result.point.z, finer, layout, n, m);
+      Resampled resampled = resample(*nlp, result.point.z, finer, layout, model);
       mesh = std::move(finer);
       nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, std::move(resampled.modes),
                                              options.smoothing);
