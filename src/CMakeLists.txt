@@ -32,6 +32,7 @@ add_library(vsaopt SHARED
   solve/solve.cpp
   sweep/sweep.cpp
   repro/figures.cpp
+  repro/figures_collocation.cpp
   io/input_error.cpp
   io/units.cpp
   io/yaml_reader.cpp

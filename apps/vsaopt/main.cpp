@@ -326,7 +326,7 @@ int main(int argc, char** argv) {
   std::string figure_out = "out/figures";
   CLI::App* figure =
       app.add_subcommand("figure", "Write the data (CSV) of one of the paper's figures");
-  figure->add_option("N", figure_name, "Figure: 3, 4, 9, 10, 11 or A1")->required();
+  figure->add_option("N", figure_name, "Figure: 3, 4, 5, 6, 7, 8, 9, 10, 11 or A1")->required();
   figure->add_option("--out", figure_out, "Output folder")->type_name("DIR")->capture_default_str();
 
   try {

@@ -249,11 +249,15 @@ FigureData figure_a1() {
   return f;
 }
 
-std::vector<std::string> figure_names() { return {"3", "4", "7", "8", "9", "10", "11", "A1"}; }
+std::vector<std::string> figure_names() {
+  return {"3", "4", "5", "6", "7", "8", "9", "10", "11", "A1"};
+}
 
 FigureData figure(const std::string& name) {
   if (name == "3") return figure_3();
   if (name == "4") return figure_4();
+  if (name == "5") return figure_5();
+  if (name == "6") return figure_6();
   if (name == "7") return figure_7();
   if (name == "8") return figure_8();
   if (name == "9") return figure_9();

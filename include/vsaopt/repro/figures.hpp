@@ -28,6 +28,21 @@ FigureData figure_3();
 /// compares the three models' switching lag, and what its conclusions discuss.)
 FigureData figure_4();
 
+/// Fig. 5: case E (PT2 + τ_J feedback, |φ| ≤ 0.15 rad, v = 1 rad/s, t_f = 1.2 s) solved by
+/// collocation: command, states, deflection against its limit, λ_q̇ and the switching function.
+FigureData figure_5();
+
+/// Fig. 6's two deflection-limit designs for the velocity-source joint with K_J as an input
+/// (K_J ∈ [25, 400] N m/rad, v = 1 rad/s, t_f = 1.2 s): φ_max = 0.15 rad constant (Fig. 6 left),
+/// or φ_max falling linearly from 0.3 rad at K_min to 0.05 rad at K_max (right: a stiffer setting
+/// allows less deflection). Per constant K_J: its limit and best q̇(t_f) (switching-time
+/// optimization); and the optimum with K_J as an input (collocation, simulated) — the gap is what
+/// adjusting the stiffness pays.
+FigureData figure_6();
+inline constexpr double kFig6StiffnessMin = 25.0, kFig6StiffnessMax = 400.0;
+inline constexpr double kFig6DeflectionLimit = 0.15;
+inline constexpr double kFig6SoftLimit = 0.3, kFig6StiffLimit = 0.05;
+
 /// Fig. 7 and 8: final link velocity (7) and speed gain (8) over the motor velocity for
 /// σ = 3, 6, 9, 12, 15°: the best one-back-swing throw with t_f free in [0.15, 0.8] s and φ ≤ σ,
 /// at motor velocities from 20°/s to 140°/s in steps of `step_deg_s`. NaN where no feasible
@@ -52,7 +67,7 @@ FigureData figure_11();
 /// Fig. A.1: λ* = λ_q̇/M − λ_θ̇/B and ∂H/∂σ over [t_b, t_release] of the adjusted throw.
 FigureData figure_a1();
 
-/// The figures `vsaopt figure N` knows: "3", "4", "7", "8", "9", "10", "11", "A1".
+/// The figures `vsaopt figure N` knows: "3", "4", "5", "6", "7", "8", "9", "10", "11", "A1".
 std::vector<std::string> figure_names();
 /// Throws std::invalid_argument for an unknown name.
 FigureData figure(const std::string& name);
