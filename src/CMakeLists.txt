@@ -33,14 +33,41 @@ add_library(vsaopt SHARED
   sweep/sweep.cpp
   repro/figures.cpp
   repro/figures_collocation.cpp
+  repro/paper_run.cpp
   io/input_error.cpp
   io/units.cpp
   io/yaml_reader.cpp
   io/problem_loader.cpp
   io/outputs.cpp
   io/atomic_files.cpp
+  io/plots.cpp
+  io/report.cpp
 )
 add_library(vsaopt::vsaopt ALIAS vsaopt)
+
+# The commit and the errata list, for the reproduction report. Configure re-runs when either
+# changes (a new commit moves HEAD's ref), so the report never names a stale commit.
+execute_process(COMMAND git rev-parse --short HEAD
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE VSAOPT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+execute_process(COMMAND git status --porcelain --untracked-files=no
+                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
+                OUTPUT_VARIABLE VSAOPT_DIRTY OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT VSAOPT_COMMIT)
+  set(VSAOPT_COMMIT "unknown (not a git checkout)")
+elseif(VSAOPT_DIRTY)
+  string(APPEND VSAOPT_COMMIT " + uncommitted changes")
+endif()
+file(READ ${PROJECT_SOURCE_DIR}/docs/errata.md VSAOPT_ERRATA)
+configure_file(build_info.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/vsaopt/build_info.hpp @ONLY)
+set(git_watch ${PROJECT_SOURCE_DIR}/docs/errata.md)
+foreach(f .git/HEAD .git/refs/heads/main .git/packed-refs .git/index)
+  if(EXISTS ${PROJECT_SOURCE_DIR}/${f})
+    list(APPEND git_watch ${PROJECT_SOURCE_DIR}/${f})
+  endif()
+endforeach()
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_watch})
+target_include_directories(vsaopt PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 set_target_properties(vsaopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                         EXPORT_NAME vsaopt)
 target_include_directories(vsaopt PUBLIC

@@ -1,7 +1,7 @@
 // vsaopt — the command line: parse flags, call the library, print a brief report, write files.
 //
 // Exit status: 0 done; 1 the run failed (see the status); 2 bad input (file or flags), nothing
-// written; 3 nothing implements the request yet.
+// written; 3 the requested method cannot take the problem (the message says why).
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -14,6 +14,7 @@
 #include <optional>
 #include <sstream>
 
+#include "picture_commands.hpp"
 #include "vsaopt/io/atomic_files.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
@@ -329,6 +330,18 @@ int main(int argc, char** argv) {
   figure->add_option("N", figure_name, "Figure: 3, 4, 5, 6, 7, 8, 9, 10, 11 or A1")->required();
   figure->add_option("--out", figure_out, "Output folder")->type_name("DIR")->capture_default_str();
 
+  std::string reproduce_out = "out/paper";
+  CLI::App* reproduce = app.add_subcommand(
+      "reproduce", "Run every experiment of the paper: figures (CSV, PNG, SVG) and report.md");
+  reproduce->add_option("--out", reproduce_out, "Output folder")
+      ->type_name("DIR")
+      ->capture_default_str();
+
+  std::string plot_dir;
+  CLI::App* plot = app.add_subcommand(
+      "plot", "Draw the standard figures of a solve, simulate or sweep output folder");
+  plot->add_option("DIR", plot_dir, "Folder with trajectory.csv or sweep.csv")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -347,6 +360,8 @@ int main(int argc, char** argv) {
     if (simulate->parsed()) return run_simulate(file, sim_flags, out);
     if (solve->parsed()) return run_solve(file, out);
     if (figure->parsed()) return run_figure(figure_name, figure_out);
+    if (reproduce->parsed()) return cli::run_reproduce(reproduce_out);
+    if (plot->parsed()) return cli::run_plot(plot_dir);
     if (sweep_cmd->parsed()) return run_sweep(file, sweep_sets, sweep_out);
     if (window->parsed())
       return run_window(file, window_from, window_to, window_resolution, window_json);

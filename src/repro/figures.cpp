@@ -200,8 +200,9 @@ FigureData figure_9() {
   return f;
 }
 
-FigureData figure_10() {
-  const sto::AdjustmentResult r = adjustment_experiment();
+namespace {
+
+FigureData figure_10_from(const sto::AdjustmentResult& r) {
   FigureData f;
   f.file_name = "fig10.csv";
   f.caption =
@@ -214,8 +215,7 @@ FigureData figure_10() {
   return f;
 }
 
-FigureData figure_11() {
-  const sto::AdjustmentResult r = adjustment_experiment();
+FigureData figure_11_from(const sto::AdjustmentResult& r) {
   const model::JointModel m(model::qa_joint_preset());
   model::JointParams adjustable = model::qa_joint_preset();
   adjustable.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
@@ -238,8 +238,7 @@ FigureData figure_11() {
   return f;
 }
 
-FigureData figure_a1() {
-  const sto::AdjustmentResult r = adjustment_experiment();
+FigureData figure_a1_from(const sto::AdjustmentResult& r) {
   FigureData f;
   f.file_name = "figA1.csv";
   f.caption = "Fig. A.1: lambda* = lambda_q_dot/M - lambda_theta_dot/B during the adjustment";
@@ -247,6 +246,21 @@ FigureData figure_a1() {
   for (std::size_t k = 0; k < r.check_t.size(); ++k)
     f.rows.push_back({r.check_t[k], r.lambda_star[k], r.dh_dsigma[k]});
   return f;
+}
+
+}  // namespace
+
+FigureData figure_10() { return figure_10_from(adjustment_experiment()); }
+FigureData figure_11() { return figure_11_from(adjustment_experiment()); }
+FigureData figure_a1() { return figure_a1_from(adjustment_experiment()); }
+
+AdjustmentFigures adjustment_figures() {
+  AdjustmentFigures a;
+  a.result = adjustment_experiment();
+  a.fig10 = figure_10_from(a.result);
+  a.fig11 = figure_11_from(a.result);
+  a.fig_a1 = figure_a1_from(a.result);
+  return a;
 }
 
 std::vector<std::string> figure_names() {

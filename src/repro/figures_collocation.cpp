@@ -99,8 +99,7 @@ FigureData figure_6() {
       // Collocation here too: switching-time optimization from its half-period start finds no
       // feasible throw at the soft end (K_J = 25, φ_max = 0.15 rad: the first arc alone
       // overshoots the limit), and one method for both sides keeps the gap like for like.
-      const ocp::Solution s =
-          checked(collocation::solve_collocation(p), "fig. 6 (constant K_J)");
+      const ocp::Solution s = checked(collocation::solve_collocation(p), "fig. 6 (constant K_J)");
       row.insert(row.end(), {phi_max, s.objective_simulated, variable[d]});
     }
     f.rows.push_back(row);

@@ -6,6 +6,8 @@
 #include <utility>
 #include <vector>
 
+#include "vsaopt/sto/stiffness_adjustment.hpp"
+
 namespace vsaopt::repro {
 
 /// A figure's data: named columns (with units in docs/file-format.md), one row per sample.
@@ -66,6 +68,13 @@ FigureData figure_11();
 
 /// Fig. A.1: λ* = λ_q̇/M − λ_θ̇/B and ∂H/∂σ over [t_b, t_release] of the adjusted throw.
 FigureData figure_a1();
+
+/// Fig. 10, 11 and A.1 from one run of the adjustment experiment, with its numbers.
+struct AdjustmentFigures {
+  sto::AdjustmentResult result;
+  FigureData fig10, fig11, fig_a1;
+};
+AdjustmentFigures adjustment_figures();
 
 /// The figures `vsaopt figure N` knows: "3", "4", "5", "6", "7", "8", "9", "10", "11", "A1".
 std::vector<std::string> figure_names();

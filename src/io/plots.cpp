@@ -1,0 +1,304 @@
+#include "vsaopt/io/plots.hpp"
+
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+namespace vsaopt::io {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double kDeg = 180.0 / std::numbers::pi;
+
+Series line(std::string x, std::string y, std::string label, double y_scale = 1.0,
+            double x_scale = 1.0) {
+  return {std::move(x), std::move(y), std::move(label), x_scale, y_scale, false};
+}
+
+/// Splits one CSV line, honouring double quotes (sweep messages contain commas).
+std::vector<std::string> split_csv_line(const std::string& text) {
+  std::vector<std::string> out(1);
+  bool quoted = false;
+  for (char ch : text) {
+    if (ch == '"')
+      quoted = !quoted;
+    else if (ch == ',' && !quoted)
+      out.emplace_back();
+    else
+      out.back() += ch;
+  }
+  return out;
+}
+
+std::string quote(const std::string& text) {  // a gnuplot single-quoted string
+  std::string out = "'";
+  for (char ch : text) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out + "'";
+}
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+/// The gnuplot program for one terminal.
+std::string program(const PlotSpec& spec, const std::vector<std::string>& columns,
+                    const std::string& data, const std::string& terminal,
+                    const std::string& output) {
+  auto index = [&](const std::string& name) {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == name) return static_cast<int>(i) + 1;
+    throw std::invalid_argument("plot: the data has no column '" + name + "'");
+  };
+  const int height = 60 + 250 * static_cast<int>(spec.panels.size());
+  // Enhanced text (x_{sub}) for the paper's symbols; raw column names stay literal.
+  const std::string text_mode = spec.enhanced ? "enhanced" : "noenhanced";
+  std::ostringstream g;
+  g << "set encoding utf8\nset terminal " << terminal << " " << text_mode << " size 1000,"
+    << height << " font 'Sans,10'\nset output " << quote(output)
+    << "\nset datafile separator ','\nset datafile missing 'nan'\nset grid\n"
+    << "set key outside right top\nset lmargin 12\nset rmargin 24\nset offsets 0, 0, graph 0.05, graph 0.05\n"
+    << "set multiplot layout " << spec.panels.size() << ",1 title " << quote(spec.title) << "\n";
+  for (const Panel& p : spec.panels) {
+    g << "set xlabel " << quote(p.x_label) << "\nset ylabel " << quote(p.y_label) << "\nplot ";
+    for (std::size_t k = 0; k < p.series.size(); ++k) {
+      const Series& s = p.series[k];
+      g << (k ? ", \\\n     " : "") << quote(data) << " skip 1 using ($" << index(s.x) << "*"
+        << fmt(s.x_scale) << "):($" << index(s.y) << "*" << fmt(s.y_scale) << ") with "
+        << (s.points ? "linespoints pt 7 ps 0.6" : "lines") << " lw 1.6 title " << quote(s.label);
+    }
+    g << "\n";
+  }
+  g << "unset multiplot\nunset output\n";
+  return g.str();
+}
+
+std::string read_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<std::string> csv_columns(const std::string& csv) {
+  return split_csv_line(csv.substr(0, csv.find('\n')));
+}
+
+std::vector<std::pair<std::string, std::string>> render_plot(const PlotSpec& spec,
+                                                             const std::string& csv,
+                                                             const std::string& stem) {
+  std::string dir_template = (fs::temp_directory_path() / "vsaopt-plot-XXXXXX").string();
+  if (::mkdtemp(dir_template.data()) == nullptr)
+    throw std::runtime_error("plot: cannot create a temporary folder");
+  const fs::path dir = dir_template;
+  struct Cleanup {
+    fs::path dir;
+    ~Cleanup() {
+      std::error_code ec;
+      fs::remove_all(dir, ec);
+    }
+  } cleanup{dir};
+  const fs::path data = dir / "data.csv", script = dir / "plot.gp", log = dir / "gnuplot.log";
+  std::ofstream(data, std::ios::binary) << csv;
+  const std::vector<std::string> columns = csv_columns(csv);
+  {
+    std::ofstream out(script);
+    out << program(spec, columns, data.string(), "pngcairo", (dir / "out.png").string())
+        << program(spec, columns, data.string(), "svg dynamic", (dir / "out.svg").string());
+  }
+  const std::string command =
+      "gnuplot " + quote(script.string()) + " > " + quote(log.string()) + " 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::string why = read_file(log);
+    if (why.size() > 400) why = why.substr(0, 400) + " …";
+    throw std::runtime_error("plot " + stem +
+                             ": gnuplot failed (is gnuplot-nox installed?): " + why);
+  }
+  return {{stem + ".png", read_file(dir / "out.png")}, {stem + ".svg", read_file(dir / "out.svg")}};
+}
+
+PlotSpec paper_plot(const repro::FigureData& f) {
+  const std::string& n = f.file_name;
+  const std::string t = "t [s]";
+  if (n == "fig03.csv")
+    return {"Fig. 3: case A, adjoints, states and input (PMP)",
+            {{t, "u [rad/s]", {line("t", "u", "u = θ̇"), line("t", "switching_function", "λ₁")}},
+             {t, "θ, q [rad]", {line("t", "theta", "θ"), line("t", "q", "q")}},
+             {t, "q̇ [rad/s]", {line("t", "q_dot", "q̇")}},
+             {t,
+              "costates",
+              {line("t", "lambda_theta", "λ₁"), line("t", "lambda_q", "λ₂"),
+               line("t", "lambda_q_dot", "λ₃")}}}};
+  if (n == "fig04.csv")
+    return {"Fig. 4: motor velocity after a step of the command",
+            {{t,
+              "θ̇ [rad/s]",
+              {line("t", "u", "θ̇_{d}"), line("t", "theta_dot_pt1", "PT1 (case B)"),
+               line("t", "theta_dot_pt2", "PT2 (case C)"),
+               line("t", "theta_dot_pt2_jtf", "PT2 + τ_{J} feedback (D)")}}}};
+  if (n == "fig05.csv")
+    return {"Fig. 5: case E, |φ| ≤ φ_{max} (collocation)",
+            {{t,
+              "[rad/s]",
+              {line("t", "u", "θ̇_{d}"), line("t", "theta_dot", "θ̇"), line("t", "q_dot", "q̇")}},
+             {t,
+              "φ [rad]",
+              {line("t", "phi", "φ"), line("t", "phi_max", "+φ_{max}"),
+               line("t", "phi_max", "−φ_{max}", -1.0)}},
+             {t,
+              "costate, switching function",
+              {line("t", "lambda_q_dot", "λ_{q̇}"), line("t", "switching_function", "∂H/∂u")}}}};
+  if (n == "fig06.csv") {
+    const std::string k = "K_{J} [N m/rad]";
+    Series c1 = line("k_j", "q_dot_constant_1", "K_{J} constant"),
+           c2 = line("k_j", "q_dot_constant_2", "K_{J} constant");
+    c1.points = c2.points = true;
+    return {"Fig. 6 counterpart: when adjusting the stiffness pays",
+            {{k, "q̇(t_{f}) [rad/s]", {c1, line("k_j", "q_dot_variable_1", "K_{J}(t) an input")}},
+             {k, "q̇(t_{f}) [rad/s]", {c2, line("k_j", "q_dot_variable_2", "K_{J}(t) an input")}},
+             {k,
+              "φ_{max} [rad]",
+              {line("k_j", "phi_max_1", "design 1: constant"),
+               line("k_j", "phi_max_2", "design 2: falling with K_{J}")}}}};
+  }
+  if (n == "fig07.csv" || n == "fig08.csv") {
+    const bool gain = n == "fig08.csv";
+    Panel p{"θ̇_{d} [°/s]", gain ? "speed gain q̇(t_{f})/θ̇_{d}" : "q̇(t_{f}) [°/s]", {}};
+    for (int s : {3, 6, 9, 12, 15}) {
+      const std::string col = (gain ? "gain_sigma_" : "q_dot_deg_s_sigma_") + std::to_string(s);
+      Series ser = line("motor_velocity_deg_s", col, "σ = " + std::to_string(s) + "°");
+      ser.points = true;
+      p.series.push_back(ser);
+    }
+    return {gain ? "Fig. 8: speed gain, QA-joint, one back-swing"
+                 : "Fig. 7: final link velocity, QA-joint, one back-swing",
+            {p}};
+  }
+  if (n == "fig09.csv")
+    return {
+        "Fig. 9: QA throws",
+        {{t,
+          "q̇ [°/s]",
+          {line("t_a", "q_dot_a", "60°/s, σ = 3°", kDeg),
+           line("t_b", "q_dot_b", "100°/s, σ = 11°", kDeg)}},
+         {t,
+          "φ [°]",
+          {line("t_a", "phi_a", "60°/s, σ = 3°", kDeg),
+           line("t_b", "phi_b", "100°/s, σ = 11°", kDeg)}},
+         {t,
+          "τ_{J} [N m]",
+          {line("t_a", "tau_j_a", "60°/s, σ = 3°"), line("t_b", "tau_j_b", "100°/s, σ = 11°")}}}};
+  if (n == "fig10.csv")
+    return {"Fig. 10: link velocity with and without stiffness adjustment (σ = 9°, 100°/s)",
+            {{t,
+              "q̇ [°/s]",
+              {line("t_constant", "q_dot_constant", "σ constant", kDeg),
+               line("t_adjusted", "q_dot_adjusted", "law (47)", kDeg)}}}};
+  if (n == "fig11.csv")
+    return {"Fig. 11: deflection, joint torque and σ with and without adjustment",
+            {{t,
+              "[°]",
+              {line("t_constant", "phi_constant", "φ, σ constant", kDeg),
+               line("t_adjusted", "phi_adjusted", "φ, law (47)", kDeg),
+               line("t_adjusted", "sigma_adjusted", "σ, law (47)", kDeg)}},
+             {t,
+              "τ_{J} [N m]",
+              {line("t_constant", "tau_j_constant", "σ constant"),
+               line("t_adjusted", "tau_j_adjusted", "law (47)")}}}};
+  if (n == "figA1.csv")
+    return {"Fig. A.1: the switching function of the stiffness during adjustment",
+            {{t, "λ*", {line("t", "lambda_star", "λ* = λ_{q̇}/M − λ_{θ̇}/B")}},
+             {t, "∂H/∂σ", {line("t", "dH_dsigma", "∂H/∂σ")}}}};
+  throw std::invalid_argument("no plot layout for " + n);
+}
+
+PlotJob output_plot(const std::string& kind, const std::string& csv) {
+  const std::vector<std::string> cols = csv_columns(csv);
+  auto has = [&](const std::string& c) {
+    return std::find(cols.begin(), cols.end(), c) != cols.end();
+  };
+  if (kind == "trajectory.csv") {
+    const std::string t = "t [s]";
+    PlotSpec s{"vsaopt trajectory", {}, false};
+    s.panels.push_back({t, "[rad/s]", {line("t", "u", "u = θ̇_{d}"), line("t", "q_dot", "q̇")}});
+    s.panels.push_back({t, "φ [rad]", {line("t", "phi", "φ")}});
+    if (has("stiffness"))
+      s.panels.push_back({t, "stiffness variable", {line("t", "stiffness", "K_J or σ")}});
+    Panel costates{t, "costates", {}};
+    for (const std::string& c : cols)
+      if (c.rfind("lambda_", 0) == 0) costates.series.push_back(line("t", c, c));
+    if (!costates.series.empty()) s.panels.push_back(costates);
+    if (has("switching_function"))
+      s.panels.push_back({t, "∂H/∂u", {line("t", "switching_function", "switching function")}});
+    return {s, csv};
+  }
+  if (kind == "sweep.csv") {
+    const auto status = std::find(cols.begin(), cols.end(), "status");
+    const auto axes = static_cast<std::size_t>(status - cols.begin());
+    if (status == cols.end() || axes == 0)
+      throw std::invalid_argument("sweep.csv: no swept keys before the 'status' column");
+    const auto col_of = [&](const std::string& c) {
+      return static_cast<std::size_t>(std::find(cols.begin(), cols.end(), c) - cols.begin());
+    };
+    const std::size_t obj = col_of("objective_deg_s"), gain = col_of("speed_gain");
+    // Swept values carry units ("65deg/s"): the number is plotted, the unit labels the axis.
+    std::string x_unit;
+    std::map<std::string, std::vector<std::vector<double>>> groups;
+    std::istringstream in(csv);
+    std::string text;
+    std::getline(in, text);
+    while (std::getline(in, text)) {
+      const std::vector<std::string> f = split_csv_line(text);
+      if (f.size() < cols.size()) continue;
+      char* end = nullptr;
+      const double x = std::strtod(f[0].c_str(), &end);
+      if (x_unit.empty()) x_unit = end;
+      const std::string group = axes > 1 ? f[1] : "";
+      groups[group].push_back(
+          {x, std::strtod(f[obj].c_str(), nullptr), std::strtod(f[gain].c_str(), nullptr)});
+    }
+    std::ostringstream data;
+    data << "x";
+    PlotSpec s{"vsaopt sweep", {}, false};
+    const std::string x_label = cols[0] + (x_unit.empty() ? "" : " [" + x_unit + "]");
+    Panel po{x_label, "q̇(t_{f}) [°/s]", {}}, pg{x_label, "speed gain", {}};
+    int g = 0;
+    for (const auto& [name, rows] : groups) {
+      const std::string label = axes > 1 ? cols[1] + " = " + name : "objective";
+      data << ",obj" << g << ",gain" << g;
+      Series a = line("x", "obj" + std::to_string(g), label),
+             b = line("x", "gain" + std::to_string(g), label);
+      a.points = b.points = true;
+      po.series.push_back(a);
+      pg.series.push_back(b);
+      ++g;
+    }
+    data << "\n";
+    // One row per (group, point): the other groups' columns are NaN, so each curve is its own.
+    int k = 0;
+    for (const auto& [name, rows] : groups) {
+      for (const auto& r : rows) {
+        data << fmt(r[0]);
+        for (int j = 0; j < g; ++j)
+          data << ',' << (j == k ? fmt(r[1]) : "nan") << ',' << (j == k ? fmt(r[2]) : "nan");
+        data << "\n";
+      }
+      ++k;
+    }
+    s.panels = {po, pg};
+    return {s, data.str()};
+  }
+  throw std::invalid_argument(kind + ": vsaopt plot knows trajectory.csv and sweep.csv");
+}
+
+}  // namespace vsaopt::io
