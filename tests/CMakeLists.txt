@@ -41,6 +41,11 @@ vsaopt_test(test_bad_inputs)
 add_dependencies(test_bad_inputs vsaopt_cli)
 vsaopt_test(test_cli)
 add_dependencies(test_cli vsaopt_cli)
+vsaopt_test(test_reproduce)
+add_dependencies(test_reproduce vsaopt_cli)
+if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+  target_compile_definitions(test_reproduce PRIVATE VSAOPT_SANITIZER_BUILD)
+endif()
 
 # find_package(vsaopt) from an installed tree, built by a tiny consumer project.
 add_test(NAME install_and_consume

@@ -12,35 +12,13 @@
 #include <numbers>
 #include <sstream>
 
+#include "support/cli_run.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
-
-struct CliRun {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun run(const std::string& args) {
-  // One stderr file per test: ctest runs the tests of this file in parallel processes.
-  const std::string err_file = ::testing::TempDir() + "/vsaopt_cli_stderr_" +
-                               ::testing::UnitTest::GetInstance()->current_test_info()->name() +
-                               ".txt";
-  const std::string cmd = std::string(VSAOPT_CLI) + " " + args + " 2>" + err_file + " </dev/null";
-  CliRun r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  char buf[4096];
-  std::size_t n;
-  while ((n = fread(buf, 1, sizeof buf, pipe)) > 0) r.out.append(buf, n);
-  const int raw = pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream e(err_file);
-  std::stringstream ss;
-  ss << e.rdbuf();
-  r.err = ss.str();
-  return r;
-}
+using vsaopt::testing::CliRun;
+using vsaopt::testing::run;
 
 const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
 

@@ -2,11 +2,13 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -59,13 +61,18 @@ std::string program(const PlotSpec& spec, const std::vector<std::string>& column
     throw std::invalid_argument("plot: the data has no column '" + name + "'");
   };
   const int height = 60 + 250 * static_cast<int>(spec.panels.size());
+  std::size_t longest = 0;  // the legend sits right of the panels; leave it room
+  for (const Panel& p : spec.panels)
+    for (const Series& s : p.series) longest = std::max(longest, s.label.size());
+  const std::size_t right_margin = std::min<std::size_t>(60, 6 + longest * 3 / 4);
   // Enhanced text (x_{sub}) for the paper's symbols; raw column names stay literal.
   const std::string text_mode = spec.enhanced ? "enhanced" : "noenhanced";
   std::ostringstream g;
-  g << "set encoding utf8\nset terminal " << terminal << " " << text_mode << " size 1000,"
-    << height << " font 'Sans,10'\nset output " << quote(output)
+  g << "set encoding utf8\nset terminal " << terminal << " " << text_mode << " size 1000," << height
+    << " font 'Sans,10'\nset output " << quote(output)
     << "\nset datafile separator ','\nset datafile missing 'nan'\nset grid\n"
-    << "set key outside right top\nset lmargin 12\nset rmargin 24\nset offsets 0, 0, graph 0.05, graph 0.05\n"
+    << "set key outside right top\nset lmargin 12\nset rmargin " << right_margin
+    << "\nset offsets 0, 0, graph 0.05, graph 0.05\n"
     << "set multiplot layout " << spec.panels.size() << ",1 title " << quote(spec.title) << "\n";
   for (const Panel& p : spec.panels) {
     g << "set xlabel " << quote(p.x_label) << "\nset ylabel " << quote(p.y_label) << "\nplot ";
@@ -86,6 +93,27 @@ std::string read_file(const fs::path& p) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// Whether a numeric column takes more than one value (a stiffness held constant is not
+/// worth a panel).
+bool column_varies(const std::string& csv, const std::vector<std::string>& cols,
+                   const std::string& name) {
+  const auto k = static_cast<std::size_t>(std::find(cols.begin(), cols.end(), name) - cols.begin());
+  std::istringstream in(csv);
+  std::string text;
+  std::getline(in, text);
+  std::optional<double> first;
+  while (std::getline(in, text)) {
+    const std::vector<std::string> f = split_csv_line(text);
+    if (k >= f.size()) continue;
+    const double v = std::strtod(f[k].c_str(), nullptr);
+    if (!first)
+      first = v;
+    else if (v != *first)
+      return true;
+  }
+  return false;
 }
 
 }  // namespace
@@ -230,9 +258,9 @@ PlotJob output_plot(const std::string& kind, const std::string& csv) {
   if (kind == "trajectory.csv") {
     const std::string t = "t [s]";
     PlotSpec s{"vsaopt trajectory", {}, false};
-    s.panels.push_back({t, "[rad/s]", {line("t", "u", "u = θ̇_{d}"), line("t", "q_dot", "q̇")}});
+    s.panels.push_back({t, "[rad/s]", {line("t", "u", "u = θ̇_d"), line("t", "q_dot", "q̇")}});
     s.panels.push_back({t, "φ [rad]", {line("t", "phi", "φ")}});
-    if (has("stiffness"))
+    if (has("stiffness") && column_varies(csv, cols, "stiffness"))
       s.panels.push_back({t, "stiffness variable", {line("t", "stiffness", "K_J or σ")}});
     Panel costates{t, "costates", {}};
     for (const std::string& c : cols)
@@ -271,7 +299,7 @@ PlotJob output_plot(const std::string& kind, const std::string& csv) {
     data << "x";
     PlotSpec s{"vsaopt sweep", {}, false};
     const std::string x_label = cols[0] + (x_unit.empty() ? "" : " [" + x_unit + "]");
-    Panel po{x_label, "q̇(t_{f}) [°/s]", {}}, pg{x_label, "speed gain", {}};
+    Panel po{x_label, "q̇(t_f) [°/s]", {}}, pg{x_label, "speed gain", {}};
     int g = 0;
     for (const auto& [name, rows] : groups) {
       const std::string label = axes > 1 ? cols[1] + " = " + name : "objective";

@@ -1,0 +1,212 @@
+// `vsaopt reproduce` and `vsaopt plot`: valid images with the paper's layout, a report whose
+// numbers are the solvers' outputs, plausible figure data.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "support/cli_run.hpp"
+#include "vsaopt/io/plots.hpp"
+#include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/io/report.hpp"
+#include "vsaopt/pmp/linear_pmp.hpp"
+
+namespace vsaopt {
+namespace {
+
+namespace fs = std::filesystem;
+using testing::run;
+
+bool is_png(const std::string& bytes) { return bytes.rfind("\x89PNG\r\n\x1a\n", 0) == 0; }
+bool is_svg(const std::string& bytes) {
+  return bytes.find("<svg") != std::string::npos && bytes.find("</svg>") != std::string::npos;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// The CSV as numbers: header, then rows ("nan" read as NaN).
+struct Table {
+  std::vector<std::string> columns;
+  std::vector<std::vector<double>> rows;
+  int col(const std::string& name) const {
+    for (std::size_t i = 0; i < columns.size(); ++i)
+      if (columns[i] == name) return static_cast<int>(i);
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Table read_table(const fs::path& p) {
+  Table t;
+  const std::string text = slurp(p);
+  t.columns = io::csv_columns(text);
+  std::istringstream in(text);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<double> row;
+    std::istringstream cells(line);
+    for (std::string c; std::getline(cells, c, ',');)
+      row.push_back(std::strtod(c.c_str(), nullptr));
+    EXPECT_EQ(row.size(), t.columns.size()) << p;
+    t.rows.push_back(row);
+  }
+  return t;
+}
+
+TEST(Plots, PaperFiguresRenderAsValidPngAndSvg) {
+  for (const repro::FigureData& f : {repro::figure_3(), repro::figure_4()}) {
+    const auto files = io::render_plot(io::paper_plot(f), f.to_csv(), "fig");
+    ASSERT_EQ(files.size(), 2u);
+    EXPECT_TRUE(is_png(files[0].second)) << f.file_name;
+    EXPECT_TRUE(is_svg(files[1].second)) << f.file_name;
+    EXPECT_GT(files[0].second.size(), 10000u) << f.file_name;  // a drawn figure, not a blank page
+  }
+  // Every figure vsaopt knows has a layout.
+  for (const std::string& name : repro::figure_names()) {
+    repro::FigureData f;
+    f.file_name = (name == "A1" ? std::string("figA1")
+                                : "fig" + std::string(name.size() == 1 ? "0" : "") + name) +
+                  ".csv";
+    EXPECT_NO_THROW(io::paper_plot(f)) << name;
+  }
+  repro::FigureData unknown;
+  unknown.file_name = "fig99.csv";
+  EXPECT_THROW(io::paper_plot(unknown), std::invalid_argument);
+}
+
+TEST(Plots, MissingColumnIsAClearError) {
+  repro::FigureData f = repro::figure_4();
+  f.columns[2] = "renamed";
+  try {
+    io::render_plot(io::paper_plot(f), f.to_csv(), "fig04");
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("theta_dot_pt1"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Plots, PlotCommandDrawsSolveAndSweepOutputs) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_plot_solve";
+  fs::remove_all(dir);
+  const std::string examples = VSAOPT_SOURCE_DIR "/examples/";
+  ASSERT_EQ(run("solve " + examples + "case_d.yaml --out " + dir.string()).status, 0);
+  const auto r = run("plot " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(is_png(slurp(dir / "trajectory.png")));
+  EXPECT_TRUE(is_svg(slurp(dir / "trajectory.svg")));
+
+  const fs::path sweep = fs::path(::testing::TempDir()) / "vsaopt_plot_sweep";
+  fs::remove_all(sweep);
+  ASSERT_EQ(run("sweep " + examples +
+                "case_d.yaml --set control.motor_velocity=1,2,3 --set horizon.final_time=0.6,1.2 "
+                "--out " +
+                sweep.string())
+                .status,
+            0);
+  const auto s = run("plot " + sweep.string());
+  ASSERT_EQ(s.status, 0) << s.err;
+  EXPECT_TRUE(is_png(slurp(sweep / "sweep.png")));
+
+  const fs::path empty = fs::path(::testing::TempDir()) / "vsaopt_plot_empty";
+  fs::create_directories(empty);
+  const auto e = run("plot " + empty.string());
+  EXPECT_EQ(e.status, 2);
+  EXPECT_NE(e.err.find("neither trajectory.csv nor sweep.csv"), std::string::npos) << e.err;
+}
+
+TEST(Report, TablesCarryTheRunsNumbersAndTheErrata) {
+  repro::PaperRun run;
+  run.cases.push_back(
+      {"A", "model a", "pmp", "q̇ = 7.843854 rad/s", "eq. (10)", "agrees", "why | not"});
+  run.claims.push_back({"claim", "m", "x", "266.0°/s", "\"quoted\"", "differs", ""});
+  run.parameters.push_back({"K_P", "1e5 N m/rad", true});
+  run.steps.push_back({"step one", 1.5});
+  run.figures.push_back(repro::figure_4());
+  const std::string md = io::paper_report(run, "2026-12-12 00:00 UTC");
+  EXPECT_NE(
+      md.find("| A | model a | pmp | q̇ = 7.843854 rad/s | eq. (10) | **agrees** | why \\| not |"),
+      std::string::npos)
+      << md;
+  EXPECT_NE(md.find("K_P ✱"), std::string::npos);
+  EXPECT_NE(md.find("![fig04](fig04.png)"), std::string::npos);
+  EXPECT_NE(md.find("| step one | 1.50 s |"), std::string::npos);
+  EXPECT_NE(md.find("E1"), std::string::npos);  // the errata list is included
+  EXPECT_NE(md.find("2026-12-12 00:00 UTC"), std::string::npos);
+}
+
+// The whole reproduction, end to end (~40 s). Skipped in the sanitizer build, where it would
+// take ~15 min; its parts run there (the tests above, test_figures, test_collocation).
+TEST(Reproduce, WritesEveryFigureAndAReportWithTheSolversNumbers) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  GTEST_SKIP() << "end-to-end reproduction is too slow under ASan; its parts are tested";
+#endif
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_reproduce";
+  fs::remove_all(dir);
+  const auto r = run("reproduce --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("[12/12]"), std::string::npos) << "progress lines";
+  for (const char* stem :
+       {"fig03", "fig04", "fig05", "fig06", "fig07", "fig08", "fig09", "fig10", "fig11", "figA1"}) {
+    EXPECT_TRUE(is_png(slurp(dir / (std::string(stem) + ".png")))) << stem;
+    EXPECT_TRUE(is_svg(slurp(dir / (std::string(stem) + ".svg")))) << stem;
+    EXPECT_TRUE(fs::exists(dir / (std::string(stem) + ".csv"))) << stem;
+  }
+  // Fig. 5: the deflection within its limit (up to the discretization between points: the
+  // collocation points themselves satisfy it to IPOPT's tolerance).
+  const Table f5 = read_table(dir / "fig05.csv");
+  for (const auto& row : f5.rows)
+    EXPECT_LE(std::abs(row[f5.col("phi")]), row[f5.col("phi_max")] + 1e-7);
+  // Fig. 7/8: every plotted throw releases the link faster than the motor (NaN = none).
+  const Table f8 = read_table(dir / "fig08.csv");
+  int finite = 0;
+  for (const auto& row : f8.rows)
+    for (std::size_t k = 1; k < row.size(); ++k)
+      if (std::isfinite(row[k])) {
+        EXPECT_GE(row[k], 1.0);
+        ++finite;
+      }
+  EXPECT_GT(finite, 60);
+  // Fig. 9: at release the link is faster than the motor (the paper: about twice).
+  const Table f9 = read_table(dir / "fig09.csv");
+  const double deg = std::numbers::pi / 180.0;
+  EXPECT_GT(f9.rows.back()[f9.col("q_dot_a")], 60 * deg);
+  EXPECT_GT(f9.rows.back()[f9.col("q_dot_b")], 100 * deg);
+  // Fig. 10: adjustment helps.
+  const Table f10 = read_table(dir / "fig10.csv");
+  double best_constant = 0, best_adjusted = 0;
+  for (const auto& row : f10.rows) {
+    best_constant = std::max(best_constant, row[f10.col("q_dot_constant")]);
+    best_adjusted = std::max(best_adjusted, row[f10.col("q_dot_adjusted")]);
+  }
+  EXPECT_GT(best_adjusted, best_constant);
+
+  // The report's numbers are the solvers' outputs: case A and D by PMP here and in the report,
+  // the adjustment's release velocities as in Fig. 10's data.
+  const std::string md = slurp(dir / "report.md");
+  const std::string examples = VSAOPT_SOURCE_DIR "/examples/";
+  for (const char* c : {"case_a", "case_d"}) {
+    const ocp::Solution s = pmp::solve_pmp(io::load_problem(examples + c + ".yaml"));
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "q̇(t_f) = %.6f rad/s", s.objective);
+    EXPECT_NE(md.find(buf), std::string::npos) << c << ": " << buf;
+  }
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.1f°/s → %.1f°/s",
+                f10.rows.back()[f10.col("q_dot_constant")] / deg, best_adjusted / deg);
+  EXPECT_NE(md.find(buf), std::string::npos) << buf;
+  for (const char* item : {"| A |", "| B |", "| C |", "| D |", "| E |", "| F |", "| G |", "| H |"})
+    EXPECT_NE(md.find(item), std::string::npos) << item;
+}
+
+}  // namespace
+}  // namespace vsaopt
