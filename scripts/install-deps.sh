@@ -16,6 +16,7 @@ packages=(
   # input/output and the command line
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox            # figures
+  python3-scipy          # the side-by-side baseline in bench/baseline (SciPy, as researchers use)
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   clang libclang-rt-14-dev  # libFuzzer (scripts/run-fuzz.sh)
