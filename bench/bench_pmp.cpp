@@ -42,6 +42,29 @@ void BM_PmpSolveCaseDNoDenseOutput(benchmark::State& state) {
 }
 BENCHMARK(BM_PmpSolveCaseDNoDenseOutput)->Unit(benchmark::kMicrosecond);
 
+// How the cost grows with t_f (and so with the number of switches, one per half period):
+// argument = t_f in tenths of a second.
+void BM_PmpSolveCaseDOverFinalTime(benchmark::State& state) {
+  ocp::Problem p = case_d_ten_switches();
+  p.final_time = static_cast<double>(state.range(0)) / 10.0;
+  pmp::PmpOptions o;
+  o.dense_output = false;
+  std::size_t switches = 0;
+  for (auto _ : state) {
+    const ocp::Solution sol = pmp::solve_pmp(p, o);
+    switches = sol.switch_times.size();
+    benchmark::DoNotOptimize(sol.objective);
+  }
+  state.counters["switches"] = static_cast<double>(switches);
+}
+BENCHMARK(BM_PmpSolveCaseDOverFinalTime)
+    ->Arg(6)
+    ->Arg(12)
+    ->Arg(33)
+    ->Arg(66)
+    ->Arg(132)
+    ->Unit(benchmark::kMicrosecond);
+
 void BM_PmpSwitchingStructureCaseD(benchmark::State& state) {
   const ocp::Problem p = case_d_ten_switches();
   const model::JointModel m = p.model();

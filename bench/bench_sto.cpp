@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "vsaopt/model/presets.hpp"
+#include "vsaopt/repro/figures.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
 namespace {
@@ -41,5 +42,29 @@ void BM_StoQaThrowSlsqp(benchmark::State& state) { run(state, sto::Algorithm::sl
 void BM_StoQaThrowNelderMead(benchmark::State& state) { run(state, sto::Algorithm::nelder_mead); }
 BENCHMARK(BM_StoQaThrowSlsqp)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StoQaThrowNelderMead)->Unit(benchmark::kMillisecond);
+
+// Cost over the number of switches (SLSQP, t_f = 0.5 s so that three fit).
+void BM_StoQaThrowOverSwitches(benchmark::State& state) {
+  ocp::Problem p = qa_throw();
+  p.final_time = 0.5;
+  sto::StoOptions o;
+  o.switches = static_cast<int>(state.range(0));
+  int evaluations = 0;
+  for (auto _ : state) {
+    const ocp::Solution s = sto::solve_switching_time(p, o);
+    evaluations = s.iterations;
+    benchmark::DoNotOptimize(s.objective);
+  }
+  state.counters["evaluations"] = evaluations;
+}
+BENCHMARK(BM_StoQaThrowOverSwitches)->Arg(1)->Arg(2)->Arg(3)->Unit(benchmark::kMillisecond);
+
+// The 5 σ × 25 velocities grid of Fig. 7/8 (one back-swing, t_f free), in parallel on every
+// core; its grid-size scaling: argument = velocity step in deg/s (5: 25 columns, 10: 13, 20: 7).
+void BM_Fig7Grid(benchmark::State& state) {
+  for (auto _ : state)
+    benchmark::DoNotOptimize(repro::figures_7_and_8(static_cast<double>(state.range(0))));
+}
+BENCHMARK(BM_Fig7Grid)->Arg(20)->Arg(10)->Arg(5)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
 
 }  // namespace

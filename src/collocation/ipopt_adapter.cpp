@@ -183,6 +183,9 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
     o.SetIntegerValue("max_iter", settings.max_iterations);
     o.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
     o.SetStringValue("mu_strategy", "adaptive");
+    // PORD ordering: on case E (200 intervals) 26 iterations and 254 ms against 35 and 453 ms
+    // with MUMPS' automatic choice (docs/performance.md).
+    o.SetIntegerValue("mumps_pivot_order", 4);
     o.SetStringValue("hessian_approximation", nlp.has_hessian() ? "exact" : "limited-memory");
     if (settings.warm_start) {
       o.SetStringValue("warm_start_init_point", "yes");
@@ -190,7 +193,8 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
       o.SetNumericValue("warm_start_mult_bound_push", 1e-9);
       o.SetNumericValue("mu_init", 1e-6);
     }
-    if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    // No options file: an ipopt.opt in the working directory must not change results silently.
+    if (app->Initialize("") != Ipopt::Solve_Succeeded) {
       out.message = "IPOPT could not be initialized";
       return out;
     }
