@@ -289,7 +289,9 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
          "Sec. 6.2: \"For a moderate stiffness preset σ = 9° the achieved link velocity is 266 "
          "°/sec., which is approximately 20 % higher than without adjustment.\"",
          "agrees within the reconstruction",
-         "a 5-10 ms stiffness-actuator lag brings the gain to 20 % (docs/theory.md §8)"});
+         "the ideal actuator follows (47) exactly; the paper's stiffness motor was too slow "
+         "(footnote 10), and a first-order lag of a few ms lowers the gain to the paper's "
+         "(docs/theory.md §8)"});
     out.claims.push_back(
         {"σ as a free input", "QA-joint, σ ∈ [3°, 15°], φ ≤ σ, 100°/s, t_f = 0.5 s", "collocation",
          fmt("%.1f°/s (simulated %.1f°/s)", col.objective / kDeg, col.objective_simulated / kDeg),
