@@ -5,8 +5,14 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 echo "== release build and tests"
-cmake --preset release && cmake --build --preset release && ctest --preset release
+# One command per line: under `set -e` a failure inside an && list (other than its last command)
+# does not stop the script, so a broken build would have fallen through to the next stage.
+cmake --preset release
+cmake --build --preset release
+ctest --preset release
 echo "== sanitizer build (ASan + UBSan) and tests"
-cmake --preset debug && cmake --build --preset debug && ctest --preset debug
+cmake --preset debug
+cmake --build --preset debug
+ctest --preset debug
 echo "== fuzzing the problem loader for ${FUZZ_SECONDS:-60} s"
 bash scripts/run-fuzz.sh "${FUZZ_SECONDS:-60}"
