@@ -134,6 +134,41 @@ TEST(Cli, SolveNonlinearJointBySwitchingTimeOptimization) {
   EXPECT_GT(j["speed_gain"].get<double>(), 2.5);
 }
 
+// Collocation points of a sweep run on the TBB pool while IPOPT solves take turns (one MUMPS
+// at a time, ipopt_adapter.cpp): every row must still be a converged solve.
+TEST(Cli, SweepOfCollocationProblemsRunsInParallel) {
+  const std::string file = ::testing::TempDir() + "/case_f_sweep.yaml";
+  {
+    std::ofstream out(file);
+    out << "joint: {motor: {model: velocity_source}, link_inertia: 1, spring: {model: linear, "
+           "stiffness: 100, adjustable: {min: 25, max: 400}}}\n"
+           "control: {motor_velocity: 1}\nhorizon: {final_time: 0.4}\n"
+           "solver: {intervals: 20, refinements: 1}\n";
+  }
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_sweep_collocation";
+  fs::remove_all(dir);
+  const CliRun r =
+      run("sweep " + file + " --set control.motor_velocity=0.5,1,1.5,2 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream csv(dir / "sweep.csv");
+  std::string line;
+  std::getline(csv, line);
+  int converged = 0;
+  std::vector<double> objective;
+  while (std::getline(csv, line)) {
+    converged += line.find(",converged,collocation,") != std::string::npos;
+    objective.push_back(std::stod(line.substr(line.find("collocation,") + 12)));
+  }
+  EXPECT_EQ(converged, 4);
+  // For a fixed K_J(t) the dynamics are linear in (u, x), so the optimum scales with v; IPOPT
+  // may end in different local optima of the stiffness schedule (measured: 2 rad/s gives 1.9973
+  // times 1 rad/s), so the bar is 1 %.
+  ASSERT_EQ(objective.size(), 4u);
+  EXPECT_NEAR(objective[3] / objective[1], 2.0, 2e-2);  // 1 % of the ratio 2
+  EXPECT_LT(objective[0], objective[1]);
+  EXPECT_LT(objective[2], objective[3]);
+}
+
 TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
   const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_cli_sweep";
   fs::remove_all(dir);
