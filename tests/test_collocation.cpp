@@ -223,9 +223,9 @@ TEST(Collocation, QaThrowIsAtLeastTheSwitchingTimeOptimum) {
 // Issue 5: on the constrained cases E and G the two methods agree within 1 % (collocation may be
 // higher: it can ride the deflection limit with an interior command, a bang-bang cannot).
 TEST(Collocation, AgreesWithSwitchingTimeOnCasesEAndG) {
-  // Switch counts: the best of `switches: auto` (1 to 4) in a release run, fixed here so the
-  // sanitizer run stays inside the optimizer's time limit.
-  for (const auto& [name, switches] : {std::pair{"case_e", 4}, std::pair{"case_g", 3}}) {
+  // Switch counts fixed so the sanitizer run stays short: case E with 3 switches reaches
+  // 2.49874 rad/s in 72 ms (4 switches: 2.50218 in 1.25 s, 170 s under ASan); case G's best is 3.
+  for (const auto& [name, switches] : {std::pair{"case_e", 3}, std::pair{"case_g", 3}}) {
     ocp::Problem p = example(name);
     const ocp::Solution s = solve_collocation(p);
     ASSERT_EQ(s.status, ocp::Status::converged) << name << ": " << s.message;

@@ -8,7 +8,7 @@
 Task 1: one constrained QA throw (65 deg/s, sigma = 9 deg, phi <= sigma, t_f = 0.38 s, one
 back-swing), vsaopt's switching_time (SLSQP, exact gradients) and nelder_mead (the paper's
 method) against SciPy Nelder-Mead. Task 2: the Fig. 7 grid (5 sigma x 25 velocities, t_f free):
-vsaopt runs the whole grid (`vsaopt figure 7`); SciPy runs N of its points (default 10, a full
+vsaopt runs the whole grid (`vsaopt sweep`, the computation of `vsaopt figure 7` at rtol 1e-9); SciPy runs N of its points (default 10, a full
 grid takes the baseline over an hour) and its total is extrapolated from their median.
 Both must reach the same objective to 1e-4 relative; the time ratio is printed per task.
 Medians of several runs; the machine is printed first.
@@ -47,7 +47,8 @@ def machine():
 def vsaopt_solve(exe, method, repeats=5):
     text = ("joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
             "horizon: {final_time: 0.38}\n"
-            f"solver: {{method: {method}, switches: 1}}\nsimulation: {{samples: 2}}\n")
+            f"solver: {{method: {method}, switches: 1}}\n"
+            "simulation: {samples: 2, rel_tol: 1.0e-9, abs_tol: 1.0e-12}\n")
     with tempfile.NamedTemporaryFile("w", suffix=".yaml", delete=False) as f:
         f.write(text)
     try:
@@ -86,15 +87,26 @@ def main():
         print(f"    vsaopt {method}: {t * 1e3:.1f} ms median of 5 -> {base_t / t:.0f}x faster")
 
     print("\nTask 2: the Fig. 7 grid (5 sigma x 25 velocities, one back-swing, t_f free)")
+    grid_yaml = ("joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
+                 "horizon: {final_time: [0.15, 0.8]}\n"
+                 "solver: {method: switching_time, switches: 1}\n"
+                 "simulation: {samples: 11, rel_tol: 1.0e-9, abs_tol: 1.0e-12}\n")
     with tempfile.TemporaryDirectory() as d:
+        problem = os.path.join(d, "grid.yaml")
+        with open(problem, "w") as f:
+            f.write(grid_yaml)
         start = time.perf_counter()
-        subprocess.run([args.vsaopt, "figure", "7", "--out", d], check=True, capture_output=True)
+        subprocess.run([args.vsaopt, "sweep", problem, "--set", "joint.spring.sigma=3,6,9,12,15deg",
+                        "--set", "control.motor_velocity=20deg/s:140deg/s:5deg/s",
+                        "--out", os.path.join(d, "out")], check=True, capture_output=True)
         grid_t = time.perf_counter() - start
-        with open(os.path.join(d, "fig07.csv")) as f:
-            rows = list(csv.reader(f))
-    header, body = rows[0], rows[1:]
-    points = [(float(r[0]), int(header[k].rsplit("_", 1)[1]), float(r[k]))
-              for r in body for k in range(1, len(header)) if r[k] != "nan"]
+        with open(os.path.join(d, "out", "sweep.csv")) as f:
+            rows = list(csv.DictReader(f))
+    # Points where vsaopt found a feasible throw that releases the link faster than the motor
+    # (the points Fig. 7 plots).
+    points = [(float(r["control.motor_velocity"].replace("deg/s", "")),
+               int(r["joint.spring.sigma"].replace("deg", "")), float(r["objective"]) / DEG)
+              for r in rows if r["status"] == "converged" and float(r["speed_gain"]) >= 1.0]
     step = max(1, len(points) // args.grid_points)
     sample = points[::step][: args.grid_points]
     times = []
@@ -116,7 +128,7 @@ def main():
     total = per_point * 125
     if infeasible:
         print(f"    {infeasible} of {len(sample)} SciPy answers infeasible (penalty method)")
-    print(f"    vsaopt: whole grid {grid_t:.1f} s wall (2 cores, switching_time)")
+    print(f"    vsaopt: whole grid {grid_t:.1f} s wall (2 cores, switching_time, {len(rows)} points)")
     print(f"    SciPy: {per_point:.1f} s per point (median of {len(times)}), "
           f"~{total / 60:.0f} min for 125 points on one core -> {total / grid_t:.0f}x")
     print("\nall objectives agree to 1e-4" if ok else "\nSOME OBJECTIVES DIFFER (see above)")
