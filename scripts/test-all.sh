@@ -10,9 +10,12 @@ echo "== release build and tests"
 cmake --preset release
 cmake --build --preset release
 ctest --preset release
+echo "== release stage done at ${SECONDS} s"
 echo "== sanitizer build (ASan + UBSan) and tests"
 cmake --preset debug
 cmake --build --preset debug
 ctest --preset debug
+echo "== sanitizer stage done at ${SECONDS} s"
 echo "== fuzzing the problem loader for ${FUZZ_SECONDS:-60} s"
 bash scripts/run-fuzz.sh "${FUZZ_SECONDS:-60}"
+echo "== all stages done at ${SECONDS} s"
