@@ -10,7 +10,10 @@ back-swing), vsaopt's switching_time (SLSQP, exact gradients) and nelder_mead (t
 method) against SciPy Nelder-Mead. Task 2: the Fig. 7 grid (5 sigma x 25 velocities, t_f free):
 vsaopt runs the whole grid (`vsaopt sweep`, the computation of `vsaopt figure 7` at rtol 1e-9); SciPy runs N of its points (default 10, a full
 grid takes the baseline over an hour) and its total is extrapolated from their median.
-Both must reach the same objective to 1e-4 relative; the time ratio is printed per task.
+Both must reach the same objective to 1e-4 relative where both answers are feasible optima;
+SciPy answers that break the deflection limit or stop lower are reported as such (they are the
+baseline's failures, not disagreements); a feasible SciPy answer above vsaopt's fails the run.
+The time ratio is printed per task.
 Medians of several runs; the machine is printed first.
 """
 
@@ -98,7 +101,9 @@ def main():
         start = time.perf_counter()
         subprocess.run([args.vsaopt, "sweep", problem, "--set", "joint.spring.sigma=3,6,9,12,15deg",
                         "--set", "control.motor_velocity=20deg/s:140deg/s:5deg/s",
-                        "--out", os.path.join(d, "out")], check=True, capture_output=True)
+                        "--out", os.path.join(d, "out")], check=False, capture_output=True)
+        # Exit status 1 means some points have no feasible throw (outside the velocity window);
+        # they are rows with their status, which is what Fig. 7 leaves blank.
         grid_t = time.perf_counter() - start
         with open(os.path.join(d, "out", "sweep.csv")) as f:
             rows = list(csv.DictReader(f))
@@ -110,7 +115,7 @@ def main():
     step = max(1, len(points) // args.grid_points)
     sample = points[::step][: args.grid_points]
     times = []
-    infeasible = 0
+    infeasible = worse = 0
     for v, sigma, vs_q in sample:
         q, peak, t, n = qa_scipy.solve_throw_free_final_time(v * DEG, sigma * DEG)
         times.append(t)
@@ -123,7 +128,15 @@ def main():
                   f"deg (q_dot {q:.4f} rad/s), vsaopt's keeps it ({vs_q * DEG:.4f} rad/s): "
                   "not comparable")
             continue
+        if q < vs_q * DEG * (1 - 1e-4):
+            # Nelder-Mead on the penalized objective stopped in a worse local optimum.
+            worse += 1
+            print(f"    {what}: SciPy stopped at a worse throw, {q:.4f} against vsaopt's "
+                  f"{vs_q * DEG:.4f} rad/s (a local optimum of the penalized objective)")
+            continue
         ok &= agree(vs_q * DEG, q, what)
+    if worse:
+        print(f"    {worse} of {len(sample)} SciPy answers stuck in a worse local optimum")
     per_point = statistics.median(times)
     total = per_point * 125
     if infeasible:
