@@ -183,9 +183,10 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
     o.SetIntegerValue("max_iter", settings.max_iterations);
     o.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
     o.SetStringValue("mu_strategy", "adaptive");
-    // PORD ordering: on case E (200 intervals) 26 iterations and 254 ms against 35 and 453 ms
-    // with MUMPS' automatic choice (docs/performance.md).
-    o.SetIntegerValue("mumps_pivot_order", 4);
+    // QAMD ordering. Measured (docs/performance.md): case E, 200 intervals, 286 ms against 473 ms
+    // with MUMPS' automatic choice; the QA-joint with σ free (~450 intervals) 8 s against 13 s.
+    // PORD was faster on case E (257 ms) but took 50 s on the larger QA problem.
+    o.SetIntegerValue("mumps_pivot_order", 6);
     o.SetStringValue("hessian_approximation", nlp.has_hessian() ? "exact" : "limited-memory");
     if (settings.warm_start) {
       o.SetStringValue("warm_start_init_point", "yes");

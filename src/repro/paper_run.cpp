@@ -19,6 +19,14 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
+// The settings of the experiments below, in one place so the report's parameter table states
+// exactly what was run.
+constexpr double kLinearVelocity = 1.0;                        // v [rad/s], cases A–G
+constexpr double kLinearFinalTime = 1.2;                       // t_f [s], cases A–G
+constexpr double kDeflectionLimit = 0.15;                      // φ_max [rad], cases E, G
+constexpr double kStiffnessMin = 25.0, kStiffnessMax = 400.0;  // K_J range [N m/rad], F, G
+constexpr double kSigmaMinDeg = 3.0, kSigmaMaxDeg = 15.0;      // σ range [deg], QA-joint
+
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   char buf[256];
   std::snprintf(buf, sizeof buf, format, a, b, c);
@@ -40,8 +48,8 @@ ocp::Problem linear_case(model::MotorKind motor) {
   ocp::Problem p;
   p.source = "preset";
   p.joint = model::linear_case_preset(motor);
-  p.motor_velocity = {-1.0, 1.0};
-  p.final_time = 1.2;
+  p.motor_velocity = {-kLinearVelocity, kLinearVelocity};
+  p.final_time = kLinearFinalTime;
   p.simulation.samples = 601;
   return p;
 }
@@ -53,7 +61,7 @@ ocp::Problem with_limit(ocp::Problem p, double phi_max) {
 }
 
 ocp::Problem with_adjustable(ocp::Problem p) {
-  p.joint.spring.adjustable = model::Range{25.0, 400.0};
+  p.joint.spring.adjustable = model::Range{kStiffnessMin, kStiffnessMax};
   return p;
 }
 
@@ -115,14 +123,17 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
     b = ok(pmp::solve_pmp(linear_case(MotorKind::pt1)), "case B");
     c = ok(pmp::solve_pmp(linear_case(MotorKind::pt2)), "case C");
     d = ok(pmp::solve_pmp(linear_case(MotorKind::pt2_jtf)), "case D");
-    const double omega = 10.0;  // √(K_J/M) of the presets
-    const pmp::BangBangLaw law = pmp::resonant_switching(omega, 1.2);
+    const model::JointParams pa = model::linear_case_preset(MotorKind::velocity_source);
+    const double omega = std::sqrt(pa.spring.stiffness / pa.link_inertia);
+    const pmp::BangBangLaw law = pmp::resonant_switching(omega, kLinearFinalTime);
     double gap = 0.0;
     for (std::size_t k = 0; k < law.switch_times.size() && k < a.switch_times.size(); ++k)
       gap = std::max(gap, std::abs(law.switch_times[k] - a.switch_times[k]));
     out.cases.push_back(
-        {"A", "velocity source, K_J = 100 N m/rad, v = 1 rad/s, t_f = 1.2 s", "pmp",
-         fmt("q̇(t_f) = %.6f rad/s; switches ", a.objective) + switch_list(a.switch_times),
+        {"A",
+         fmt("velocity source, K_J = %g N m/rad, v = %g rad/s, t_f = %g s", pa.spring.stiffness,
+             kLinearVelocity, kLinearFinalTime),
+         "pmp", fmt("q̇(t_f) = %.6f rad/s; switches ", a.objective) + switch_list(a.switch_times),
          "eq. (10): u* = θ̇_max sgn(λ₁), switching every half period before t_f",
          law.switch_times.size() == a.switch_times.size() && gap < 1e-9 ? "agrees, with corrections"
                                                                         : "differs",
@@ -130,10 +141,14 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
              "wrong (E1: they minimize) and the half period as ω/(4π) (E2)",
              gap)});
     const model::JointParams pb = model::linear_case_preset(MotorKind::pt1);
-    const double res_b = zero_residual([&](double t) { return pmp::case_b_lambda2(pb, t, 1.2); },
-                                       b.switch_times, 1.2);
+    const double res_b =
+        zero_residual([&](double t) { return pmp::case_b_lambda2(pb, t, kLinearFinalTime); },
+                      b.switch_times, kLinearFinalTime);
     const double lag = pb.motor.inertia / pb.motor.kp;
-    out.cases.push_back({"B", "PT1 motor (B = 0.5, K_P = 50), else as A", "pmp",
+    out.cases.push_back({"B",
+                         fmt("PT1 motor (B = %g kg m², K_P = %g N m s/rad), else as A",
+                             pb.motor.inertia, pb.motor.kp),
+                         "pmp",
                          fmt("q̇(t_f) = %.6f rad/s; switches ", b.objective) +
                              switch_list(b.switch_times) +
                              fmt(", each %.4f s before A's", a.switch_times[0] - b.switch_times[0]),
@@ -144,14 +159,17 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
                              "the shift is atan(ωT)/ω = %.4f s for the lag T = B/K_P",
                              res_b, std::atan(omega * lag) / omega)});
     const model::JointParams pc = model::linear_case_preset(MotorKind::pt2);
-    const double res_c = zero_residual([&](double t) { return pmp::case_c_switching(pc, t, 1.2); },
-                                       c.switch_times, 1.2);
-    const double res_c_printed =
-        zero_residual([&](double t) { return pmp::case_c_switching_as_printed(pc, t, 1.2); },
-                      c.switch_times, 1.2);
+    const double res_c =
+        zero_residual([&](double t) { return pmp::case_c_switching(pc, t, kLinearFinalTime); },
+                      c.switch_times, kLinearFinalTime);
+    const double res_c_printed = zero_residual(
+        [&](double t) { return pmp::case_c_switching_as_printed(pc, t, kLinearFinalTime); },
+        c.switch_times, kLinearFinalTime);
     out.cases.push_back(
-        {"C", "PT2 motor (B = 0.5, K_P = 1e4, K_D = 150), no torque feedback", "pmp",
-         fmt("q̇(t_f) = %.6f rad/s; switches ", c.objective) + switch_list(c.switch_times),
+        {"C",
+         fmt("PT2 motor (B = %g kg m², K_P = %g N m/rad, K_D = %g N m s/rad), no torque feedback",
+             pc.motor.inertia, pc.motor.kp, pc.motor.kd),
+         "pmp", fmt("q̇(t_f) = %.6f rad/s; switches ", c.objective) + switch_list(c.switch_times),
          "eq. (12)-(13): the switching function in closed form",
          res_c < 1e-6 ? "agrees, with a correction" : "differs",
          fmt("corrected (12) vanishes at our switches (residual %.1e); as printed, X₃ and X₄ are "
@@ -172,13 +190,14 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
 
   r.step("Fig. 5, case E by collocation and switching-time optimization", [&] {
     out.figures.push_back(figure_5());
-    const ocp::Problem p = with_limit(linear_case(MotorKind::pt2_jtf), 0.15);
+    const ocp::Problem p = with_limit(linear_case(MotorKind::pt2_jtf), kDeflectionLimit);
     const ocp::Solution col = ok(collocation::solve_collocation(p), "case E collocation");
     sto::StoOptions o;
     o.switches = 4;
     const ocp::Solution st = ok(sto::solve_switching_time(p, o), "case E STO");
     out.cases.push_back(
-        {"E", "case D with |φ| ≤ 0.15 rad", "collocation; switching_time (4 switches)",
+        {"E", fmt("case D with |φ| ≤ %g rad", kDeflectionLimit),
+         "collocation; switching_time (4 switches)",
          fmt("q̇(t_f) = %.5f rad/s (collocation, simulated), %.5f rad/s (STO); max |φ| = %.4f rad",
              col.objective_simulated, st.objective, col.max_abs_deflection),
          "Sec. 4, Fig. 5: \"for the constrained deflection case the optimization aims at the "
@@ -198,18 +217,23 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
     o.intervals = 60;
     const ocp::Solution col = ok(collocation::solve_collocation(p, o), "case F");
     double best = 0.0;
-    for (double k : {25.0, 100.0, 400.0}) {
+    for (double k :
+         {kStiffnessMin, model::linear_case_preset(MotorKind::velocity_source).spring.stiffness,
+          kStiffnessMax}) {
       ocp::Problem q = linear_case(MotorKind::velocity_source);
       q.joint.spring.stiffness = k;
       best = std::max(best, ok(pmp::solve_pmp(q), "case F constant").objective);
     }
     int on_bound = 0;
     for (int j = 0; j < col.trajectory.size(); ++j)
-      on_bound += std::min(std::abs(col.trajectory.u(j, 1) - 25.0),
-                           std::abs(col.trajectory.u(j, 1) - 400.0)) < 0.375;
+      on_bound += std::min(std::abs(col.trajectory.u(j, 1) - kStiffnessMin),
+                           std::abs(col.trajectory.u(j, 1) - kStiffnessMax)) <
+                  1e-3 * (kStiffnessMax - kStiffnessMin);
     const double share = static_cast<double>(on_bound) / col.trajectory.size();
     out.cases.push_back(
-        {"F", "velocity source, K_J(t) ∈ [25, 400] N m/rad an input, no limit",
+        {"F",
+         fmt("velocity source, K_J(t) ∈ [%g, %g] N m/rad an input, no limit", kStiffnessMin,
+             kStiffnessMax),
          "collocation (60 intervals)",
          fmt("q̇(t_f) = %.2f rad/s (simulated) against %.2f rad/s at the best constant K_J; %.0f %% "
              "of points with K_J on a bound",
@@ -222,10 +246,11 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
 
   r.step("case G by collocation", [&] {
     const ocp::Problem p =
-        with_limit(with_adjustable(linear_case(MotorKind::velocity_source)), 0.15);
+        with_limit(with_adjustable(linear_case(MotorKind::velocity_source)), kDeflectionLimit);
     const ocp::Solution col = ok(collocation::solve_collocation(p), "case G");
-    const double bound = 1.0 + std::sqrt(400.0) * 0.15;
-    out.cases.push_back({"G", "case F with |φ| ≤ 0.15 rad", "collocation",
+    const double bound =
+        kLinearVelocity + std::sqrt(kStiffnessMax / p.joint.link_inertia) * kDeflectionLimit;
+    out.cases.push_back({"G", fmt("case F with |φ| ≤ %g rad", kDeflectionLimit), "collocation",
                          fmt("q̇(t_f) = %.5f rad/s (simulated), bound v + ω_max φ_max = %.1f rad/s",
                              col.objective_simulated, bound),
                          "eq. (35): K*_J = K_J,max for t_b ≤ t ≤ t_f", "agrees, with a refinement",
@@ -260,10 +285,12 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
         if (std::isfinite(row[k]) && row[k] > peak) {
           peak = row[k];
           at_v = row[0];
-          at_sigma = 3.0 * k;
+          at_sigma = std::stod(f8.columns[k].substr(f8.columns[k].rfind('_') + 1));  // gain_sigma_N
         }
     out.cases.push_back(
-        {"H", "DLR QA-joint (reconstructed), σ = 9°, φ ≤ σ, 65°/s, torque limit 80 N m",
+        {"H",
+         fmt("DLR QA-joint (reconstructed), σ = 9°, φ ≤ σ, 65°/s, torque limit %g N m",
+             *model::qa_joint_preset().motor.torque_limit),
          "switching_time (auto: best of 1-4 switches)",
          fmt("speed gain %.3f at 65°/s; the grid's peak gain %.2f at %.0f°/s",
              st.speed_gain(qa(65.0, 9.0)), peak, at_v) +
@@ -278,7 +305,7 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
 
   r.step("QA-joint with σ as a free input (collocation) against the law (47)", [&] {
     ocp::Problem p = qa(100.0, 9.0);
-    p.joint.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
+    p.joint.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
     const ocp::Solution col = ok(collocation::solve_collocation(p), "QA sigma free");
     const auto& res = adj.result;
     out.claims.push_back(
@@ -321,21 +348,27 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
          "velocity.\"",
          gain_a > 1.7 && gain_b > 1.7 && gain_a < 2.5 && gain_b < 2.5 ? "agrees" : "differs", ""});
     const model::JointParams q = model::qa_joint_preset();
+    const model::JointParams pd = model::linear_case_preset(MotorKind::pt2_jtf);
+    const model::JointParams b1 = model::linear_case_preset(MotorKind::pt1);
     out.parameters = {
         {"QA spring a", fmt("%g N m", q.spring.a), false},
         {"QA spring c", fmt("%g 1/rad", q.spring.c), false},
-        {"σ range", "3° … 15°", false},
-        {"link inertia M", fmt("%g kg m²", q.link_inertia), true},
-        {"motor inertia B", fmt("%g kg m²", q.motor.inertia), true},
-        {"K_P", fmt("%g N m/rad", q.motor.kp), true},
-        {"K_D", fmt("%g N m s/rad", q.motor.kd), true},
-        {"motor torque limit", fmt("%g N m", *q.motor.torque_limit), true},
-        {"cases A-G: M, K_J", "1 kg m², 100 N m/rad (illustrative; the paper gives none)", true},
-        {"cases B-G: B, K_P, K_D", "0.5 kg m², 1e4 N m/rad (PT1: 50 N m s/rad), 150 N m s/rad",
+        {"QA σ range", fmt("%g° … %g°", kSigmaMinDeg, kSigmaMaxDeg), false},
+        {"QA σ preset", fmt("%g°", q.spring.sigma / kDeg), false},
+        {"QA link inertia M", fmt("%g kg m²", q.link_inertia), true},
+        {"QA motor inertia B", fmt("%g kg m²", q.motor.inertia), true},
+        {"QA K_P", fmt("%g N m/rad", q.motor.kp), true},
+        {"QA K_D", fmt("%g N m s/rad", q.motor.kd), true},
+        {"QA motor torque limit", fmt("%g N m", *q.motor.torque_limit), true},
+        {"cases A-G: M, K_J", fmt("%g kg m², %g N m/rad", pd.link_inertia, pd.spring.stiffness),
          true},
-        {"cases A-G: v, t_f", "1 rad/s, 1.2 s", true},
-        {"cases E, G: φ_max", "0.15 rad", true},
-        {"cases F, G: K_J range", "25 … 400 N m/rad", true},
+        {"cases C-E: B, K_P, K_D",
+         fmt("%g kg m², %g N m/rad, %g N m s/rad", pd.motor.inertia, pd.motor.kp, pd.motor.kd),
+         true},
+        {"case B: B, K_P", fmt("%g kg m², %g N m s/rad", b1.motor.inertia, b1.motor.kp), true},
+        {"cases A-G: v, t_f", fmt("%g rad/s, %g s", kLinearVelocity, kLinearFinalTime), true},
+        {"cases E, G: φ_max", fmt("%g rad", kDeflectionLimit), true},
+        {"cases F, G: K_J range", fmt("%g … %g N m/rad", kStiffnessMin, kStiffnessMax), true},
     };
   });
   return out;
