@@ -40,6 +40,7 @@ struct Context {
   int switches = 0;
   bool free_final_time = false;  // x = [τ_1 … τ_N, t_f]
   double phi_max = std::numeric_limits<double>::infinity();
+  sim::SimOptions search;  ///< the problem's simulation options at the search tolerance
   int evaluations = 0;
   std::vector<double> last_x;
   SwitchingEvaluation last;
@@ -56,7 +57,7 @@ struct Context {
       const double t_f = final_time(x);
       for (double& t : tau) t = std::min(t, t_f);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
-                                problem->motor_velocity.max, t_f, problem->simulation, gradients);
+                                problem->motor_velocity.max, t_f, search, gradients);
       last_x = x;
       ++evaluations;
       if (!last.ok) failure = last.message;
@@ -143,6 +144,8 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
   c.gradients = o.algorithm == Algorithm::slsqp;
   c.switches = switches;
   c.free_final_time = p.final_time_range.has_value();
+  c.search = p.simulation;
+  c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);

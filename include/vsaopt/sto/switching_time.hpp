@@ -31,6 +31,10 @@ struct StoOptions {
   double x_tolerance = 1e-10;          ///< absolute, on switch times [s]
   double f_tolerance = 1e-12;          ///< relative, on the objective
   double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
+  /// Relative tolerance of the simulations inside the optimizer (the problem's own, if looser).
+  /// The answer is re-simulated at the problem's tolerance. 1e-9 keeps the optimum to ~1e-9
+  /// relative on the QA throw and costs a third of the default 1e-11 (docs/performance.md).
+  double search_rel_tol = 1e-9;
   int max_evaluations = 3000;
   double max_time_s = 30.0;
 };
