@@ -31,6 +31,7 @@ add_library(vsaopt SHARED
   collocation/collocation.cpp
   solve/solve.cpp
   sweep/sweep.cpp
+  repro/paper_setups.cpp
   repro/figures.cpp
   repro/figures_collocation.cpp
   repro/paper_run.cpp

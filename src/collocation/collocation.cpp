@@ -24,12 +24,14 @@ struct Resampled {
 };
 
 Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh& to_mesh,
-                   const HermiteSimpson& to_layout_hint, const model::JointModel& model) {
+                   const model::JointModel& model) {
   const int n = model.state_dim(), m = model.input_dim();
   const std::vector<double> old_tau = from.mesh().point_fractions();
   const std::vector<double> new_tau = to_mesh.point_fractions();
+  const int points = static_cast<int>(new_tau.size());
+  const bool free_final_time = from.final_time_index() >= 0;  // then t_f is the last variable
   Resampled out;
-  out.z = Vector::Zero(to_layout_hint.variable_count());
+  out.z = Vector::Zero(points * (n + m) + (free_final_time ? 1 : 0));
   std::size_t j = 0;
   for (std::size_t p = 0; p < new_tau.size(); ++p) {
     const double t = new_tau[p];
@@ -44,8 +46,7 @@ Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh&
     out.modes.push_back(
         model.mode_at(out.z.segment(pi * (n + m), n), out.z.segment(pi * (n + m) + n, m)));
   }
-  if (from.final_time_index() >= 0)
-    out.z[to_layout_hint.final_time_index()] = z_from[from.final_time_index()];
+  if (free_final_time) out.z[points * (n + m)] = z_from[from.final_time_index()];
   return out;
 }
 
@@ -55,8 +56,7 @@ std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const ocp::Prob
                                       const sim::Trajectory& tr, const model::Matrix& switching) {
   const int N = nlp.mesh().intervals();
   std::vector<bool> flag(static_cast<std::size_t>(N), false);
-  std::vector<model::Range> ranges{problem.motor_velocity};
-  if (tr.u.cols() == 2) ranges.push_back(*problem.joint.spring.adjustable);
+  const std::vector<model::Range> ranges = problem.input_bounds();
   auto bound_of = [&](double u, const model::Range& r) {
     const double tol = kOnBound * (r.max - r.min);
     return u >= r.max - tol ? 1 : (u <= r.min + tol ? -1 : 0);
@@ -107,13 +107,12 @@ std::vector<double> command_switches(const sim::Trajectory& tr, const model::Ran
 constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
 sim::ControlSchedule interpolated_command(const sim::Trajectory& tr, const ocp::Problem& problem) {
-  const Eigen::Index m = tr.u.cols();
+  const std::vector<model::Range> bounds = problem.input_bounds();
+  const auto m = static_cast<Eigen::Index>(bounds.size());
   model::Vector lo(m), hi(m);
-  lo[0] = problem.motor_velocity.min;
-  hi[0] = problem.motor_velocity.max;
-  if (m == 2) {
-    lo[1] = problem.joint.spring.adjustable->min;
-    hi[1] = problem.joint.spring.adjustable->max;
+  for (Eigen::Index j = 0; j < m; ++j) {
+    lo[j] = bounds[static_cast<std::size_t>(j)].min;
+    hi[j] = bounds[static_cast<std::size_t>(j)].max;
   }
   std::vector<double> times;
   std::vector<model::Vector> values;
@@ -171,6 +170,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     }
     auto nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing);
     NlpPoint start{nlp->rest_guess(), {}, {}, {}};
+    // The last converged NLP and its result, kept while a re-solve on new branches or a finer
+    // mesh runs, so a failed re-solve can fall back on them.
     NlpResult result, accepted_result;
     std::unique_ptr<HermiteSimpson> accepted;
     int refinements = 0, mode_updates = 0, total_iterations = 0;
@@ -193,12 +194,12 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         mesh = nlp->mesh();
         break;
       }
-      accepted = std::make_unique<HermiteSimpson>(*nlp);
       accepted_result = result;
       const std::vector<model::Mode> new_modes =
           nlp->updated_modes(result.point.z, result.point.multipliers);
       if (new_modes != nlp->modes()) {
         if (mode_updates++ < options.max_mode_updates) {
+          accepted = std::move(nlp);
           nlp =
               std::make_unique<HermiteSimpson>(problem, model, mesh, new_modes, options.smoothing);
           // Same mesh: the multipliers still fit, so IPOPT starts next to the last optimum.
@@ -223,12 +224,9 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         break;
       }
       Mesh finer = refine(mesh, split, options.refine_pieces);
-      // The new layout only fixes sizes; its modes are replaced right below.
-      HermiteSimpson layout(
-          problem, model, finer,
-          std::vector<model::Mode>(static_cast<std::size_t>(2 * finer.intervals() + 1)));
-      Resampled resampled = resample(*nlp, result.point.z, finer, layout, model);
+      Resampled resampled = resample(*nlp, result.point.z, finer, model);
       mesh = std::move(finer);
+      accepted = std::move(nlp);
       nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, std::move(resampled.modes),
                                              options.smoothing);
       start = NlpPoint{std::move(resampled.z), {}, {}, {}};

@@ -38,11 +38,10 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
   if (static_cast<int>(modes_.size()) != points_)
     throw std::invalid_argument("HermiteSimpson: one mode per collocation point expected");
   if (free_final_time_) final_time_range_ = *problem.final_time_range;
-  u_lo_[0] = problem.motor_velocity.min;
-  u_hi_[0] = problem.motor_velocity.max;
-  if (m_ == 2) {
-    u_lo_[1] = problem.joint.spring.adjustable->min;
-    u_hi_[1] = problem.joint.spring.adjustable->max;
+  const std::vector<model::Range> bounds = problem.input_bounds();
+  for (int j = 0; j < m_; ++j) {
+    u_lo_[j] = bounds[static_cast<std::size_t>(j)].min;
+    u_hi_[j] = bounds[static_cast<std::size_t>(j)].max;
   }
   for (int p = 0; p < points_; ++p)
     for (int i = 0; i < model_.event_count(); ++i)

@@ -33,7 +33,7 @@ void claim_table(std::ostringstream& out, const std::vector<repro::ClaimRow>& ro
   out << '\n';
 }
 
-/// The errata file with its headings moved one level down, under the report's own heading.
+/// The errata file with its headings moved two levels down, below the report's "## Errata".
 std::string demoted(const std::string& markdown) {
   std::istringstream in(markdown);
   std::ostringstream out;

@@ -21,4 +21,10 @@ std::optional<SolverMethod> solver_method_from_string(std::string_view text) {
   return detail::value_of(kMethods, text);
 }
 
+std::vector<model::Range> Problem::input_bounds() const {
+  std::vector<model::Range> b{motor_velocity};
+  if (joint.spring.adjustable) b.push_back(*joint.spring.adjustable);
+  return b;
+}
+
 }  // namespace vsaopt::ocp

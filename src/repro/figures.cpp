@@ -5,8 +5,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "succeeded.hpp"
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
+#include "vsaopt/repro/paper_setups.hpp"
 #include "vsaopt/sim/simulate.hpp"
 #include "vsaopt/sto/stiffness_adjustment.hpp"
 #include "vsaopt/sto/switching_time.hpp"
@@ -30,13 +32,8 @@ std::string FigureData::to_csv() const {
 }
 
 FigureData figure_3() {
-  ocp::Problem p;
+  ocp::Problem p = linear_case(model::MotorKind::velocity_source);
   p.name = "fig03-case-a";
-  p.source = "preset case_a";
-  p.joint = model::linear_case_preset(model::MotorKind::velocity_source);
-  p.motor_velocity = {-1.0, 1.0};
-  p.final_time = 1.2;
-  p.simulation.samples = 601;
   const ocp::Solution sol = pmp::solve_pmp(p);
   if (sol.status != ocp::Status::optimal) throw std::runtime_error("fig. 3: " + sol.message);
   FigureData f;
@@ -92,26 +89,10 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-ocp::Problem qa_throw(double v_deg_s, double sigma_deg) {
-  ocp::Problem p;
-  p.source = "preset qa_joint";
-  p.joint = model::qa_joint_preset();
-  p.joint.spring.sigma = sigma_deg * kDeg;
-  p.motor_velocity = {-v_deg_s * kDeg, v_deg_s * kDeg};
-  p.final_time_range = model::Range{0.15, 0.8};
-  p.final_time = 0.8;
-  p.simulation.samples = 601;
-  return p;
-}
-
 ocp::Solution best_throw(const ocp::Problem& p) {
   sto::StoOptions o;
   o.switches = 1;
-  ocp::Solution s = sto::solve_switching_time(p, o);
-  if (s.status != ocp::Status::converged)
-    throw std::runtime_error("QA throw: " + std::string(ocp::to_string(s.status)) + " " +
-                             s.message);
-  return s;
+  return succeeded(sto::solve_switching_time(p, o), "QA throw");
 }
 
 /// The σ = 9°, 100°/s throw with and without (47), the data of Fig. 10, 11 and A.1.
@@ -121,7 +102,7 @@ sto::AdjustmentResult adjustment_experiment() {
   ocp::Problem q = p;
   q.final_time_range.reset();
   q.final_time = constant.final_time;
-  q.joint.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
+  q.joint.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
   sto::AdjustmentResult r =
       sto::stiffness_adjustment(q, constant.switch_times, constant.first_level, 0.0, 601);
   if (!r.ok) throw std::runtime_error("stiffness adjustment: " + r.message);
@@ -184,7 +165,8 @@ FigureData figure_9() {
   f.file_name = "fig09.csv";
   f.caption = "Fig. 9: QA throws, 60 deg/s at sigma 3 deg (a) and 100 deg/s at sigma 11 deg (b)";
   f.columns = {"t_a", "q_dot_a", "phi_a", "tau_j_a", "t_b", "q_dot_b", "phi_b", "tau_j_b"};
-  const ocp::Problem pa = qa_throw(60.0, 3.0), pb = qa_throw(100.0, 11.0);
+  const ocp::Problem pa = qa_throw(kFig9A.v_deg_s, kFig9A.sigma_deg),
+                     pb = qa_throw(kFig9B.v_deg_s, kFig9B.sigma_deg);
   const ocp::Solution a = best_throw(pa), b = best_throw(pb);
   const model::JointModel ma = pa.model(), mb = pb.model();
   for (int j = 0; j < a.trajectory.size(); ++j) {
@@ -218,7 +200,7 @@ FigureData figure_10_from(const sto::AdjustmentResult& r) {
 FigureData figure_11_from(const sto::AdjustmentResult& r) {
   const model::JointModel m(model::qa_joint_preset());
   model::JointParams adjustable = model::qa_joint_preset();
-  adjustable.spring.adjustable = model::Range{3 * kDeg, 15 * kDeg};
+  adjustable.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
   const model::JointModel ma(adjustable);
   FigureData f;
   f.file_name = "fig11.csv";

@@ -7,25 +7,19 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "succeeded.hpp"
 #include "vsaopt/collocation/collocation.hpp"
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/pmp/closed_forms.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/pmp/resonant_law.hpp"
+#include "vsaopt/repro/paper_setups.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
 namespace vsaopt::repro {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-// The settings of the experiments below, in one place so the report's parameter table states
-// exactly what was run.
-constexpr double kLinearVelocity = 1.0;                        // v [rad/s], cases A–G
-constexpr double kLinearFinalTime = 1.2;                       // t_f [s], cases A–G
-constexpr double kDeflectionLimit = 0.15;                      // φ_max [rad], cases E, G
-constexpr double kStiffnessMin = 25.0, kStiffnessMax = 400.0;  // K_J range [N m/rad], F, G
-constexpr double kSigmaMinDeg = 3.0, kSigmaMaxDeg = 15.0;      // σ range [deg], QA-joint
 
 std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
   char buf[256];
@@ -34,46 +28,6 @@ std::string fmt(const char* format, double a, double b = 0.0, double c = 0.0) {
 }
 
 double relative(double a, double b) { return std::abs(a - b) / std::abs(b); }
-
-ocp::Solution ok(ocp::Solution s, const std::string& what) {
-  if (s.status != ocp::Status::optimal && s.status != ocp::Status::converged)
-    throw std::runtime_error(what + ": " + std::string(ocp::to_string(s.status)) + " — " +
-                             s.message);
-  return s;
-}
-
-/// The linear examples of Table 1 (examples/case_a … case_g.yaml): M = 1, K_J = 100, B = 0.5,
-/// K_P = 1e4 (50 for PT1), K_D = 150, v = 1 rad/s, t_f = 1.2 s.
-ocp::Problem linear_case(model::MotorKind motor) {
-  ocp::Problem p;
-  p.source = "preset";
-  p.joint = model::linear_case_preset(motor);
-  p.motor_velocity = {-kLinearVelocity, kLinearVelocity};
-  p.final_time = kLinearFinalTime;
-  p.simulation.samples = 601;
-  return p;
-}
-
-ocp::Problem with_limit(ocp::Problem p, double phi_max) {
-  p.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
-  p.joint.deflection_limit.value = phi_max;
-  return p;
-}
-
-ocp::Problem with_adjustable(ocp::Problem p) {
-  p.joint.spring.adjustable = model::Range{kStiffnessMin, kStiffnessMax};
-  return p;
-}
-
-ocp::Problem qa(double v_deg_s, double sigma_deg) {
-  ocp::Problem p;
-  p.source = "preset qa_joint";
-  p.joint = model::qa_joint_preset();
-  p.joint.spring.sigma = sigma_deg * kDeg;
-  p.motor_velocity = {-v_deg_s * kDeg, v_deg_s * kDeg};
-  p.final_time = 0.5;
-  return p;
-}
 
 /// max |f(t_k)| / max |f| over a grid: how close the switch times are to zeros of f.
 template <class F>
@@ -119,10 +73,10 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
 
   r.step("Fig. 3, cases A-D by PMP", [&] {
     out.figures.push_back(figure_3());
-    a = ok(pmp::solve_pmp(linear_case(MotorKind::velocity_source)), "case A");
-    b = ok(pmp::solve_pmp(linear_case(MotorKind::pt1)), "case B");
-    c = ok(pmp::solve_pmp(linear_case(MotorKind::pt2)), "case C");
-    d = ok(pmp::solve_pmp(linear_case(MotorKind::pt2_jtf)), "case D");
+    a = succeeded(pmp::solve_pmp(linear_case(MotorKind::velocity_source)), "case A");
+    b = succeeded(pmp::solve_pmp(linear_case(MotorKind::pt1)), "case B");
+    c = succeeded(pmp::solve_pmp(linear_case(MotorKind::pt2)), "case C");
+    d = succeeded(pmp::solve_pmp(linear_case(MotorKind::pt2_jtf)), "case D");
     const model::JointParams pa = model::linear_case_preset(MotorKind::velocity_source);
     const double omega = std::sqrt(pa.spring.stiffness / pa.link_inertia);
     const pmp::BangBangLaw law = pmp::resonant_switching(omega, kLinearFinalTime);
@@ -190,11 +144,11 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
 
   r.step("Fig. 5, case E by collocation and switching-time optimization", [&] {
     out.figures.push_back(figure_5());
-    const ocp::Problem p = with_limit(linear_case(MotorKind::pt2_jtf), kDeflectionLimit);
-    const ocp::Solution col = ok(collocation::solve_collocation(p), "case E collocation");
+    const ocp::Problem p = with_deflection_limit(linear_case(MotorKind::pt2_jtf), kDeflectionLimit);
+    const ocp::Solution col = succeeded(collocation::solve_collocation(p), "case E collocation");
     sto::StoOptions o;
     o.switches = 4;
-    const ocp::Solution st = ok(sto::solve_switching_time(p, o), "case E STO");
+    const ocp::Solution st = succeeded(sto::solve_switching_time(p, o), "case E STO");
     out.cases.push_back(
         {"E", fmt("case D with |φ| ≤ %g rad", kDeflectionLimit),
          "collocation; switching_time (4 switches)",
@@ -212,17 +166,17 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
          [&] { out.figures.push_back(figure_6()); });
 
   r.step("case F by collocation", [&] {
-    const ocp::Problem p = with_adjustable(linear_case(MotorKind::velocity_source));
+    const ocp::Problem p = with_adjustable_stiffness(linear_case(MotorKind::velocity_source));
     collocation::CollocationOptions o;
     o.intervals = 60;
-    const ocp::Solution col = ok(collocation::solve_collocation(p, o), "case F");
+    const ocp::Solution col = succeeded(collocation::solve_collocation(p, o), "case F");
     double best = 0.0;
     for (double k :
          {kStiffnessMin, model::linear_case_preset(MotorKind::velocity_source).spring.stiffness,
           kStiffnessMax}) {
       ocp::Problem q = linear_case(MotorKind::velocity_source);
       q.joint.spring.stiffness = k;
-      best = std::max(best, ok(pmp::solve_pmp(q), "case F constant").objective);
+      best = std::max(best, succeeded(pmp::solve_pmp(q), "case F constant").objective);
     }
     int on_bound = 0;
     for (int j = 0; j < col.trajectory.size(); ++j)
@@ -245,9 +199,9 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
   });
 
   r.step("case G by collocation", [&] {
-    const ocp::Problem p =
-        with_limit(with_adjustable(linear_case(MotorKind::velocity_source)), kDeflectionLimit);
-    const ocp::Solution col = ok(collocation::solve_collocation(p), "case G");
+    const ocp::Problem p = with_deflection_limit(
+        with_adjustable_stiffness(linear_case(MotorKind::velocity_source)), kDeflectionLimit);
+    const ocp::Solution col = succeeded(collocation::solve_collocation(p), "case G");
     const double bound =
         kLinearVelocity + std::sqrt(kStiffnessMax / p.joint.link_inertia) * kDeflectionLimit;
     out.cases.push_back({"G", fmt("case F with |φ| ≤ %g rad", kDeflectionLimit), "collocation",
@@ -276,7 +230,8 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
   out.figures.push_back(adj.fig_a1);
 
   r.step("case H: the QA-joint throw at 65 deg/s", [&] {
-    const ocp::Solution st = ok(sto::solve_switching_time(qa(65.0, 9.0), {}), "case H STO");
+    const ocp::Solution st =
+        succeeded(sto::solve_switching_time(qa_problem(65.0, 9.0, 0.5), {}), "case H STO");
     // Peak of Fig. 8 over every σ.
     const FigureData& f8 = f78.second;
     double peak = 0.0, at_v = 0.0, at_sigma = 0.0;
@@ -293,7 +248,7 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
              *model::qa_joint_preset().motor.torque_limit),
          "switching_time (auto: best of 1-4 switches)",
          fmt("speed gain %.3f at 65°/s; the grid's peak gain %.2f at %.0f°/s",
-             st.speed_gain(qa(65.0, 9.0)), peak, at_v) +
+             st.speed_gain(qa_problem(65.0, 9.0, 0.5)), peak, at_v) +
              fmt(", σ = %.0f°", at_sigma),
          "Sec. 6.1, Fig. 8: \"the largest speed gain can be obtained at θ_d = 65 °/s and moderate "
          "stiffness. This is equivalent to an efficiency of 2.7.\"",
@@ -304,9 +259,9 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
   });
 
   r.step("QA-joint with σ as a free input (collocation) against the law (47)", [&] {
-    ocp::Problem p = qa(100.0, 9.0);
+    ocp::Problem p = qa_problem(100.0, 9.0, 0.5);
     p.joint.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
-    const ocp::Solution col = ok(collocation::solve_collocation(p), "QA sigma free");
+    const ocp::Solution col = succeeded(collocation::solve_collocation(p), "QA sigma free");
     const auto& res = adj.result;
     out.claims.push_back(
         {"stiffness adjustment (Sec. 6.2, Fig. 10)", "QA-joint, σ preset 9°, 100°/s",
@@ -340,9 +295,13 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
   r.step("Fig. 9 claim and parameters", [&] {
     // "The final link velocity is about twice the motor velocity" (Fig. 9).
     const auto& last = f9.rows.back();
-    const double gain_a = last[1] / (60.0 * kDeg), gain_b = last[5] / (100.0 * kDeg);
+    const double gain_a = last[1] / (kFig9A.v_deg_s * kDeg),
+                 gain_b = last[5] / (kFig9B.v_deg_s * kDeg);
     out.claims.push_back(
-        {"Fig. 9", "QA-joint: 60°/s at σ = 3°, 100°/s at σ = 11°", "switching_time, t_f free",
+        {"Fig. 9",
+         fmt("QA-joint: %g°/s at σ = %g°, ", kFig9A.v_deg_s, kFig9A.sigma_deg) +
+             fmt("%g°/s at σ = %g°", kFig9B.v_deg_s, kFig9B.sigma_deg),
+         "switching_time, t_f free",
          fmt("final link velocity %.2f× and %.2f× the motor velocity", gain_a, gain_b),
          "Sec. 6.1, Fig. 9: \"At final time the velocity is approximately twice the motor "
          "velocity.\"",

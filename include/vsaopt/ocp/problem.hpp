@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/sim/simulate.hpp"
@@ -40,6 +41,9 @@ struct Problem {
   sim::SimOptions simulation;  ///< tolerances, output grid
 
   model::JointModel model() const { return model::JointModel(joint); }
+  /// Bounds of every input, in the model's input order: the motor velocity, and the stiffness
+  /// variable if the spring is adjustable.
+  std::vector<model::Range> input_bounds() const;
 };
 
 }  // namespace vsaopt::ocp

@@ -41,8 +41,7 @@ FigureData figure_5();
 /// optimization); and the optimum with K_J as an input (collocation, simulated) — the gap is what
 /// adjusting the stiffness pays.
 FigureData figure_6();
-inline constexpr double kFig6StiffnessMin = 25.0, kFig6StiffnessMax = 400.0;
-inline constexpr double kFig6DeflectionLimit = 0.15;
+/// Design 2's φ_max [rad] at K_min and K_max (repro/paper_setups.hpp has the rest).
 inline constexpr double kFig6SoftLimit = 0.3, kFig6StiffLimit = 0.05;
 
 /// Fig. 7 and 8: final link velocity (7) and speed gain (8) over the motor velocity for
