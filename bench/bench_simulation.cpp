@@ -4,6 +4,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <numbers>
 
 #include "vsaopt/model/joint_model.hpp"
@@ -49,15 +50,27 @@ void BM_ExactSimulationCaseDTenSwitches(benchmark::State& state) {
 }
 BENCHMARK(BM_ExactSimulationCaseDTenSwitches)->Unit(benchmark::kMicrosecond);
 
-// One QA-joint throw (one back-swing), adaptive with events, rtol 1e-10, final state only.
-void BM_AdaptiveQaThrow(benchmark::State& state) {
+// One QA-joint throw (one back-swing) with events, final state only; argument = −log10 of the
+// relative tolerance (11: the default, 9: the switching-time search's).
+void qa_throw(benchmark::State& state, sim::Method method) {
   const model::JointModel m(model::qa_joint_preset());
   const double v = 65.0 * std::numbers::pi / 180.0;
   const auto c = sim::bang_bang({0.2}, sim::Level::lower, -v, v, 0.5);
   sim::SimOptions o;
+  o.method = method;
   o.samples = 2;
-  for (auto _ : state) benchmark::DoNotOptimize(sim::simulate(m, model::Vector::Zero(5), c, o));
+  o.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
+  long steps = 0;
+  for (auto _ : state) {
+    const sim::SimResult r = sim::simulate(m, model::Vector::Zero(5), c, o);
+    steps = r.steps;
+    benchmark::DoNotOptimize(r.x_final.data());
+  }
+  state.counters["steps"] = static_cast<double>(steps);
 }
-BENCHMARK(BM_AdaptiveQaThrow)->Unit(benchmark::kMicrosecond);
+void BM_AdaptiveQaThrow(benchmark::State& state) { qa_throw(state, sim::Method::adaptive); }
+void BM_RungeKuttaQaThrow(benchmark::State& state) { qa_throw(state, sim::Method::runge_kutta); }
+BENCHMARK(BM_AdaptiveQaThrow)->Arg(11)->Arg(9)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_RungeKuttaQaThrow)->Arg(11)->Arg(9)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -11,6 +11,7 @@ add_library(vsaopt SHARED
   sim/simulate.cpp
   sim/simulate_exact.cpp
   sim/simulate_adaptive.cpp
+  sim/simulate_runge_kutta.cpp
   sim/joint_work.cpp
   ocp/status.cpp
   ocp/problem.cpp

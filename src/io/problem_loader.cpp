@@ -189,10 +189,11 @@ void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
   if (s.has("abs_tol")) o.abs_tol = s.number("abs_tol", tol);
   if (s.has("samples")) o.samples = static_cast<int>(s.integer("samples", 2, 10'000'000));
   if (s.has("method")) {
-    const std::string m = s.word("method", {"auto", "exact", "adaptive"});
-    o.method = m == "exact"      ? sim::Method::exact
-               : m == "adaptive" ? sim::Method::adaptive
-                                 : sim::Method::automatic;
+    const std::string m = s.word("method", {"auto", "exact", "adaptive", "runge_kutta"});
+    o.method = m == "exact"         ? sim::Method::exact
+               : m == "adaptive"    ? sim::Method::adaptive
+               : m == "runge_kutta" ? sim::Method::runge_kutta
+                                    : sim::Method::automatic;
     if (o.method == sim::Method::exact && !joint_is_linear)
       s.fail(s.get("method"), "method",
              "'exact' needs a linear joint (linear spring, no torque limit, no Coulomb "

@@ -1,5 +1,6 @@
 #include "vsaopt/sim/simulate.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <stdexcept>
 
 #include "simulate_internal.hpp"
@@ -24,6 +25,18 @@ void SampleRecorder::record(int j, const Vector& x, const Vector& u, const Vecto
 
 }  // namespace detail
 
+Method fastest_adaptive_method(const model::Dynamics& model, double t_f) {
+  const int n = model.state_dim();
+  const Vector x = Vector::Zero(n), u = Vector::Zero(model.input_dim());
+  model::Matrix fx(n, n), fu(n, model.input_dim());
+  model.jacobians(x, u, model.mode_at(x, u), fx, fu);
+  const Eigen::VectorXcd eig = fx.eigenvalues();
+  const double radius = eig.size() ? eig.cwiseAbs().maxCoeff() : 0.0;
+  constexpr double kStabilityLimit = 3.3;  // Dormand–Prince 5(4) on the negative real axis
+  constexpr double kMostSteps = 1e4;
+  return radius * t_f / kStabilityLimit > kMostSteps ? Method::adaptive : Method::runge_kutta;
+}
+
 SimResult simulate(const model::Dynamics& model, const Vector& x0, const ControlSchedule& control,
                    const SimOptions& options) {
   if (x0.size() != model.state_dim())
@@ -38,14 +51,24 @@ SimResult simulate(const model::Dynamics& model, const Vector& x0, const Control
   const bool has_quadrature = options.quadrature.size > 0;
   Method method = options.method;
   if (method == Method::automatic)
-    method = model.is_linear() && !has_quadrature ? Method::exact : Method::adaptive;
+    method = has_quadrature      ? Method::adaptive
+             : model.is_linear() ? Method::exact
+                                 : fastest_adaptive_method(model, control.final_time());
   if (method == Method::exact && !model.is_linear())
     throw std::invalid_argument("exact propagation needs a linear model");
-  if (method == Method::exact && has_quadrature)
+  if (method != Method::adaptive && has_quadrature)
     throw std::invalid_argument("quadratures need the adaptive method");
-  SimResult result = method == Method::exact
-                         ? detail::simulate_exact(model, x0, control, options)
-                         : detail::simulate_adaptive(model, x0, control, options);
+  SimResult result;
+  switch (method) {
+    case Method::exact:
+      result = detail::simulate_exact(model, x0, control, options);
+      break;
+    case Method::runge_kutta:
+      result = detail::simulate_runge_kutta(model, x0, control, options);
+      break;
+    default:
+      result = detail::simulate_adaptive(model, x0, control, options);
+  }
   result.method_used = method;
   return result;
 }

@@ -94,7 +94,7 @@ std::string flag_name(int flag) {
 /// RAII ownership of every SUNDIALS object of one run.
 struct Cvode {
   SUNContext ctx = nullptr;
-  N_Vector y = nullptr, q = nullptr;
+  N_Vector y = nullptr, q = nullptr, abs_tol = nullptr;
   SUNMatrix jac = nullptr;
   SUNLinearSolver ls = nullptr;
   void* mem = nullptr;
@@ -103,6 +103,7 @@ struct Cvode {
     if (ls) SUNLinSolFree(ls);
     if (jac) SUNMatDestroy(jac);
     if (q) N_VDestroy(q);
+    if (abs_tol) N_VDestroy(abs_tol);
     if (y) N_VDestroy(y);
     if (ctx) SUNContext_Free(&ctx);
   }
@@ -138,7 +139,17 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
   CVodeSetErrHandlerFn(cv.mem, silent_error_handler, &cb);
   if (CVodeInit(cv.mem, rhs, 0.0, cv.y) != CV_SUCCESS) return fail("CVodeInit failed");
   CVodeSetUserData(cv.mem, &cb);
-  CVodeSStolerances(cv.mem, options.rel_tol, options.abs_tol);
+  if (options.error_controlled_states > 0 && options.error_controlled_states < n) {
+    // States beyond the controlled ones get an absolute tolerance so large that their weight in
+    // CVODES' error norm vanishes.
+    cv.abs_tol = N_VNew_Serial(n, cv.ctx);
+    Map w(N_VGetArrayPointer(cv.abs_tol), n);
+    w.setConstant(1e100);
+    w.head(options.error_controlled_states).setConstant(options.abs_tol);
+    CVodeSVtolerances(cv.mem, options.rel_tol, cv.abs_tol);
+  } else {
+    CVodeSStolerances(cv.mem, options.rel_tol, options.abs_tol);
+  }
   CVodeSetMaxNumSteps(cv.mem, options.max_steps);
   cv.jac = SUNDenseMatrix(n, n, cv.ctx);
   cv.ls = SUNLinSol_Dense(cv.y, cv.jac, cv.ctx);

@@ -1,5 +1,5 @@
 #pragma once
-// Private to src/sim: the two simulation back ends behind sim::simulate.
+// Private to src/sim: the simulation back ends behind sim::simulate.
 
 #include "vsaopt/sim/simulate.hpp"
 
@@ -18,5 +18,7 @@ SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
                          const ControlSchedule& control, const SimOptions& options);
 SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
                             const ControlSchedule& control, const SimOptions& options);
+SimResult simulate_runge_kutta(const model::Dynamics& model, const Vector& x0,
+                               const ControlSchedule& control, const SimOptions& options);
 
 }  // namespace vsaopt::sim::detail

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
 /// Forward simulation of a model under an open-loop control: exact per-arc propagation for
-/// linear models, adaptive integration (SUNDIALS CVODE) with event location for the others.
+/// linear models, adaptive integration (SUNDIALS CVODE) with event location for the others, and
+/// an explicit Runge–Kutta integrator for non-stiff models where speed matters.
 
 #include <functional>
 #include <string>
@@ -14,9 +15,13 @@
 namespace vsaopt::sim {
 
 enum class Method {
-  automatic,  ///< exact for linear models without quadratures, adaptive otherwise
+  automatic,  ///< exact for linear models, runge_kutta for non-stiff nonlinear ones, adaptive
+              ///< for stiff ones and wherever quadratures are asked for
   exact,      ///< matrix exponential per arc (linear models only)
   adaptive,   ///< CVODE with error control and event location
+  /// Dormand–Prince 5(4) (Boost.Odeint) with error control and the same event location: ~10×
+  /// faster than CVODES on the QA-joint, for non-stiff models (no quadratures).
+  runge_kutta,
 };
 
 enum class Multistep { adams, bdf };
@@ -37,13 +42,16 @@ struct Quadrature {
 struct SimOptions {
   Method method = Method::automatic;
   Multistep multistep = Multistep::adams;
-  double rel_tol = 1e-11;   ///< CVODES relative tolerance
-  double abs_tol = 1e-12;   ///< CVODE absolute tolerance (same units as the state)
+  double rel_tol = 1e-11;   ///< relative error tolerance per step (adaptive methods)
+  double abs_tol = 1e-12;   ///< absolute error tolerance per step (same units as the state)
   int samples = 1001;       ///< uniform output grid on [0, t_f], both ends included (≥ 2)
-  long max_steps = 200000;  ///< CVODE steps per segment before giving up
+  long max_steps = 200000;  ///< integrator steps per segment before giving up
   int max_events = 10000;   ///< model events (kinks) before the run is declared chattering
-  WatchFunction watch;      ///< optional
-  Quadrature quadrature;    ///< optional
+  /// The leading states under error control; 0 = all. Forward sensitivities appended to a state
+  /// ride on the state's steps without steering them (CVODES' partial error control).
+  int error_controlled_states = 0;
+  WatchFunction watch;    ///< optional
+  Quadrature quadrature;  ///< optional
 };
 
 /// A located zero of an event or watch function.
@@ -66,6 +74,11 @@ struct SimResult {
   std::vector<Vector> breakpoint_states;  ///< x at every control breakpoint 0, τ_1, …, t_f
   long steps = 0;                         ///< integrator steps (0 for exact propagation)
 };
+
+/// The faster adaptive back end for `model` over a horizon t_f: runge_kutta unless the model is
+/// stiff on that horizon (an explicit step is bounded by ~3.3/|λ|max of the Jacobian at rest, so
+/// more than ~10⁴ steps for stability alone go to CVODES' BDF/Adams instead), adaptive otherwise.
+Method fastest_adaptive_method(const model::Dynamics& model, double t_f);
 
 /// Simulates ẋ = f(x, u(t)) from x(0) = x0 over [0, t_f] of `control`. Never throws for a
 /// failed integration: the result says why (NaN state, too many steps, chattering events).
