@@ -170,6 +170,49 @@ TEST(Spring, QaTorqueEqualsEquation36AsPrinted) {
   }
 }
 
+// spring_torque evaluates sinh and cosh from one expm1 (the QA-joint's right-hand side is mostly
+// this function). Against the library's sinh/cosh: a few ulps everywhere, including |cφ| ≪ 1
+// (where e^x − e^{−x} would cancel) and far out where e^x alone is near overflow.
+TEST(Spring, OneExpm1GivesSinhAndCoshToRounding) {
+  const model::SpringParams s = model::qa_joint_preset().spring;
+  const double sigma = 0.157, scale = 2.0 * s.a * std::exp(-s.c * sigma);
+  for (double phi : {-40.0, -1.0, -0.2, -1e-3, -1e-9, -1e-300, 0.0, 1e-12, 1e-5, 0.05, 0.3, 40.0}) {
+    const model::SpringTorque t = model::spring_torque(s, phi, sigma);
+    const double tau = scale * std::sinh(s.c * phi), k = scale * s.c * std::cosh(s.c * phi);
+    EXPECT_NEAR(t.tau, tau, 8e-16 * std::abs(tau)) << phi;
+    EXPECT_NEAR(t.d_phi, k, 8e-16 * k) << phi;
+    EXPECT_EQ(std::signbit(t.tau), std::signbit(phi)) << phi;
+  }
+  // The cached factor of a fixed preset gives the same numbers as computing it every time.
+  const model::JointModel m(model::qa_joint_preset());
+  model::Vector x = model::Vector::Zero(5), xdot(5), u = model::Vector::Constant(1, 0.3);
+  x[m.theta_index()] = 0.12;
+  m.f(x, u, m.mode_at(x, u), xdot);
+  const double preset = model::qa_joint_preset().spring.preset();
+  EXPECT_DOUBLE_EQ(xdot[m.q_dot_index()] * model::qa_joint_preset().link_inertia,
+                   model::spring_torque(s, 0.12, preset).tau);
+}
+
+// f_and_jacobians shares one spring evaluation between f and the Jacobians; it must be exactly
+// the two calls it replaces, on every variant and branch.
+TEST(JointModel, FAndJacobiansTogetherEqualTheSeparateCalls) {
+  for (const auto& variant : testing::all_variants()) {
+    const model::JointModel m(variant.params);
+    const int n = m.state_dim(), k = m.input_dim();
+    model::Vector x = model::Vector::LinSpaced(n, 0.05, 0.4), u = model::Vector::Constant(k, 0.7);
+    if (k > 1) u[1] = variant.params.spring.preset();
+    const model::Mode mode = m.mode_at(x, u);
+    model::Vector f1(n), f2(n);
+    model::Matrix fx1(n, n), fu1(n, k), fx2(n, n), fu2(n, k);
+    m.f(x, u, mode, f1);
+    m.jacobians(x, u, mode, fx1, fu1);
+    m.f_and_jacobians(x, u, mode, f2, fx2, fu2);
+    EXPECT_EQ(f1, f2) << variant.name;
+    EXPECT_EQ(fx1, fx2) << variant.name;
+    EXPECT_EQ(fu1, fu2) << variant.name;
+  }
+}
+
 TEST(Spring, PotentialIsTheIntegralOfTorqueAndDerivativesMatch) {
   for (const auto& variant : testing::all_variants()) {
     const model::SpringParams& s = variant.params.spring;

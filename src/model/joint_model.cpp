@@ -65,6 +65,13 @@ JointModel::JointModel(JointParams params)
     events_.push_back(EventKind::torque_lower);
   }
   if (params_.spring.friction.coulomb != 0.0) events_.push_back(EventKind::friction);
+  spring_scale_ = spring_scale(params_.spring, params_.spring.preset());
+}
+
+SpringTorque JointModel::spring_at(const ConstVectorRef& x, const ConstVectorRef& u) const {
+  const double s = stiffness_variable(u);
+  const double scale = params_.spring.adjustable ? spring_scale(params_.spring, s) : spring_scale_;
+  return spring_torque(params_.spring, deflection(x), s, scale);
 }
 
 bool JointModel::is_linear() const {
@@ -79,9 +86,13 @@ double JointModel::deflection_rate(const ConstVectorRef& x, const ConstVectorRef
 
 double JointModel::joint_torque(const ConstVectorRef& x, const ConstVectorRef& u,
                                 const Mode& mode) const {
+  return joint_torque_with(spring_at(x, u).tau, x, u, mode);
+}
+
+double JointModel::joint_torque_with(double spring_tau, const ConstVectorRef& x,
+                                     const ConstVectorRef& u, const Mode& mode) const {
   const FrictionParams& fr = params_.spring.friction;
-  const double tau_s = spring_torque(params_.spring, deflection(x), stiffness_variable(u)).tau;
-  return tau_s + fr.viscous * deflection_rate(x, u) + fr.coulomb * mode.branch[1];
+  return spring_tau + fr.viscous * deflection_rate(x, u) + fr.coulomb * mode.branch[1];
 }
 
 double JointModel::desired_motor_torque(const ConstVectorRef& x, const ConstVectorRef& u) const {
@@ -110,8 +121,25 @@ double JointModel::motor_torque(const ConstVectorRef& x, const ConstVectorRef& u
 
 void JointModel::f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                    VectorRef xdot) const {
+  f_with(spring_at(x, u), x, u, mode, xdot);
+}
+
+void JointModel::jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                           MatrixRef fx, MatrixRef fu) const {
+  jacobians_with(spring_at(x, u), mode, fx, fu);
+}
+
+void JointModel::f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                                 VectorRef xdot, MatrixRef fx, MatrixRef fu) const {
+  const SpringTorque sp = spring_at(x, u);
+  f_with(sp, x, u, mode, xdot);
+  jacobians_with(sp, mode, fx, fu);
+}
+
+void JointModel::f_with(const SpringTorque& sp, const ConstVectorRef& x, const ConstVectorRef& u,
+                        const Mode& mode, VectorRef xdot) const {
   const double M = params_.link_inertia;
-  const double tau_j = joint_torque(x, u, mode);
+  const double tau_j = joint_torque_with(sp.tau, x, u, mode);
   xdot[i_q_] = x[i_q_dot_];
   xdot[i_q_dot_] = tau_j / M;
   if (!pd_motor()) {
@@ -125,33 +153,26 @@ void JointModel::f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode&
   xdot[i_theta_dot_] = (motor_torque(x, u, mode) - feedback) / B;
 }
 
-void JointModel::jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
-                           MatrixRef fx, MatrixRef fu) const {
+void JointModel::jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx,
+                                MatrixRef fu) const {
   fx.setZero();
   fu.setZero();
   const MotorParams& m = params_.motor;
-  const double M = params_.link_inertia;
-
-  // Gradient of τ_J with respect to x (row over states) and u.
-  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 5> dtau_x =
-      Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 5>::Zero(state_dim());
-  Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2> dtau_u =
-      Eigen::Matrix<double, 1, Eigen::Dynamic, Eigen::RowMajor, 1, 2>::Zero(input_dim());
-  const SpringTorque sp = spring_torque(params_.spring, deflection(x), stiffness_variable(u));
-  dtau_x[i_theta_] += sp.d_phi;
-  dtau_x[i_q_] -= sp.d_phi;
-  if (params_.spring.adjustable) dtau_u[1] += sp.d_s;
   const double d = params_.spring.friction.viscous;
-  if (pd_motor()) {
-    dtau_x[i_theta_dot_] += d;
-  } else {
-    dtau_u[0] += d;
-  }
-  dtau_x[i_q_dot_] -= d;
-
+  // Adds `scale` times the gradient of τ_J (spring plus viscous friction) to row `row`.
+  auto add_torque_gradient = [&](int row, double scale) {
+    fx(row, i_theta_) += scale * sp.d_phi;
+    fx(row, i_q_) -= scale * sp.d_phi;
+    if (pd_motor()) {
+      fx(row, i_theta_dot_) += scale * d;
+    } else {
+      fu(row, 0) += scale * d;
+    }
+    fx(row, i_q_dot_) -= scale * d;
+    if (params_.spring.adjustable) fu(row, 1) += scale * sp.d_s;
+  };
   fx(i_q_, i_q_dot_) = 1.0;
-  fx.row(i_q_dot_) = dtau_x / M;
-  fu.row(i_q_dot_) = dtau_u / M;
+  add_torque_gradient(i_q_dot_, 1.0 / params_.link_inertia);
   if (!pd_motor()) {
     fu(i_theta_, 0) = 1.0;
     return;
@@ -171,10 +192,7 @@ void JointModel::jacobians(const ConstVectorRef& x, const ConstVectorRef& u, con
       fu(i_theta_dot_, 0) = m.kd / B;
     }
   }
-  if (m.kind == MotorKind::pt2_jtf) {
-    fx.row(i_theta_dot_) -= dtau_x / B;
-    fu.row(i_theta_dot_) -= dtau_u / B;
-  }
+  if (m.kind == MotorKind::pt2_jtf) add_torque_gradient(i_theta_dot_, -1.0 / B);
 }
 
 void JointModel::events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& /*mode*/,
@@ -202,8 +220,10 @@ void JointModel::event_jacobians(const ConstVectorRef& /*x*/, const ConstVectorR
   for (std::size_t k = 0; k < events_.size(); ++k) {
     const auto i = static_cast<Eigen::Index>(k);
     if (events_[k] == EventKind::friction) {  // g = φ̇ = θ̇ − q̇
-      if (pd_motor()) gx(i, i_theta_dot_) = 1.0;
-      else gu(i, 0) = 1.0;
+      if (pd_motor())
+        gx(i, i_theta_dot_) = 1.0;
+      else
+        gu(i, 0) = 1.0;
       gx(i, i_q_dot_) = -1.0;
       continue;
     }

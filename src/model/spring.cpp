@@ -4,12 +4,26 @@
 
 namespace vsaopt::model {
 
+double spring_scale(const SpringParams& spring, double s) {
+  return spring.kind == SpringKind::linear ? 1.0 : 2.0 * spring.a * std::exp(-spring.c * s);
+}
+
 SpringTorque spring_torque(const SpringParams& spring, double phi, double s) {
+  return spring_torque(spring, phi, s, spring_scale(spring, s));
+}
+
+SpringTorque spring_torque(const SpringParams& spring, double phi, double s, double scale) {
   if (spring.kind == SpringKind::linear) return {s * phi, s, phi};
-  // Eq. (36) written as 2a e^{-cσ} sinh(cφ): one exponential pair, no cancellation at φ ≈ 0.
-  const double scale = 2.0 * spring.a * std::exp(-spring.c * s);
-  const double tau = scale * std::sinh(spring.c * phi);
-  return {tau, scale * spring.c * std::cosh(spring.c * phi), -spring.c * tau};
+  // Eq. (36) written as 2a e^{-cσ} sinh(cφ), no cancellation at φ ≈ 0. sinh and cosh of
+  // x = c|φ| from one expm1, E = e^x − 1 ≥ 0: sinh x = (E + E/(E + 1))/2 (exact to rounding near
+  // 0, no overflow before sinh's own), cosh x = (E + 1 + 1/(E + 1))/2. The QA-joint's right-hand
+  // side is mostly this function: one transcendental call instead of three.
+  const double e = std::expm1(spring.c * std::abs(phi));
+  const double r = 1.0 / (e + 1.0);  // e^{−x}
+  const double sinh = std::copysign(0.5 * (e + e * r), phi);
+  const double cosh = 0.5 * (e + 1.0 + r);
+  const double tau = scale * sinh;
+  return {tau, scale * spring.c * cosh, -spring.c * tau};
 }
 
 double spring_potential(const SpringParams& spring, double phi, double s) {

@@ -45,6 +45,13 @@ class Dynamics {
   /// ∂f/∂x (n×n) and ∂f/∂u (n×m) on branch `mode`.
   virtual void jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                          MatrixRef fx, MatrixRef fu) const = 0;
+  /// f and both Jacobians at one point; models whose f and Jacobians share expensive terms
+  /// override it (forward sensitivities need all three at every step).
+  virtual void f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                               VectorRef xdot, MatrixRef fx, MatrixRef fu) const {
+    f(x, u, mode, xdot);
+    jacobians(x, u, mode, fx, fu);
+  }
 
   /// Number of event functions g_i(x, u) whose zeros are the model's kinks.
   virtual int event_count() const { return 0; }

@@ -6,6 +6,7 @@
 
 #include "vsaopt/model/dynamics.hpp"
 #include "vsaopt/model/joint_params.hpp"
+#include "vsaopt/model/spring.hpp"
 
 namespace vsaopt::model {
 
@@ -49,6 +50,8 @@ class JointModel final : public Dynamics {
          VectorRef xdot) const override;
   void jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
                  MatrixRef fu) const override;
+  void f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                       VectorRef xdot, MatrixRef fx, MatrixRef fu) const override;
 
   int event_count() const override { return static_cast<int>(events_.size()); }
   void events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
@@ -96,11 +99,21 @@ class JointModel final : public Dynamics {
 
   bool pd_motor() const { return params_.motor.kind != MotorKind::velocity_source; }
   double clip(double tau_d, const Mode& mode) const;
+  /// τ_J and its derivatives at (x, u); the factor of eq. (36) is computed once for a fixed
+  /// preset (spring_scale_).
+  SpringTorque spring_at(const ConstVectorRef& x, const ConstVectorRef& u) const;
+  /// f, Jacobians and τ_J (spring plus friction) from one spring evaluation.
+  void f_with(const SpringTorque& sp, const ConstVectorRef& x, const ConstVectorRef& u,
+              const Mode& mode, VectorRef xdot) const;
+  void jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx, MatrixRef fu) const;
+  double joint_torque_with(double spring_tau, const ConstVectorRef& x, const ConstVectorRef& u,
+                           const Mode& mode) const;
 
   JointParams params_;
   StateLayout layout_;
   std::vector<EventKind> events_;
   int i_theta_d_ = -1, i_theta_ = -1, i_theta_dot_ = -1, i_q_ = -1, i_q_dot_ = -1;
+  double spring_scale_ = 0.0;  ///< spring_scale at the preset; used only without adjustment
 };
 
 }  // namespace vsaopt::model

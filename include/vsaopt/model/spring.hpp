@@ -20,6 +20,12 @@ struct SpringTorque {
 /// Friction is not included here (see JointModel).
 SpringTorque spring_torque(const SpringParams& spring, double phi, double s);
 
+/// The factor 2a e^{−cs} of eq. (36) (1 for the linear spring): constant while s is, so a joint
+/// with a fixed preset computes it once (spring_torque below) instead of at every evaluation.
+double spring_scale(const SpringParams& spring, double s);
+/// spring_torque with `scale` = spring_scale(spring, s) given.
+SpringTorque spring_torque(const SpringParams& spring, double phi, double s, double scale);
+
 /// Potential energy V(φ, s) = ∫₀^φ τ_J dφ, zero at φ = 0.
 /// Linear: ½ K_J φ²; QA: (2a/c) e^{−cσ} (cosh(cφ) − 1).
 double spring_potential(const SpringParams& spring, double phi, double s);
