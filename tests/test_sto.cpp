@@ -80,6 +80,42 @@ TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
   EXPECT_GE(a.objective, best_feasible - 1e-9);
 }
 
+// Issue 4's speed target is "a QA throw to 1e-6 relative optimality"; this checks the optimality
+// independently: with one switch the optimum sits where the last swing's peak deflection meets σ
+// (q̇(t_f) grows with the switch time there), so bisecting peak(τ) = σ with CVODES at rtol 1e-12
+// — not the Runge–Kutta search integrator — gives τ* and q̇*. SLSQP must be within 1e-7 of q̇*
+// (one decade inside the target), and stop soon after: 8 evaluations with the stall rule of
+// switching_time.cpp, 18 without (SLSQP creeping by 1e-14 s at the active limit).
+TEST(Sto, QaThrowIsOptimalAgainstABisectionOnTheActiveLimit) {
+  const ocp::Problem p = qa_throw(65.0, 0.38);
+  sto::StoOptions slsqp;
+  slsqp.switches = 1;
+  const ocp::Solution a = sto::solve_switching_time(p, slsqp);
+  ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
+  EXPECT_LE(a.iterations, 10);
+
+  ocp::Problem reference = p;
+  reference.simulation.method = sim::Method::adaptive;
+  reference.simulation.rel_tol = 1e-12;
+  reference.simulation.abs_tol = 1e-14;
+  const model::JointModel m = p.model();
+  auto throw_at = [&](double tau) {
+    return ocp::evaluate(reference, m,
+                         sim::bang_bang({tau}, sim::Level::lower, p.motor_velocity.min,
+                                        p.motor_velocity.max, p.final_time));
+  };
+  double lo = 0.06, hi = 0.096;  // feasible / infeasible (peaks −0.028 and +0.0024 rad)
+  ASSERT_LT(throw_at(lo).deflection_excess, 0.0);
+  ASSERT_GT(throw_at(hi).deflection_excess, 0.0);
+  while (hi - lo > 1e-13) {
+    const double mid = 0.5 * (lo + hi);
+    (throw_at(mid).deflection_excess <= 0.0 ? lo : hi) = mid;
+  }
+  const ocp::Solution best = throw_at(lo);
+  EXPECT_NEAR(a.switch_times.at(0), lo, 1e-8);
+  EXPECT_NEAR(a.objective, best.objective, 1e-7 * best.objective);
+}
+
 // The best release instant: with t_f free in [0.25, 0.7] s the one-back-swing throw releases at
 // 0.3800 s; no fixed t_f on a grid does better.
 TEST(Sto, FreeFinalTimeFindsTheBestReleaseInstant) {

@@ -37,8 +37,11 @@ class SensitivityDynamics final : public model::Dynamics {
 
   void f(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode,
          VectorRef zdot) const override {
-    base_.f(z.head(n_), u, mode, zdot.head(n_));
-    base_.jacobians(z.head(n_), u, mode, fx_, fu_);
+    if (count_ == 0) {
+      base_.f(z.head(n_), u, mode, zdot.head(n_));
+      return;
+    }
+    base_.f_and_jacobians(z.head(n_), u, mode, zdot.head(n_), fx_, fu_);
     for (int j = 0; j < count_; ++j)
       zdot.segment(n_ * (j + 1), n_) = fx_ * z.segment(n_ * (j + 1), n_);
   }
@@ -90,7 +93,11 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   const int n = model.state_dim();
   const int count = with_gradients ? static_cast<int>(tau.size()) : 0;
   const int switches = static_cast<int>(tau.size());
-  const SensitivityDynamics aug(model, count);
+  // Arc k carries only the sensitivities of the switches before it (the others are still 0):
+  // the first arc is a plain simulation, the last one carries all.
+  std::vector<SensitivityDynamics> aug;
+  aug.reserve(static_cast<std::size_t>(switches) + 1);
+  for (int k = 0; k <= switches; ++k) aug.emplace_back(model, std::min(k, count));
   const int i_theta = model.theta_index(), i_q = model.q_index(), i_qd = model.q_dot_index();
 
   // Arc k runs from b[k] to b[k+1] on level k; switch j sits at b[j+1].
@@ -104,6 +111,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
 
   sim::SimOptions o = options;
   o.samples = 2;
+  o.error_controlled_states = n;  // the state steers the steps; sensitivities follow them
   o.watch = [&model, n](const Vector& z, const Vector& u) {
     return model.deflection_rate(z.head(n), u);
   };
@@ -141,14 +149,16 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     const double h = b[k + 1] - b[k];
     if (h > 0.0) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, h}, {u});
-      const sim::SimResult r = sim::simulate(aug, z, control, o);
+      const int carried = n * (std::min(k, count) + 1);
+      const sim::SimResult r =
+          sim::simulate(aug[static_cast<std::size_t>(k)], z.head(carried), control, o);
       if (!r.ok) {
         out.message = r.message;
         return out;
       }
       for (const sim::Crossing& c : r.watch_crossings)
         consider(peak, b[k] + c.t, c.x, phi_gradient(c.x, std::min(k, count), -1, 0.0));
-      z = r.x_final;
+      z.head(carried) = r.x_final;
     }
     const Vector x = z.head(n);
     if (k < switches) {

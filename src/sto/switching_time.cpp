@@ -45,6 +45,35 @@ struct Context {
   std::vector<double> last_x;
   SwitchingEvaluation last;
   std::string failure;
+  // NLopt's SLSQP applies its x and f tolerances only between major iterations; at a vertex of
+  // the deflection constraints it can keep proposing points 1e-14 s apart (measured: 7 of 12
+  // evaluations of the QA throw). Two feasible evaluations within both tolerances end the search.
+  double x_tolerance = 0.0, f_tolerance = 0.0, constraint_tolerance = 0.0;
+  bool stalled = false;
+  std::vector<double> best_x;  ///< the best feasible evaluated point
+  double best_q_dot = -std::numeric_limits<double>::infinity();
+  bool last_feasible = false;
+
+  bool feasible(const SwitchingEvaluation& e) const {
+    return std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
+      return p.abs_phi - phi_max <= constraint_tolerance;
+    });
+  }
+  void note(const std::vector<double>& x, const SwitchingEvaluation& before, bool was_feasible) {
+    const bool ok = feasible(last);
+    if (ok && last.q_dot > best_q_dot) {
+      best_q_dot = last.q_dot;
+      best_x = x;
+    }
+    if (ok && was_feasible && last_x.size() == x.size() &&
+        std::abs(last.q_dot - before.q_dot) <= f_tolerance * std::abs(last.q_dot)) {
+      bool close = true;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        close = close && std::abs(x[i] - last_x[i]) <= x_tolerance;
+      stalled = close;
+    }
+    last_feasible = ok;
+  }
 
   double final_time(const std::vector<double>& x) const {
     return free_final_time ? x[static_cast<std::size_t>(switches)] : problem->final_time;
@@ -56,11 +85,13 @@ struct Context {
       if (!gradients) std::sort(tau.begin(), tau.end());  // Nelder–Mead may leave the order
       const double t_f = final_time(x);
       for (double& t : tau) t = std::min(t, t_f);
+      const SwitchingEvaluation before = std::move(last);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
                                 problem->motor_velocity.max, t_f, search, gradients);
-      last_x = x;
       ++evaluations;
       if (!last.ok) failure = last.message;
+      if (last.ok && gradients) note(x, before, before.ok && last_feasible);
+      last_x = x;
     }
     return last;
   }
@@ -69,7 +100,7 @@ struct Context {
 double objective_slsqp(unsigned n, const double* x, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
-  if (!e.ok) throw nlopt::forced_stop();
+  if (!e.ok || c.stalled) throw nlopt::forced_stop();
   if (grad) {
     for (int j = 0; j < c.switches; ++j) grad[j] = e.gradient[j];
     if (c.free_final_time) grad[c.switches] = e.d_final_time;
@@ -82,7 +113,7 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
                       void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
-  if (!e.ok) throw nlopt::forced_stop();
+  if (!e.ok || c.stalled) throw nlopt::forced_stop();
   for (unsigned i = 0; i < m; ++i) {
     result[i] = e.peaks[i].abs_phi - c.phi_max;
     if (grad) {
@@ -146,6 +177,9 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
   c.free_final_time = p.final_time_range.has_value();
   c.search = p.simulation;
   c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
+  c.x_tolerance = o.x_tolerance;
+  c.f_tolerance = o.f_tolerance;
+  c.constraint_tolerance = o.constraint_tolerance;
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);
@@ -196,8 +230,12 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
       status = ocp::Status::converged;
       message = "NLopt stopped at its roundoff limit";
     } catch (const nlopt::forced_stop&) {
-      status = ocp::Status::failed;
-      message = "a simulation failed: " + c.failure;
+      if (c.stalled && !c.best_x.empty()) {
+        x = c.best_x;
+      } else {
+        status = ocp::Status::failed;
+        message = "a simulation failed: " + c.failure;
+      }
     } catch (const std::exception& e) {
       status = ocp::Status::failed;
       message = std::string("NLopt: ") + e.what();
@@ -262,11 +300,19 @@ ocp::Solution solve_with_free_final_time(const ocp::Problem& p, const model::Joi
   constexpr int kGrid = 5;
   ocp::Problem fixed = p;
   fixed.final_time_range.reset();
+  // These solves only rank starts for the free one: loose tolerances and answers checked at the
+  // search tolerance on two samples. 5 × 25 grid of Fig. 7: 40 % fewer evaluations
+  // (performance.md).
+  fixed.simulation.samples = 2;
+  fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
+  StoOptions coarse = o;
+  coarse.x_tolerance = std::max(o.x_tolerance, 1e-6);
+  coarse.f_tolerance = std::max(o.f_tolerance, 1e-9);
   ocp::Solution best;
   for (int i = 0; i < kGrid; ++i) {
     fixed.final_time = p.final_time_range->min +
                        (p.final_time_range->max - p.final_time_range->min) * (i + 0.5) / kGrid;
-    ocp::Solution s = solve_fixed(fixed, m, switches, o);
+    ocp::Solution s = solve_fixed(fixed, m, switches, coarse);
     evaluations += s.iterations;
     if (i == 0 || better(s, best)) best = std::move(s);
   }
