@@ -8,7 +8,7 @@ packages=(
   build-essential cmake ninja-build pkg-config git clang-format
   # numerics (DESIGN.md, "Dependencies")
   libeigen3-dev          # linear algebra, matrix exponential (unsupported/MatrixFunctions)
-  libboost-dev           # Boost.Math root finding (header-only)
+  libboost-dev           # Boost.Math root finding, Boost.Odeint Runge-Kutta (header-only)
   libsundials-dev        # CVODES: adaptive integration with root finding and quadratures
   libnlopt-cxx-dev       # NLopt: Nelder-Mead and SLSQP for switching-time optimization
   coinor-libipopt-dev    # IPOPT (with MUMPS): the sparse NLP solver of direct collocation
