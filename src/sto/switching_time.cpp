@@ -304,10 +304,11 @@ ocp::Solution solve_with_free_final_time(const ocp::Problem& p, const model::Joi
   // search tolerance on two samples. 5 × 25 grid of Fig. 7: 40 % fewer evaluations
   // (performance.md).
   fixed.simulation.samples = 2;
-  fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
+  fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, 1e-8);
   StoOptions coarse = o;
   coarse.x_tolerance = std::max(o.x_tolerance, 1e-6);
   coarse.f_tolerance = std::max(o.f_tolerance, 1e-9);
+  coarse.search_rel_tol = std::max(o.search_rel_tol, 1e-8);
   ocp::Solution best;
   for (int i = 0; i < kGrid; ++i) {
     fixed.final_time = p.final_time_range->min +
