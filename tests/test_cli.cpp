@@ -29,6 +29,23 @@ TEST(Cli, CheckPrintsTheProblemWithUnits) {
   EXPECT_NE(r.out.find("pt2_jtf"), std::string::npos);
 }
 
+// The progress line names what the chosen method does: switching-time optimization tries switch
+// counts, collocation has none to try.
+TEST(Cli, SolveProgressLineMatchesTheMethod) {
+  const CliRun sto = run("solve " + kExamples + "qa_joint.yaml --json");
+  ASSERT_EQ(sto.status, 0) << sto.err;
+  EXPECT_NE(sto.err.find("trying 1 to 4 switches"), std::string::npos) << sto.err;
+  const fs::path file = fs::path(::testing::TempDir()) / "vsaopt_cli_collocation.yaml";
+  std::ofstream(file) << "joint: {link_inertia: 1, motor: {model: velocity_source},\n"
+                         "        spring: {model: linear, stiffness: 100}}\n"
+                         "control: {motor_velocity: 1}\nhorizon: {final_time: 0.5}\n"
+                         "solver: {method: collocation, intervals: 20, refinements: 0}\n";
+  const CliRun collocation = run("solve " + file.string() + " --json");
+  ASSERT_EQ(collocation.status, 0) << collocation.err;
+  EXPECT_EQ(nlohmann::json::parse(collocation.out)["method"], "collocation");
+  EXPECT_EQ(collocation.err.find("switches"), std::string::npos) << collocation.err;
+}
+
 TEST(Cli, SimulateJsonHasTheContractKeys) {
   const CliRun r = run("simulate " + kExamples + "case_a.yaml --switch-times resonant --json");
   ASSERT_EQ(r.status, 0) << r.err;

@@ -154,12 +154,15 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
 int run_solve(const std::string& file, const OutputFlags& out) {
   const ocp::Problem problem = io::load_problem(file);
   std::string why;
-  if (!solve::resolve_method(problem, why)) {
+  const std::optional<ocp::SolverMethod> method = solve::resolve_method(problem, why);
+  if (!method) {
     std::cerr << "vsaopt solve: " << file << ": " << why << '\n';
     return kExitUnsupported;
   }
-  if (problem.solver.method != ocp::SolverMethod::pmp && !problem.solver.switches &&
-      !pmp::pmp_unsupported_reason(problem).empty())
+  // Only the switching-time methods search over switch counts (collocation needs none).
+  const bool switching_time =
+      *method == ocp::SolverMethod::switching_time || *method == ocp::SolverMethod::nelder_mead;
+  if (switching_time && !problem.solver.switches)
     std::cerr << "vsaopt solve: trying 1 to " << sto::StoOptions{}.max_switches
               << " switches ...\n";
   return emit(problem, problem.model(), solve::solve(problem), out);
