@@ -51,18 +51,22 @@ ocp::Problem qa_throw(double v_deg_s, double t_f) {
 
 // "Throwing with striking out once" at 65°/s, σ = 9°: the deflection limit is active at the
 // optimum and both optimizers agree; no switch time on a fine grid does better while feasible.
+/// The throw of issue 4's benchmark (65°/s, σ = 9°, t_f = 0.38 s, one back-swing) by `algorithm`.
+ocp::Solution one_back_swing(sto::Algorithm algorithm = sto::Algorithm::slsqp) {
+  sto::StoOptions o;
+  o.algorithm = algorithm;
+  o.switches = 1;
+  return sto::solve_switching_time(qa_throw(65.0, 0.38), o);
+}
+
 TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
   const ocp::Problem p = qa_throw(65.0, 0.38);
-  sto::StoOptions slsqp;
-  slsqp.switches = 1;
-  const ocp::Solution a = sto::solve_switching_time(p, slsqp);
+  const ocp::Solution a = one_back_swing();
   ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
   EXPECT_EQ(a.first_level, sim::Level::lower);
   EXPECT_LE(a.deflection_excess, 1e-8);
   EXPECT_GT(a.deflection_excess, -1e-6) << "the limit should be active";
-  sto::StoOptions nm = slsqp;
-  nm.algorithm = sto::Algorithm::nelder_mead;
-  const ocp::Solution b = sto::solve_switching_time(p, nm);
+  const ocp::Solution b = one_back_swing(sto::Algorithm::nelder_mead);
   ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
   EXPECT_NEAR(a.objective, b.objective, 1e-6 * a.objective);
   EXPECT_LT(a.iterations, b.iterations);  // gradients pay
@@ -88,9 +92,7 @@ TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
 // switching_time.cpp, 18 without (SLSQP creeping by 1e-14 s at the active limit).
 TEST(Sto, QaThrowIsOptimalAgainstABisectionOnTheActiveLimit) {
   const ocp::Problem p = qa_throw(65.0, 0.38);
-  sto::StoOptions slsqp;
-  slsqp.switches = 1;
-  const ocp::Solution a = sto::solve_switching_time(p, slsqp);
+  const ocp::Solution a = one_back_swing();
   ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
   EXPECT_LE(a.iterations, 10);
 
