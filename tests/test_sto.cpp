@@ -88,13 +88,13 @@ TEST(Sto, QaThrowWithOneBackSwingReachesTheDeflectionLimit) {
 // independently: with one switch the optimum sits where the last swing's peak deflection meets σ
 // (q̇(t_f) grows with the switch time there), so bisecting peak(τ) = σ with CVODES at rtol 1e-12
 // — not the Runge–Kutta search integrator — gives τ* and q̇*. SLSQP must be within 1e-7 of q̇*
-// (one decade inside the target), and stop soon after: 8 evaluations with the stall rule of
-// switching_time.cpp, 18 without (SLSQP creeping by 1e-14 s at the active limit).
+// (one decade inside the target), and stop soon after: 5 evaluations with the Newton step onto
+// the active limit, 8 with the stall rule alone, 18 with neither (SLSQP creeping by 1e-14 s).
 TEST(Sto, QaThrowIsOptimalAgainstABisectionOnTheActiveLimit) {
   const ocp::Problem p = qa_throw(65.0, 0.38);
   const ocp::Solution a = one_back_swing();
   ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
-  EXPECT_LE(a.iterations, 10);
+  EXPECT_LE(a.iterations, 6);
 
   ocp::Problem reference = p;
   reference.simulation.method = sim::Method::adaptive;

@@ -1,5 +1,7 @@
 #include "vsaopt/sto/switching_time.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/QR>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -73,6 +75,61 @@ struct Context {
       stalled = close;
     }
     last_feasible = ok;
+    if (ok) check_active_limits(x);
+  }
+
+  // SLSQP reaches the optimum of the QA throw by line searches along the limit it rides (8
+  // evaluations at the benchmark throw, 3 of them past the limit and back). Where the limits
+  // within kNearlyActive of φ_max absorb the whole gradient — ∇q̇ = Σ μ_i ∇peak_i, μ ≥ 0, the
+  // first-order optimality of those limits being active — and no bound or ordering constraint is
+  // near, the optimum is where they are exactly active: one Newton step onto them (polish()).
+  static constexpr double kNearlyActive = 1e-6;   // rad
+  static constexpr double kLongestPolish = 1e-6;  // s, or the linearization is not trusted
+  std::vector<double> lower, upper;               // the variables' bounds
+  bool on_active_limits = false;
+  std::vector<double> active_x, active_step;
+
+  void check_active_limits(const std::vector<double>& x) {
+    const int dim = static_cast<int>(x.size());
+    const double clear = 1e3 * x_tolerance;
+    for (int i = 0; i < dim; ++i)
+      if (x[i] - lower[i] < clear || upper[i] - x[i] < clear) return;
+    for (int i = 0; i + 1 < dim; ++i)
+      if (x[i + 1] - x[i] < clear) return;
+    std::vector<int> active;
+    for (std::size_t i = 0; i < last.peaks.size(); ++i)
+      if (last.peaks[i].abs_phi - phi_max >= -kNearlyActive) active.push_back(static_cast<int>(i));
+    if (active.empty() || static_cast<int>(active.size()) > dim) return;
+    const auto rows = static_cast<Eigen::Index>(active.size());
+    model::Matrix jac(rows, dim);
+    Vector violation(rows), gradient(dim);
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const ArcPeak& peak = last.peaks[static_cast<std::size_t>(active[r])];
+      jac.row(r).head(switches) = peak.gradient.transpose();
+      if (free_final_time) jac(r, switches) = peak.d_final_time;
+      violation[r] = peak.abs_phi - phi_max;
+    }
+    gradient.head(switches) = last.gradient;
+    if (free_final_time) gradient[switches] = last.d_final_time;
+    const auto qr = jac.transpose().colPivHouseholderQr();
+    if (qr.rank() < rows) return;
+    const Vector mu = qr.solve(gradient);
+    if ((mu.array() < 0.0).any()) return;
+    if ((gradient - jac.transpose() * mu).norm() > 1e-9 * gradient.norm()) return;
+    const Vector step = jac.transpose() * (jac * jac.transpose()).ldlt().solve(-violation);
+    if (step.cwiseAbs().maxCoeff() > kLongestPolish) return;
+    on_active_limits = true;
+    active_x = x;
+    active_step.assign(step.data(), step.data() + dim);
+  }
+
+  /// The Newton step onto the active limits, taken if it stays feasible; else the best point.
+  std::vector<double> polish() {
+    std::vector<double> x = active_x;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] = std::clamp(x[i] + active_step[i], lower[i], upper[i]);
+    const SwitchingEvaluation& e = at(x);
+    return e.ok && feasible(e) && e.q_dot >= best_q_dot ? x : best_x;
   }
 
   double final_time(const std::vector<double>& x) const {
@@ -100,7 +157,7 @@ struct Context {
 double objective_slsqp(unsigned n, const double* x, double* grad, void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
-  if (!e.ok || c.stalled) throw nlopt::forced_stop();
+  if (!e.ok || c.stalled || c.on_active_limits) throw nlopt::forced_stop();
   if (grad) {
     for (int j = 0; j < c.switches; ++j) grad[j] = e.gradient[j];
     if (c.free_final_time) grad[c.switches] = e.d_final_time;
@@ -113,7 +170,7 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
                       void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
-  if (!e.ok || c.stalled) throw nlopt::forced_stop();
+  if (!e.ok || c.stalled || c.on_active_limits) throw nlopt::forced_stop();
   for (unsigned i = 0; i < m; ++i) {
     result[i] = e.peaks[i].abs_phi - c.phi_max;
     if (grad) {
@@ -206,6 +263,8 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
     }
     opt.set_lower_bounds(lower);
     opt.set_upper_bounds(upper);
+    c.lower = lower;
+    c.upper = upper;
     opt.set_xtol_abs(o.x_tolerance);
     opt.set_ftol_rel(o.f_tolerance);
     opt.set_maxeval(o.max_evaluations);
@@ -230,7 +289,9 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
       status = ocp::Status::converged;
       message = "NLopt stopped at its roundoff limit";
     } catch (const nlopt::forced_stop&) {
-      if (c.stalled && !c.best_x.empty()) {
+      if (c.on_active_limits) {
+        x = c.polish();
+      } else if (c.stalled && !c.best_x.empty()) {
         x = c.best_x;
       } else {
         status = ocp::Status::failed;
