@@ -8,6 +8,7 @@
 #include <limits>
 #include <nlopt.hpp>
 #include <numbers>
+#include <optional>
 
 #include "vsaopt/sto/sensitivity.hpp"
 
@@ -89,7 +90,10 @@ struct Context {
   bool on_active_limits = false;
   std::vector<double> active_x, active_step;
 
+  bool polish_enabled = true;
+
   void check_active_limits(const std::vector<double>& x) {
+    if (!polish_enabled) return;
     const int dim = static_cast<int>(x.size());
     const double clear = 1e3 * x_tolerance;
     for (int i = 0; i < dim; ++i)
@@ -123,13 +127,25 @@ struct Context {
     active_step.assign(step.data(), step.data() + dim);
   }
 
-  /// The Newton step onto the active limits, taken if it stays feasible; else the best point.
-  std::vector<double> polish() {
-    std::vector<double> x = active_x;
-    for (std::size_t i = 0; i < x.size(); ++i)
-      x[i] = std::clamp(x[i] + active_step[i], lower[i], upper[i]);
-    const SwitchingEvaluation& e = at(x);
-    return e.ok && feasible(e) && e.q_dot >= best_q_dot ? x : best_x;
+  /// Newton steps onto the active limits (one is enough from 1e-6 rad; up to three): the point on
+  /// them, or the best evaluated point if that is higher (feasible within the tolerance) — or
+  /// nothing when the steps do not land, and SLSQP finishes the search.
+  std::optional<std::vector<double>> polish() {
+    for (int k = 0; k < 3 && on_active_limits; ++k) {
+      std::vector<double> x = active_x;
+      for (std::size_t i = 0; i < x.size(); ++i)
+        x[i] = std::clamp(x[i] + active_step[i], lower[i], upper[i]);
+      on_active_limits = false;
+      const SwitchingEvaluation& e = at(x);  // sets on_active_limits again if still off the limits
+      if (!e.ok) break;
+      const bool on_limits = std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
+        const double c = p.abs_phi - phi_max;
+        return c <= constraint_tolerance && (c >= -constraint_tolerance || c < -kNearlyActive);
+      });
+      // On the limits; an earlier point inside the constraint tolerance may still be higher.
+      if (on_limits) return e.q_dot >= best_q_dot ? x : best_x;
+    }
+    return std::nullopt;
   }
 
   double final_time(const std::vector<double>& x) const {
@@ -283,23 +299,34 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
       opt.set_initial_step(0.05 * p.final_time);
     }
     double value = 0.0;
-    try {
-      status = status_of(opt.optimize(x, value));
-    } catch (const nlopt::roundoff_limited&) {
-      status = ocp::Status::converged;
-      message = "NLopt stopped at its roundoff limit";
-    } catch (const nlopt::forced_stop&) {
-      if (c.on_active_limits) {
-        x = c.polish();
-      } else if (c.stalled && !c.best_x.empty()) {
-        x = c.best_x;
-      } else {
+    for (bool again = true; again;) {
+      again = false;
+      try {
+        status = status_of(opt.optimize(x, value));
+      } catch (const nlopt::roundoff_limited&) {
+        status = ocp::Status::converged;
+        message = "NLopt stopped at its roundoff limit";
+      } catch (const nlopt::forced_stop&) {
+        if (c.on_active_limits) {
+          if (std::optional<std::vector<double>> polished = c.polish()) {
+            x = std::move(*polished);
+          } else {
+            // The Newton step did not land on the limits: SLSQP finishes from the best point.
+            c.polish_enabled = false;
+            c.on_active_limits = false;
+            x = c.best_x;
+            again = true;
+          }
+        } else if (c.stalled && !c.best_x.empty()) {
+          x = c.best_x;
+        } else {
+          status = ocp::Status::failed;
+          message = "a simulation failed: " + c.failure;
+        }
+      } catch (const std::exception& e) {
         status = ocp::Status::failed;
-        message = "a simulation failed: " + c.failure;
+        message = std::string("NLopt: ") + e.what();
       }
-    } catch (const std::exception& e) {
-      status = ocp::Status::failed;
-      message = std::string("NLopt: ") + e.what();
     }
   }
   const double t_f = c.final_time(x);
