@@ -34,7 +34,17 @@ void BM_StoQaThrowSlsqp(benchmark::State& state) { run_one_switch(state, sto::Al
 void BM_StoQaThrowNelderMead(benchmark::State& state) {
   run_one_switch(state, sto::Algorithm::nelder_mead);
 }
+// Replanning: the answer simulated at rtol 1e-9 too (the search's), not at the default 1e-11 —
+// what a controller replanning the throw would ask for (the objective is still right to ~1e-9).
+void BM_StoQaThrowSlsqpReplanning(benchmark::State& state) {
+  ocp::Problem p = qa_throw();
+  p.simulation.rel_tol = 1e-9;
+  sto::StoOptions o;
+  o.switches = 1;
+  run(state, p, o);
+}
 BENCHMARK(BM_StoQaThrowSlsqp)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StoQaThrowSlsqpReplanning)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StoQaThrowNelderMead)->Unit(benchmark::kMillisecond);
 
 // Cost over the number of switches (SLSQP, t_f = 0.5 s so that three fit).
