@@ -112,6 +112,9 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   sim::SimOptions o = options;
   o.samples = 2;
   o.error_controlled_states = n;  // the state steers the steps; sensitivities follow them
+  // `auto` resolved once for the joint (the augmented system has its spectrum), not per arc.
+  if (o.method == sim::Method::automatic && !model.is_linear())
+    o.method = sim::fastest_adaptive_method(model, t_f);
   o.watch = [&model, n](const Vector& z, const Vector& u) {
     return model.deflection_rate(z.head(n), u);
   };

@@ -51,31 +51,31 @@ struct Context {
   // NLopt's SLSQP applies its x and f tolerances only between major iterations; at a vertex of
   // the deflection constraints it can keep proposing points 1e-14 s apart (measured: 7 of 12
   // evaluations of the QA throw). Two feasible evaluations within both tolerances end the search.
-  double x_tolerance = 0.0, f_tolerance = 0.0, constraint_tolerance = 0.0;
+  const StoOptions* options = nullptr;  ///< its x, f and constraint tolerances
   bool stalled = false;
   std::vector<double> best_x;  ///< the best feasible evaluated point
   double best_q_dot = -std::numeric_limits<double>::infinity();
-  bool last_feasible = false;
 
   bool feasible(const SwitchingEvaluation& e) const {
     return std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
-      return p.abs_phi - phi_max <= constraint_tolerance;
+      return p.abs_phi - phi_max <= options->constraint_tolerance;
     });
   }
-  void note(const std::vector<double>& x, const SwitchingEvaluation& before, bool was_feasible) {
+  /// Bookkeeping after the evaluation `last` at x; `before` is the evaluation before it.
+  void note(const std::vector<double>& x, const SwitchingEvaluation& before) {
     const bool ok = feasible(last);
+    const bool was_feasible = before.ok && feasible(before);
     if (ok && last.q_dot > best_q_dot) {
       best_q_dot = last.q_dot;
       best_x = x;
     }
     if (ok && was_feasible && last_x.size() == x.size() &&
-        std::abs(last.q_dot - before.q_dot) <= f_tolerance * std::abs(last.q_dot)) {
+        std::abs(last.q_dot - before.q_dot) <= options->f_tolerance * std::abs(last.q_dot)) {
       bool close = true;
       for (std::size_t i = 0; i < x.size(); ++i)
-        close = close && std::abs(x[i] - last_x[i]) <= x_tolerance;
+        close = close && std::abs(x[i] - last_x[i]) <= options->x_tolerance;
       stalled = close;
     }
-    last_feasible = ok;
     if (ok) check_active_limits(x);
   }
 
@@ -95,7 +95,7 @@ struct Context {
   void check_active_limits(const std::vector<double>& x) {
     if (!polish_enabled) return;
     const int dim = static_cast<int>(x.size());
-    const double clear = 1e3 * x_tolerance;
+    const double clear = 1e3 * options->x_tolerance;
     for (int i = 0; i < dim; ++i)
       if (x[i] - lower[i] < clear || upper[i] - x[i] < clear) return;
     for (int i = 0; i + 1 < dim; ++i)
@@ -140,7 +140,8 @@ struct Context {
       if (!e.ok) break;
       const bool on_limits = std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
         const double c = p.abs_phi - phi_max;
-        return c <= constraint_tolerance && (c >= -constraint_tolerance || c < -kNearlyActive);
+        const double tol = options->constraint_tolerance;
+        return c <= tol && (c >= -tol || c < -kNearlyActive);
       });
       // On the limits; an earlier point inside the constraint tolerance may still be higher.
       if (on_limits) return e.q_dot >= best_q_dot ? x : best_x;
@@ -163,7 +164,7 @@ struct Context {
                                 problem->motor_velocity.max, t_f, search, gradients);
       ++evaluations;
       if (!last.ok) failure = last.message;
-      if (last.ok && gradients) note(x, before, before.ok && last_feasible);
+      if (last.ok && gradients) note(x, before);
       last_x = x;
     }
     return last;
@@ -250,9 +251,13 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
   c.free_final_time = p.final_time_range.has_value();
   c.search = p.simulation;
   c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
-  c.x_tolerance = o.x_tolerance;
-  c.f_tolerance = o.f_tolerance;
-  c.constraint_tolerance = o.constraint_tolerance;
+  // Chosen once per solve, not by `auto` inside every evaluation's simulations (an eigen-
+  // decomposition of the augmented Jacobian per arc); the augmented system has the joint's
+  // spectrum.
+  if (c.search.method == sim::Method::automatic && !m.is_linear())
+    c.search.method =
+        sim::fastest_adaptive_method(m, c.free_final_time ? p.final_time_range->max : p.final_time);
+  c.options = &o;
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);
@@ -391,12 +396,13 @@ ocp::Solution solve_with_free_final_time(const ocp::Problem& p, const model::Joi
   // These solves only rank starts for the free one: loose tolerances and answers checked at the
   // search tolerance on two samples. 5 × 25 grid of Fig. 7: 40 % fewer evaluations
   // (performance.md).
+  constexpr double kRankingRelTol = 1e-8;  // Runge–Kutta's q̇ error there: ~2e-9 (theory.md §4)
   fixed.simulation.samples = 2;
-  fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, 1e-8);
+  fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, kRankingRelTol);
   StoOptions coarse = o;
   coarse.x_tolerance = std::max(o.x_tolerance, 1e-6);
   coarse.f_tolerance = std::max(o.f_tolerance, 1e-9);
-  coarse.search_rel_tol = std::max(o.search_rel_tol, 1e-8);
+  coarse.search_rel_tol = std::max(o.search_rel_tol, kRankingRelTol);
   ocp::Solution best;
   for (int i = 0; i < kGrid; ++i) {
     fixed.final_time = p.final_time_range->min +

@@ -19,8 +19,9 @@ enum class Method {
               ///< for stiff ones and wherever quadratures are asked for
   exact,      ///< matrix exponential per arc (linear models only)
   adaptive,   ///< CVODE with error control and event location
-  /// Dormand–Prince 5(4) (Boost.Odeint) with error control and the same event location: ~10×
-  /// faster than CVODES on the QA-joint, for non-stiff models (no quadratures).
+  /// Dormand–Prince 5(4) (Boost.Odeint) with error control and the same event location, for
+  /// non-stiff models (no quadratures): 3× faster than CVODES on the QA throw at rtol 1e-9, and
+  /// more accurate (docs/theory.md §4).
   runge_kutta,
 };
 
