@@ -213,6 +213,42 @@ TEST(JointModel, FAndJacobiansTogetherEqualTheSeparateCalls) {
   }
 }
 
+// The forward sensitivities' right-hand side: ∂f/∂x applied along directions without forming
+// it, against central differences of f along each direction (independent of the Jacobian code;
+// same 1e-6 reasoning as above), on every variant and saturation branch; ẋ exactly f's.
+TEST(JointModel, StateDerivativesAreDirectionalDifferencesOfF) {
+  std::mt19937 rng(7);
+  for (const auto& variant : testing::all_variants()) {
+    const JointModel m(variant.params);
+    const int n = m.state_dim();
+    for (int trial = 0; trial < 10; ++trial) {
+      const Vector x = random_vector(rng, n, 0.2);
+      const Vector u = random_input(rng, m);
+      model::Matrix directions(n, 3);
+      for (int j = 0; j < 3; ++j) directions.col(j) = random_vector(rng, n, 1.0);
+      for (int sat : {-1, 0, 1}) {
+        Mode mode = m.mode_at(x, u);
+        mode.branch[0] = static_cast<std::int8_t>(m.params().motor.torque_limit ? sat : 0);
+        Vector xdot(n), f_alone(n);
+        model::Matrix rates(n, 3);
+        m.f_and_state_derivatives(x, u, mode, directions, xdot, rates);
+        m.f(x, u, mode, f_alone);
+        EXPECT_EQ(xdot, f_alone) << variant.name;
+        for (int j = 0; j < 3; ++j) {
+          auto along = [&](const Vector& t) {
+            Vector out(n);
+            m.f(x + t[0] * directions.col(j), u, mode, out);
+            return out;
+          };
+          const model::Matrix fd = testing::central_difference(along, Vector::Zero(1));
+          EXPECT_LT(testing::jacobian_error(rates.col(j), fd), 1e-6)
+              << variant.name << " direction " << j << ", branch " << sat;
+        }
+      }
+    }
+  }
+}
+
 TEST(Spring, PotentialIsTheIntegralOfTorqueAndDerivativesMatch) {
   for (const auto& variant : testing::all_variants()) {
     const model::SpringParams& s = variant.params.spring;

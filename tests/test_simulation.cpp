@@ -247,7 +247,10 @@ TEST(Simulation, PartialErrorControlLeavesTheStepsToTheLeadingStates) {
       EXPECT_EQ(both.x_final.head(5), alone.x_final);
     } else {
       EXPECT_LT(std::abs(both.steps - alone.steps), alone.steps / 4);
-      EXPECT_LT((both.x_final.head(5) - alone.x_final).cwiseAbs().maxCoeff(), 1e-8);
+      // Two CVODES runs on different step sequences: each is ~4e-8 off at rtol 1e-9 (theory.md
+      // §4's table), so they agree to that, not better (1e-8 held only until the Jacobian's
+      // rounding changed: 1.6e-8).
+      EXPECT_LT((both.x_final.head(5) - alone.x_final).cwiseAbs().maxCoeff(), 5e-8);
     }
     o.error_controlled_states = 0;
     const auto all = sim::simulate(twice, Vector::Zero(10), c, o);

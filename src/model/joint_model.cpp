@@ -153,46 +153,55 @@ void JointModel::f_with(const SpringTorque& sp, const ConstVectorRef& x, const C
   xdot[i_theta_dot_] = (motor_torque(x, u, mode) - feedback) / B;
 }
 
+void JointModel::f_and_state_derivatives(const ConstVectorRef& x, const ConstVectorRef& u,
+                                         const Mode& mode, const ConstMatrixRef& directions,
+                                         VectorRef xdot, MatrixRef rates) const {
+  const SpringTorque sp = spring_at(x, u);
+  f_with(sp, x, u, mode, xdot);
+  for (Eigen::Index j = 0; j < directions.cols(); ++j)
+    derivative_with(sp, mode, directions.col(j), Vector(), rates.col(j));
+}
+
 void JointModel::jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx,
                                 MatrixRef fu) const {
-  fx.setZero();
-  fu.setZero();
+  const Eigen::Index n = state_dim(), m = input_dim();
+  Vector dx = Vector::Zero(n), du = Vector::Zero(m);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    dx[j] = 1.0;
+    derivative_with(sp, mode, dx, du, fx.col(j));
+    dx[j] = 0.0;
+  }
+  for (Eigen::Index j = 0; j < m; ++j) {
+    du[j] = 1.0;
+    derivative_with(sp, mode, dx, du, fu.col(j));
+    du[j] = 0.0;
+  }
+}
+
+void JointModel::derivative_with(const SpringTorque& sp, const Mode& mode, const ConstVectorRef& dx,
+                                 const ConstVectorRef& du, VectorRef out) const {
   const MotorParams& m = params_.motor;
-  const double d = params_.spring.friction.viscous;
-  // Adds `scale` times the gradient of τ_J (spring plus viscous friction) to row `row`.
-  auto add_torque_gradient = [&](int row, double scale) {
-    fx(row, i_theta_) += scale * sp.d_phi;
-    fx(row, i_q_) -= scale * sp.d_phi;
-    if (pd_motor()) {
-      fx(row, i_theta_dot_) += scale * d;
-    } else {
-      fu(row, 0) += scale * d;
-    }
-    fx(row, i_q_dot_) -= scale * d;
-    if (params_.spring.adjustable) fu(row, 1) += scale * sp.d_s;
-  };
-  fx(i_q_, i_q_dot_) = 1.0;
-  add_torque_gradient(i_q_dot_, 1.0 / params_.link_inertia);
+  const double du0 = du.size() > 0 ? du[0] : 0.0;
+  // d τ_J: the spring through φ = θ − q (and s), viscous friction through φ̇ = θ̇ − q̇.
+  const double d_phi_dot = (pd_motor() ? dx[i_theta_dot_] : du0) - dx[i_q_dot_];
+  double d_tau = sp.d_phi * (dx[i_theta_] - dx[i_q_]) + params_.spring.friction.viscous * d_phi_dot;
+  if (params_.spring.adjustable && du.size() > 1) d_tau += sp.d_s * du[1];
+  out[i_q_] = dx[i_q_dot_];
+  out[i_q_dot_] = d_tau / params_.link_inertia;
   if (!pd_motor()) {
-    fu(i_theta_, 0) = 1.0;
+    out[i_theta_] = du0;
     return;
   }
   const double B = m.inertia;
-  fx(i_theta_, i_theta_dot_) = 1.0;
-  if (i_theta_d_ >= 0) fu(i_theta_d_, 0) = 1.0;
-  const bool unsaturated = !m.torque_limit || mode.branch[0] == 0;
-  if (unsaturated) {
-    if (m.kind == MotorKind::pt1) {
-      fx(i_theta_dot_, i_theta_dot_) = -m.kp / B;
-      fu(i_theta_dot_, 0) = m.kp / B;
-    } else {
-      fx(i_theta_dot_, i_theta_d_) = m.kp / B;
-      fx(i_theta_dot_, i_theta_) = -m.kp / B;
-      fx(i_theta_dot_, i_theta_dot_) = -m.kd / B;
-      fu(i_theta_dot_, 0) = m.kd / B;
-    }
-  }
-  if (m.kind == MotorKind::pt2_jtf) add_torque_gradient(i_theta_dot_, -1.0 / B);
+  if (i_theta_d_ >= 0) out[i_theta_d_] = du0;
+  out[i_theta_] = dx[i_theta_dot_];
+  double d_motor = 0.0;  // the clip (38) is constant while saturated
+  if (!m.torque_limit || mode.branch[0] == 0)
+    d_motor = m.kind == MotorKind::pt1
+                  ? m.kp * (du0 - dx[i_theta_dot_])
+                  : m.kd * (du0 - dx[i_theta_dot_]) + m.kp * (dx[i_theta_d_] - dx[i_theta_]);
+  const double d_feedback = m.kind == MotorKind::pt2_jtf ? d_tau : 0.0;
+  out[i_theta_dot_] = (d_motor - d_feedback) / B;
 }
 
 void JointModel::events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& /*mode*/,

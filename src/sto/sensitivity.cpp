@@ -41,9 +41,9 @@ class SensitivityDynamics final : public model::Dynamics {
       base_.f(z.head(n_), u, mode, zdot.head(n_));
       return;
     }
-    base_.f_and_jacobians(z.head(n_), u, mode, zdot.head(n_), fx_, fu_);
-    for (int j = 0; j < count_; ++j)
-      zdot.segment(n_ * (j + 1), n_) = fx_ * z.segment(n_ * (j + 1), n_);
+    const Eigen::Map<const Matrix> s(z.data() + n_, n_, count_);
+    Eigen::Map<Matrix> s_dot(zdot.data() + n_, n_, count_);
+    base_.f_and_state_derivatives(z.head(n_), u, mode, s, zdot.head(n_), s_dot);
   }
   void jacobians(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
                  MatrixRef fu) const override {

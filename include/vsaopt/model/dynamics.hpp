@@ -18,6 +18,7 @@ using Matrix = Eigen::MatrixXd;
 using VectorRef = Eigen::Ref<Vector>;
 using ConstVectorRef = Eigen::Ref<const Vector>;
 using MatrixRef = Eigen::Ref<Matrix>;
+using ConstMatrixRef = Eigen::Ref<const Matrix>;
 
 /// Which smooth piece of a piecewise-smooth model applies (for example: motor torque saturated
 /// at +limit, 0 = unsaturated, -1 = at -limit). Each model gives its branches their meaning.
@@ -51,6 +52,15 @@ class Dynamics {
                                VectorRef xdot, MatrixRef fx, MatrixRef fu) const {
     f(x, u, mode, xdot);
     jacobians(x, u, mode, fx, fu);
+  }
+  /// f and (∂f/∂x)·S for the columns of `directions` (n×k) into `rates` (n×k): the right-hand
+  /// side of forward sensitivities. Models that can apply ∂f/∂x without forming it override it.
+  virtual void f_and_state_derivatives(const ConstVectorRef& x, const ConstVectorRef& u,
+                                       const Mode& mode, const ConstMatrixRef& directions,
+                                       VectorRef xdot, MatrixRef rates) const {
+    Matrix fx(state_dim(), state_dim()), fu(state_dim(), input_dim());
+    f_and_jacobians(x, u, mode, xdot, fx, fu);
+    rates.noalias() = fx * directions;
   }
 
   /// Number of event functions g_i(x, u) whose zeros are the model's kinks.

@@ -52,6 +52,11 @@ class JointModel final : public Dynamics {
                  MatrixRef fu) const override;
   void f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                        VectorRef xdot, MatrixRef fx, MatrixRef fu) const override;
+  /// Applies ∂f/∂x along each direction without forming it: a few multiplications per column
+  /// instead of an n×n Jacobian and a product (the switch-time sensitivities' right-hand side).
+  void f_and_state_derivatives(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
+                               const ConstMatrixRef& directions, VectorRef xdot,
+                               MatrixRef rates) const override;
 
   int event_count() const override { return static_cast<int>(events_.size()); }
   void events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
@@ -106,6 +111,10 @@ class JointModel final : public Dynamics {
   void f_with(const SpringTorque& sp, const ConstVectorRef& x, const ConstVectorRef& u,
               const Mode& mode, VectorRef xdot) const;
   void jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx, MatrixRef fu) const;
+  /// (∂f/∂x)·dx + (∂f/∂u)·du on branch `mode`, `du` empty for none: the one place the
+  /// derivative of f is written out; the Jacobians are its values on unit directions.
+  void derivative_with(const SpringTorque& sp, const Mode& mode, const ConstVectorRef& dx,
+                       const ConstVectorRef& du, VectorRef out) const;
   double joint_torque_with(double spring_tau, const ConstVectorRef& x, const ConstVectorRef& u,
                            const Mode& mode) const;
 
