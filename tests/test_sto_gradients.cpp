@@ -121,6 +121,46 @@ TEST(StoGradients, CostateFormEqualsSensitivities) {
   }
 }
 
+// Continuing the stored first arc from its grid must give what simulating the arc gives: both
+// are integrations at rtol 1e-11 (the q̇ error of either is ~1e-12 on the QA throw, theory.md
+// §4), so 1e-9 relative; a wrong grid point or a lost extremum is off by 1e-3 or more. Switches
+// between grid points, on one, at t = 0 and none at all; values and gradients.
+TEST(StoGradients, ContinuingTheStoredFirstArcChangesNothing) {
+  for (const Case& c : cases()) {
+    const model::JointModel m(c.joint);
+    const sim::SimOptions o;
+    const auto arc = sto::simulate_first_arc(m, c.first, -c.v, c.v, c.t_f, o);
+    ASSERT_TRUE(arc.has_value()) << c.name;
+    std::vector<double> on_grid = c.tau;
+    on_grid[0] = arc->grid.t[100];
+    std::vector<double> at_start = c.tau;
+    at_start[0] = 0.0;
+    for (const std::vector<double>& tau : {c.tau, on_grid, at_start, std::vector<double>{}}) {
+      for (bool gradients : {true, false}) {
+        const auto direct =
+            sto::evaluate_switching(m, tau, c.first, -c.v, c.v, c.t_f, o, gradients);
+        const auto continued =
+            sto::evaluate_switching(m, tau, c.first, -c.v, c.v, c.t_f, o, gradients, &*arc);
+        ASSERT_TRUE(direct.ok && continued.ok) << c.name;
+        const std::string what = c.name + ", first switch at " +
+                                 (tau.empty() ? std::string("none") : std::to_string(tau[0]));
+        EXPECT_NEAR(continued.q_dot, direct.q_dot, 1e-9 * std::abs(direct.q_dot)) << what;
+        ASSERT_EQ(continued.gradient.size(), direct.gradient.size()) << what;
+        if (direct.gradient.size() > 0) {
+          const double scale = std::max(1.0, direct.gradient.cwiseAbs().maxCoeff());
+          EXPECT_LT((continued.gradient - direct.gradient).cwiseAbs().maxCoeff(), 1e-9 * scale)
+              << what;
+        }
+        ASSERT_EQ(continued.peaks.size(), direct.peaks.size()) << what;
+        for (std::size_t k = 0; k < direct.peaks.size(); ++k) {
+          EXPECT_NEAR(continued.peaks[k].abs_phi, direct.peaks[k].abs_phi, 1e-9) << what << k;
+          EXPECT_NEAR(continued.peaks[k].t, direct.peaks[k].t, 1e-7) << what << k;
+        }
+      }
+    }
+  }
+}
+
 // At the PMP optimum the gradient of q̇(t_f) with respect to every switch time vanishes
 // (switches sit where s = 0), an independent check that sensitivities and costates agree.
 TEST(StoGradients, VanishAtThePmpOptimum) {

@@ -79,12 +79,49 @@ Vector level_input(const model::JointModel& m, double u) {
   return v;
 }
 
+/// The options every arc is simulated with: the state steers the steps (sensitivities follow
+/// them), φ̇ watched for the deflection extrema, no quadrature, `auto` resolved once for the
+/// joint (the augmented system has its spectrum), not per arc.
+sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOptions& options,
+                            double t_f) {
+  const int n = model.state_dim();
+  sim::SimOptions o = options;
+  o.samples = 2;
+  o.error_controlled_states = n;
+  if (o.method == sim::Method::automatic && !model.is_linear())
+    o.method = sim::fastest_adaptive_method(model, t_f);
+  o.watch = [&model, n](const Vector& z, const Vector& u) {
+    return model.deflection_rate(z.head(n), u);
+  };
+  o.quadrature = {};
+  return o;
+}
+
+// Grid of the stored first arc: ~0.4 ms on the QA throw's horizon, about one integrator step at
+// the search tolerance, so an evaluation continues it for a few steps.
+constexpr int kFirstArcSamples = 1025;
+
 }  // namespace
+
+std::optional<FirstArc> simulate_first_arc(const model::JointModel& model, sim::Level first,
+                                           double u_min, double u_max, double horizon,
+                                           const sim::SimOptions& options) {
+  if (!(horizon > 0.0)) return std::nullopt;
+  sim::SimOptions o = arc_options(model, options, horizon);
+  o.samples = kFirstArcSamples;
+  const Vector u = level_input(model, first == sim::Level::upper ? u_max : u_min);
+  const sim::SimResult r =
+      sim::simulate(model, Vector::Zero(model.state_dim()),
+                    sim::ControlSchedule::piecewise_constant({0.0, horizon}, {u}), o);
+  if (!r.ok) return std::nullopt;
+  return FirstArc{first, r.trajectory, r.watch_crossings};
+}
 
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
-                                       const sim::SimOptions& options, bool with_gradients) {
+                                       const sim::SimOptions& options, bool with_gradients,
+                                       const FirstArc* first_arc) {
   SwitchingEvaluation out;
   if (model.params().spring.friction.coulomb != 0.0) {
     out.message = "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
@@ -109,16 +146,9 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     return level_input(model, upper ? u_max : u_min);
   };
 
-  sim::SimOptions o = options;
-  o.samples = 2;
-  o.error_controlled_states = n;  // the state steers the steps; sensitivities follow them
-  // `auto` resolved once for the joint (the augmented system has its spectrum), not per arc.
-  if (o.method == sim::Method::automatic && !model.is_linear())
-    o.method = sim::fastest_adaptive_method(model, t_f);
-  o.watch = [&model, n](const Vector& z, const Vector& u) {
-    return model.deflection_rate(z.head(n), u);
-  };
-  o.quadrature = {};
+  const sim::SimOptions o = arc_options(model, options, t_f);
+  const bool continue_first_arc = first_arc != nullptr && first_arc->level == first &&
+                                  first_arc->grid.size() > 1 && b[1] <= first_arc->grid.t.back();
 
   Vector z = Vector::Zero(n * (count + 1));
   Vector xdot_before(n), xdot_after(n);
@@ -150,8 +180,18 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     peak.gradient = Vector::Zero(count);
     consider(peak, b[k], z, start_gradient);
     const double h = b[k + 1] - b[k];
-    if (h > 0.0) {
-      const auto control = sim::ControlSchedule::piecewise_constant({0.0, h}, {u});
+    double start = b[k];  // where this arc's simulation starts
+    if (k == 0 && h > 0.0 && continue_first_arc) {
+      // From the stored first arc's grid point at or before the switch (no sensitivities yet).
+      const std::vector<double>& grid = first_arc->grid.t;
+      const auto j = std::upper_bound(grid.begin(), grid.end(), b[1]) - grid.begin() - 1;
+      start = grid[static_cast<std::size_t>(j)];
+      z.head(n) = first_arc->grid.x.row(j).transpose();
+      for (const sim::Crossing& c : first_arc->extrema)
+        if (c.t <= start) consider(peak, c.t, c.x, Vector::Zero(count));
+    }
+    if (b[k + 1] > start) {
+      const auto control = sim::ControlSchedule::piecewise_constant({0.0, b[k + 1] - start}, {u});
       const int carried = n * (std::min(k, count) + 1);
       const sim::SimResult r =
           sim::simulate(aug[static_cast<std::size_t>(k)], z.head(carried), control, o);
@@ -160,7 +200,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
         return out;
       }
       for (const sim::Crossing& c : r.watch_crossings)
-        consider(peak, b[k] + c.t, c.x, phi_gradient(c.x, std::min(k, count), -1, 0.0));
+        consider(peak, start + c.t, c.x, phi_gradient(c.x, std::min(k, count), -1, 0.0));
       z.head(carried) = r.x_final;
     }
     const Vector x = z.head(n);

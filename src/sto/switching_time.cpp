@@ -43,7 +43,8 @@ struct Context {
   int switches = 0;
   bool free_final_time = false;  // x = [τ_1 … τ_N, t_f]
   double phi_max = std::numeric_limits<double>::infinity();
-  sim::SimOptions search;  ///< the problem's simulation options at the search tolerance
+  sim::SimOptions search;             ///< the problem's simulation options at the search tolerance
+  std::optional<FirstArc> first_arc;  ///< simulated once, continued by every evaluation
   int evaluations = 0;
   std::vector<double> last_x;
   SwitchingEvaluation last;
@@ -161,7 +162,8 @@ struct Context {
       for (double& t : tau) t = std::min(t, t_f);
       const SwitchingEvaluation before = std::move(last);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
-                                problem->motor_velocity.max, t_f, search, gradients);
+                                problem->motor_velocity.max, t_f, search, gradients,
+                                first_arc ? &*first_arc : nullptr);
       ++evaluations;
       if (!last.ok) failure = last.message;
       if (last.ok && gradients) note(x, before);
@@ -258,6 +260,9 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
     c.search.method =
         sim::fastest_adaptive_method(m, c.free_final_time ? p.final_time_range->max : p.final_time);
   c.options = &o;
+  c.first_arc =
+      simulate_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
+                         c.free_final_time ? p.final_time_range->max : p.final_time, c.search);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);

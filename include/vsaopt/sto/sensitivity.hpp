@@ -4,6 +4,7 @@
 /// switch times, and what a switching-time optimizer needs from it: q̇(t_f), the peak |φ| of
 /// every arc, and their exact gradients.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +32,22 @@ struct SwitchingEvaluation {
   std::vector<ArcPeak> peaks;  ///< one per arc, in order
 };
 
+/// The first arc of every command with the same first level starts at rest and differs only in
+/// its length. Simulated once over the longest it can be, on a fine grid, it lets each
+/// evaluation continue from the grid point before its first switch (a few steps) instead of
+/// simulating the arc again. Valid for the model, level, bounds and options it was made with.
+struct FirstArc {
+  sim::Level level = sim::Level::upper;
+  sim::Trajectory grid;                ///< states on the grid, from the integrator's interpolant
+  std::vector<sim::Crossing> extrema;  ///< the watch function's (φ̇) zeros on the way
+};
+
+/// The first arc of length `horizon` (a switch's latest time); nullopt if its simulation fails
+/// (the evaluations then simulate it themselves).
+std::optional<FirstArc> simulate_first_arc(const model::JointModel& model, sim::Level first,
+                                           double u_min, double u_max, double horizon,
+                                           const sim::SimOptions& options);
+
 /// Simulates the bang-bang command with switch times `tau` (ascending in [0, t_f]; equal times
 /// cancel) starting on `first`, and the forward sensitivities S_j = ∂x/∂τ_j:
 /// Ṡ_j = (∂f/∂x) S_j for t > τ_j with S_j(τ_j⁺) = f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺), so that
@@ -40,11 +57,13 @@ struct SwitchingEvaluation {
 /// motion adds φ̇ there. Models with Coulomb friction are refused (their state jumps in f would
 /// need saltation matrices).
 /// Without `with_gradients` only the values are computed (no sensitivity states): what a
-/// derivative-free method such as Nelder–Mead needs.
+/// derivative-free method such as Nelder–Mead needs. `first_arc`, if given, must come from
+/// simulate_first_arc with the same model, level, bounds and options.
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
-                                       const sim::SimOptions& options, bool with_gradients = true);
+                                       const sim::SimOptions& options, bool with_gradients = true,
+                                       const FirstArc* first_arc = nullptr);
 
 /// The costate form of the same gradient, as Pontryagin's principle writes it:
 /// ∂q̇(t_f)/∂τ_j = λ(τ_j)ᵀ (f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺)), with λ integrated backwards from
