@@ -21,15 +21,22 @@ sim::Level first_level_for(int switches) {
   return switches % 2 == 1 ? sim::Level::lower : sim::Level::upper;  // the last arc pushes
 }
 
+/// Switch times spread evenly over [0, t_f].
+std::vector<double> even_spread(double t_f, int switches) {
+  std::vector<double> tau(static_cast<std::size_t>(switches));
+  for (int k = 0; k < switches; ++k)
+    tau[static_cast<std::size_t>(k)] = t_f * (k + 1) / (switches + 1);
+  return tau;
+}
+
 /// Half periods of the linearized joint back from t_f (the resonant law of case A), or an even
 /// spread where they would not fit.
 std::vector<double> initial_guess(const ocp::Problem& p, const model::JointModel& m, int switches) {
   const double half = std::numbers::pi / m.natural_frequency(p.joint.spring.preset());
+  if (p.final_time - switches * half <= 0.0) return even_spread(p.final_time, switches);
   std::vector<double> tau(static_cast<std::size_t>(switches));
-  const bool fits = p.final_time - switches * half > 0.0;
   for (int k = 0; k < switches; ++k)
-    tau[static_cast<std::size_t>(k)] =
-        fits ? p.final_time - (switches - k) * half : p.final_time * (k + 1) / (switches + 1);
+    tau[static_cast<std::size_t>(k)] = p.final_time - (switches - k) * half;
   return tau;
 }
 
@@ -390,6 +397,15 @@ bool better(const ocp::Solution& a, const ocp::Solution& b) {
   return a.objective > b.objective;
 }
 
+/// Fewer distinct switches than `switches`, or two closer than the search resolves (a pulse of
+/// 1e-7 s does nothing).
+bool collapsed(const ocp::Solution& s, int switches, const StoOptions& o) {
+  if (s.switch_times.size() < static_cast<std::size_t>(switches)) return true;
+  for (std::size_t k = 0; k + 1 < s.switch_times.size(); ++k)
+    if (s.switch_times[k + 1] - s.switch_times[k] < 1e3 * o.x_tolerance) return true;
+  return false;
+}
+
 /// With t_f free, a local method started anywhere can settle on a poor arrangement (no back-swing
 /// and an early release is a KKT point). So first solve at fixed t_f on a coarse grid over the
 /// range, then free t_f from the best of those.
@@ -441,6 +457,17 @@ ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions
     } else {
       s = solve_fixed(problem, m, n, options);
       total += s.iterations;
+      // A search that ended with fewer switches than it was given (a pair merged, or one pushed
+      // onto 0 or t_f) sits on a corner of the ordering constraints, a poor KKT point the
+      // resonant start can lead into (case G, 3 switches: 3.42 instead of 4.00 rad/s). The
+      // evenly spread start covers the horizon instead; the better answer stands.
+      if (collapsed(s, n, options) && options.initial_switch_times.empty()) {
+        StoOptions spread = options;
+        spread.initial_switch_times = even_spread(problem.final_time, n);
+        ocp::Solution again = solve_fixed(problem, m, n, spread);
+        total += again.iterations;
+        if (better(again, s)) s = std::move(again);
+      }
     }
     if (n == lo || better(s, best)) best = std::move(s);
   }
