@@ -84,7 +84,7 @@ struct Context {
         close = close && std::abs(x[i] - last_x[i]) <= options->x_tolerance;
       stalled = close;
     }
-    if (ok) check_active_limits(x);
+    check_active_limits(x);
   }
 
   // SLSQP reaches the optimum of the QA throw by line searches along the limit it rides (8
@@ -108,9 +108,14 @@ struct Context {
       if (x[i] - lower[i] < clear || upper[i] - x[i] < clear) return;
     for (int i = 0; i + 1 < dim; ++i)
       if (x[i + 1] - x[i] < clear) return;
+    // Either side of the limits: SLSQP can also crawl towards them from outside (QA throw with
+    // 3 switches: 22 line-search evaluations 4e-8 rad outside before this).
     std::vector<int> active;
-    for (std::size_t i = 0; i < last.peaks.size(); ++i)
-      if (last.peaks[i].abs_phi - phi_max >= -kNearlyActive) active.push_back(static_cast<int>(i));
+    for (std::size_t i = 0; i < last.peaks.size(); ++i) {
+      const double c = last.peaks[i].abs_phi - phi_max;
+      if (c > kNearlyActive) return;
+      if (c >= -kNearlyActive) active.push_back(static_cast<int>(i));
+    }
     if (active.empty() || static_cast<int>(active.size()) > dim) return;
     const auto rows = static_cast<Eigen::Index>(active.size());
     model::Matrix jac(rows, dim);
@@ -331,7 +336,7 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
             // The Newton step did not land on the limits: SLSQP finishes from the best point.
             c.polish_enabled = false;
             c.on_active_limits = false;
-            x = c.best_x;
+            x = c.best_x.empty() ? c.active_x : c.best_x;  // the step may start outside
             again = true;
           }
         } else if (c.stalled && !c.best_x.empty()) {
