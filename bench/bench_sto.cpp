@@ -3,6 +3,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
 #include "solve_loop.hpp"
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/repro/paper_setups.hpp"
@@ -34,17 +36,31 @@ void BM_StoQaThrowSlsqp(benchmark::State& state) { run_one_switch(state, sto::Al
 void BM_StoQaThrowNelderMead(benchmark::State& state) {
   run_one_switch(state, sto::Algorithm::nelder_mead);
 }
-// Replanning: the answer simulated at rtol 1e-9 too (the search's), not at the default 1e-11 —
-// what a controller replanning the throw would ask for (the objective is still right to ~1e-9).
+// Replanning: the problem asks for rtol 1e-{arg} (search and answer), what a controller that
+// needs only the switch time would. Its price in optimality is measured, not assumed: the
+// command found, re-simulated at rtol 1e-12, against the optimum of a search at 1e-11
+// (counter `gap`, relative; the issue asks for 1e-6).
 void BM_StoQaThrowSlsqpReplanning(benchmark::State& state) {
   ocp::Problem p = qa_throw();
-  p.simulation.rel_tol = 1e-9;
+  p.simulation.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
   sto::StoOptions o;
   o.switches = 1;
-  run(state, p, o);
+  const ocp::Solution s =
+      bench::time_solves(state, "evaluations", [&] { return sto::solve_switching_time(p, o); });
+  ocp::Problem exact = qa_throw();
+  exact.simulation.rel_tol = 1e-12;
+  sto::StoOptions tight = o;
+  tight.search_rel_tol = 1e-11;
+  const double optimum = sto::solve_switching_time(exact, tight).objective;
+  const ocp::Solution found =
+      ocp::evaluate(exact, exact.model(),
+                    sim::bang_bang(s.switch_times, s.first_level, exact.motor_velocity.min,
+                                   exact.motor_velocity.max, exact.final_time));
+  state.counters["gap"] = (optimum - found.objective) / optimum;
+  state.counters["excess_rad"] = found.deflection_excess;
 }
 BENCHMARK(BM_StoQaThrowSlsqp)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_StoQaThrowSlsqpReplanning)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StoQaThrowSlsqpReplanning)->Arg(9)->Arg(6)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_StoQaThrowNelderMead)->Unit(benchmark::kMillisecond);
 
 // Cost over the number of switches (SLSQP, t_f = 0.5 s so that three fit).

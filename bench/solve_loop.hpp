@@ -1,6 +1,6 @@
 #pragma once
 // The loop every solver benchmark runs: solve, keep the objective alive, report the solver's
-// iteration count as a counter.
+// iteration count as a counter; the last answer is returned for checks after the timing.
 
 #include <benchmark/benchmark.h>
 
@@ -9,14 +9,14 @@
 namespace vsaopt::bench {
 
 template <class Solve>
-void time_solves(benchmark::State& state, const char* counter, Solve&& solve) {
-  int iterations = 0;
+ocp::Solution time_solves(benchmark::State& state, const char* counter, Solve&& solve) {
+  ocp::Solution last;
   for (auto _ : state) {
-    const ocp::Solution s = solve();
-    iterations = s.iterations;
-    benchmark::DoNotOptimize(s.objective);
+    last = solve();
+    benchmark::DoNotOptimize(last.objective);
   }
-  state.counters[counter] = iterations;
+  state.counters[counter] = last.iterations;
+  return last;
 }
 
 }  // namespace vsaopt::bench
