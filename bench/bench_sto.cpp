@@ -38,8 +38,8 @@ void BM_StoQaThrowNelderMead(benchmark::State& state) {
 }
 // Replanning: the problem asks for rtol 1e-{arg} (search and answer), what a controller that
 // needs only the switch time would. Its price in optimality is measured, not assumed: the
-// command found, re-simulated at rtol 1e-12, against the optimum of a search at 1e-11
-// (counter `gap`, relative; the issue asks for 1e-6).
+// command found, re-simulated at rtol 1e-12, against the optimum of a search at 1e-11 that ends
+// on the limit to 1e-13 rad (counter `gap`, relative; the issue asks for 1e-6).
 void BM_StoQaThrowSlsqpReplanning(benchmark::State& state) {
   ocp::Problem p = qa_throw();
   p.simulation.rel_tol = std::pow(10.0, -static_cast<double>(state.range(0)));
@@ -51,6 +51,7 @@ void BM_StoQaThrowSlsqpReplanning(benchmark::State& state) {
   exact.simulation.rel_tol = 1e-12;
   sto::StoOptions tight = o;
   tight.search_rel_tol = 1e-11;
+  tight.constraint_tolerance = 1e-13;  // on the limit, not just within 1e-9 rad of it
   const double optimum = sto::solve_switching_time(exact, tight).objective;
   const ocp::Solution found =
       ocp::evaluate(exact, exact.model(),

@@ -92,8 +92,10 @@ struct Context {
   // within kNearlyActive of φ_max absorb the whole gradient — ∇q̇ = Σ μ_i ∇peak_i, μ ≥ 0, the
   // first-order optimality of those limits being active — and no bound or ordering constraint is
   // near, the optimum is where they are exactly active: one Newton step onto them (polish()).
-  static constexpr double kNearlyActive = 1e-6;   // rad
-  static constexpr double kLongestPolish = 1e-6;  // s, or the linearization is not trusted
+  // From 7e-6 rad (the benchmark throw's third evaluation, a 9e-6 s step) it lands 2e-11 rad
+  // inside: within the constraint tolerance, 4 evaluations instead of 5 with a 1e-6 radius.
+  static constexpr double kNearlyActive = 1e-5;   // rad
+  static constexpr double kLongestPolish = 1e-5;  // s, or the linearization is not trusted
   std::vector<double> lower, upper;               // the variables' bounds
   bool on_active_limits = false;
   std::vector<double> active_x, active_step;

@@ -32,10 +32,9 @@ struct StoOptions {
   double f_tolerance = 1e-12;          ///< relative, on the objective
   double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
   /// Relative tolerance of the simulations inside the optimizer (the problem's own, if looser).
-  /// The answer is re-simulated at the problem's tolerance. 1e-9 keeps the optimum to ~1e-9
-  /// relative on the QA throw and costs a third of the default 1e-11 (docs/performance.md);
-  /// 1e-8 is cheaper per simulation but its noise defeats SLSQP's stopping (15 evaluations
-  /// instead of 4 on the benchmark throw).
+  /// The answer is re-simulated at the problem's tolerance. 1e-9 keeps the optimum to ~1e-10
+  /// relative on the QA throw; a problem asking for 1e-6 gets it within 2e-7 in as many
+  /// evaluations (docs/theory.md §7, "Search tolerance and optimality").
   double search_rel_tol = 1e-9;
   int max_evaluations = 3000;
   double max_time_s = 30.0;
