@@ -422,9 +422,10 @@ ocp::Solution solve_with_free_final_time(const ocp::Problem& p, const model::Joi
   ocp::Problem fixed = p;
   fixed.final_time_range.reset();
   // These solves only rank starts for the free one: loose tolerances and answers checked at the
-  // search tolerance on two samples. 5 × 25 grid of Fig. 7: 40 % fewer evaluations
-  // (performance.md).
-  constexpr double kRankingRelTol = 1e-8;  // Runge–Kutta's q̇ error there: ~2e-9 (theory.md §4)
+  // search tolerance on two samples. At rtol 1e-6 a throw is within 2e-7 of its optimum and its
+  // deflection ~2e-8 rad off (theory.md §7), far below what separates two starts; the 5 × 25
+  // grid of Fig. 7 is the same to 4e-9 as with 1e-8, at 60 % of the time (performance.md).
+  constexpr double kRankingRelTol = 1e-6;
   fixed.simulation.samples = 2;
   fixed.simulation.rel_tol = std::max(p.simulation.rel_tol, kRankingRelTol);
   StoOptions coarse = o;
