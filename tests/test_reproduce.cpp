@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <numbers>
+#include <regex>
 #include <sstream>
 
 #include "support/cli_run.hpp"
@@ -206,6 +207,18 @@ TEST(Reproduce, WritesEveryFigureAndAReportWithTheSolversNumbers) {
   EXPECT_NE(md.find(buf), std::string::npos) << buf;
   for (const char* item : {"| A |", "| B |", "| C |", "| D |", "| E |", "| F |", "| G |", "| H |"})
     EXPECT_NE(md.find(item), std::string::npos) << item;
+  // Footnote 10 quantified: the slower the stiffness actuator, the less the law (47) gains, and
+  // never more than the ideal actuator.
+  std::smatch ideal;
+  ASSERT_TRUE(std::regex_search(md, ideal, std::regex("°/s \\(\\+([0-9]+) %\\); through")));
+  std::vector<int> gains;
+  const std::regex lagged("([0-9]+) ms: \\+([0-9]+) %");
+  for (auto it = std::sregex_iterator(md.begin(), md.end(), lagged); it != std::sregex_iterator();
+       ++it)
+    gains.push_back(std::stoi((*it)[2]));
+  ASSERT_EQ(gains.size(), 4u) << "5, 10, 20, 50 ms";
+  EXPECT_LE(gains[0], std::stoi(ideal[1]));
+  for (std::size_t k = 1; k < gains.size(); ++k) EXPECT_LT(gains[k], gains[k - 1]);
 }
 
 }  // namespace

@@ -95,19 +95,33 @@ ocp::Solution best_throw(const ocp::Problem& p) {
   return succeeded(sto::solve_switching_time(p, o), "QA throw");
 }
 
-/// The σ = 9°, 100°/s throw with and without (47), the data of Fig. 10, 11 and A.1.
-sto::AdjustmentResult adjustment_experiment() {
+/// The best constant-σ throw at σ = 9°, 100°/s, and the same joint with σ adjustable.
+struct AdjustmentSetup {
+  ocp::Solution constant;
+  ocp::Problem adjustable;
+};
+
+AdjustmentSetup adjustment_setup() {
+  AdjustmentSetup a;
   const ocp::Problem p = qa_throw(100.0, 9.0);
-  const ocp::Solution constant = best_throw(p);
-  ocp::Problem q = p;
-  q.final_time_range.reset();
-  q.final_time = constant.final_time;
-  q.joint.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
-  sto::AdjustmentResult r =
-      sto::stiffness_adjustment(q, constant.switch_times, constant.first_level, 0.0, 601);
+  a.constant = best_throw(p);
+  a.adjustable = p;
+  a.adjustable.final_time_range.reset();
+  a.adjustable.final_time = a.constant.final_time;
+  a.adjustable.joint.spring.adjustable = model::Range{kSigmaMinDeg * kDeg, kSigmaMaxDeg * kDeg};
+  return a;
+}
+
+/// That throw with the law (47) from t_b, through a stiffness actuator with `time_constant`
+/// (0: ideal) — the data of Fig. 10, 11 and A.1.
+sto::AdjustmentResult adjustment_run(const AdjustmentSetup& a, double time_constant) {
+  sto::AdjustmentResult r = sto::stiffness_adjustment(a.adjustable, a.constant.switch_times,
+                                                      a.constant.first_level, time_constant, 601);
   if (!r.ok) throw std::runtime_error("stiffness adjustment: " + r.message);
   return r;
 }
+
+sto::AdjustmentResult adjustment_experiment() { return adjustment_run(adjustment_setup(), 0.0); }
 
 }  // namespace
 
@@ -238,7 +252,10 @@ FigureData figure_a1() { return figure_a1_from(adjustment_experiment()); }
 
 AdjustmentFigures adjustment_figures() {
   AdjustmentFigures a;
-  a.result = adjustment_experiment();
+  const AdjustmentSetup setup = adjustment_setup();
+  a.result = adjustment_run(setup, 0.0);
+  for (double t : {0.005, 0.01, 0.02, 0.05})
+    a.lagged.push_back({t, adjustment_run(setup, t).q_dot_adjusted});
   a.fig10 = figure_10_from(a.result);
   a.fig11 = figure_11_from(a.result);
   a.fig_a1 = figure_a1_from(a.result);

@@ -38,6 +38,15 @@ double zero_residual(F&& f, const std::vector<double>& at, double t_f) {
   return worst / scale;
 }
 
+/// "; through a stiffness actuator lagging 5 ms: +21 %, 10 ms: …" for the report.
+std::string lagged_gains(const AdjustmentFigures& adj, double q_dot_constant) {
+  std::string s = "; through a first-order stiffness actuator lagging";
+  for (const AdjustmentFigures::Lagged& l : adj.lagged)
+    s += fmt(" %.0f ms: +%.0f %%,", 1e3 * l.time_constant, 100 * (l.q_dot / q_dot_constant - 1));
+  s.back() = ' ';
+  return s + "(footnote 10)";
+}
+
 std::string switch_list(const std::vector<double>& t) {
   std::string s;
   for (double x : t) s += (s.empty() ? "" : ", ") + fmt("%.4f", x);
@@ -267,12 +276,13 @@ PaperRun run_paper(const std::function<void(const std::string&)>& progress) {
         {"stiffness adjustment (Sec. 6.2, Fig. 10)", "QA-joint, σ preset 9°, 100°/s",
          "switching_time, then the law (47) from t_b (ideal stiffness actuator)",
          fmt("%.1f°/s → %.1f°/s (+%.0f %%)", res.q_dot_constant / kDeg, res.q_dot_adjusted / kDeg,
-             100 * (res.q_dot_adjusted / res.q_dot_constant - 1)),
+             100 * (res.q_dot_adjusted / res.q_dot_constant - 1)) +
+             lagged_gains(adj, res.q_dot_constant),
          "Sec. 6.2: \"For a moderate stiffness preset σ = 9° the achieved link velocity is 266 "
          "°/sec., which is approximately 20 % higher than without adjustment.\"",
          "agrees within the reconstruction",
          "the ideal actuator follows (47) exactly; the paper's stiffness motor was too slow "
-         "(footnote 10), and a first-order lag of a few ms lowers the gain to the paper's "
+         "(footnote 10): a first-order lag of 5–10 ms brings the gain to the paper's "
          "(docs/theory.md §8)"});
     out.claims.push_back(
         {"σ as a free input", "QA-joint, σ ∈ [3°, 15°], φ ≤ σ, 100°/s, t_f = 0.5 s", "collocation",

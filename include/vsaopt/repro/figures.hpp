@@ -68,10 +68,16 @@ FigureData figure_11();
 /// Fig. A.1: λ* = λ_q̇/M − λ_θ̇/B and ∂H/∂σ over [t_b, t_release] of the adjusted throw.
 FigureData figure_a1();
 
-/// Fig. 10, 11 and A.1 from one run of the adjustment experiment, with its numbers.
+/// Fig. 10, 11 and A.1 from one run of the adjustment experiment, with its numbers, and the
+/// release velocity through slower stiffness actuators (footnote 10).
 struct AdjustmentFigures {
   sto::AdjustmentResult result;
   FigureData fig10, fig11, fig_a1;
+  struct Lagged {
+    double time_constant = 0.0;  ///< of the first-order stiffness actuator [s]
+    double q_dot = 0.0;          ///< q̇ at the adjusted throw's release [rad/s]
+  };
+  std::vector<Lagged> lagged;  ///< 5, 10, 20, 50 ms
 };
 AdjustmentFigures adjustment_figures();
 
