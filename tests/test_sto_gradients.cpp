@@ -129,8 +129,12 @@ TEST(StoGradients, ContinuingTheStoredFirstArcChangesNothing) {
   for (const Case& c : cases()) {
     const model::JointModel m(c.joint);
     const sim::SimOptions o;
-    const auto arc = sto::simulate_first_arc(m, c.first, -c.v, c.v, c.t_f, o);
+    auto arc = sto::start_first_arc(m, c.first, -c.v, c.v, c.t_f, o);
     ASSERT_TRUE(arc.has_value()) << c.name;
+    // Out to 1.5 times the first switch first, so the cases below extend it (past it) as well
+    // as continue it (before it).
+    ASSERT_TRUE(sto::extend_first_arc(m, *arc, 1.5 * c.tau[0])) << c.name;
+    ASSERT_LT(arc->grid.t.back(), c.t_f) << c.name << ": nothing left to extend";
     std::vector<double> on_grid = c.tau;
     on_grid[0] = arc->grid.t[100];
     std::vector<double> at_start = c.tau;

@@ -98,30 +98,58 @@ sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOption
 }
 
 // Grid of the stored first arc: ~0.4 ms on the QA throw's horizon, about one integrator step at
-// the search tolerance, so an evaluation continues it for a few steps.
-constexpr int kFirstArcSamples = 1025;
+// the search tolerance, so an evaluation continues it for a few steps. It grows by at least an
+// eighth of the horizon at a time (each extension restarts the integrator).
+constexpr int kFirstArcCells = 1024;
+constexpr int kFirstArcGrowth = kFirstArcCells / 8;
 
 }  // namespace
 
-std::optional<FirstArc> simulate_first_arc(const model::JointModel& model, sim::Level first,
-                                           double u_min, double u_max, double horizon,
-                                           const sim::SimOptions& options) {
+std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Level first,
+                                        double u_min, double u_max, double horizon,
+                                        const sim::SimOptions& options) {
   if (!(horizon > 0.0)) return std::nullopt;
-  sim::SimOptions o = arc_options(model, options, horizon);
-  o.samples = kFirstArcSamples;
-  const Vector u = level_input(model, first == sim::Level::upper ? u_max : u_min);
+  FirstArc a;
+  a.level = first;
+  a.u = level_input(model, first == sim::Level::upper ? u_max : u_min);
+  a.horizon = horizon;
+  a.spacing = horizon / kFirstArcCells;
+  a.options = arc_options(model, options, horizon);
+  a.grid.t = {0.0};
+  a.grid.x = model::Matrix::Zero(1, model.state_dim());
+  return a;
+}
+
+bool extend_first_arc(const model::JointModel& model, FirstArc& arc, double until) {
+  const double t0 = arc.grid.t.back();
+  const int done = static_cast<int>(arc.grid.t.size()) - 1;  // cells stored
+  const int wanted = static_cast<int>(std::ceil((std::min(until, arc.horizon) - t0) / arc.spacing));
+  const int cells = std::min(std::max(wanted, kFirstArcGrowth), kFirstArcCells - done);
+  if (cells <= 0) return true;
+  sim::SimOptions o = arc.options;
+  o.samples = cells + 1;
+  const double length = done + cells == kFirstArcCells ? arc.horizon - t0 : cells * arc.spacing;
+  const Vector x0 = arc.grid.x.bottomRows(1).transpose();
   const sim::SimResult r =
-      sim::simulate(model, Vector::Zero(model.state_dim()),
-                    sim::ControlSchedule::piecewise_constant({0.0, horizon}, {u}), o);
-  if (!r.ok) return std::nullopt;
-  return FirstArc{first, r.trajectory, r.watch_crossings};
+      sim::simulate(model, x0, sim::ControlSchedule::piecewise_constant({0.0, length}, {arc.u}), o);
+  if (!r.ok) return false;
+  const Eigen::Index rows = arc.grid.x.rows();
+  arc.grid.x.conservativeResize(rows + cells, Eigen::NoChange);
+  arc.grid.x.bottomRows(cells) = r.trajectory.x.bottomRows(cells);
+  for (int j = 1; j <= cells; ++j)
+    arc.grid.t.push_back(t0 + r.trajectory.t[static_cast<std::size_t>(j)]);
+  for (sim::Crossing c : r.watch_crossings) {
+    c.t += t0;
+    arc.extrema.push_back(std::move(c));
+  }
+  return true;
 }
 
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
                                        const sim::SimOptions& options, bool with_gradients,
-                                       const FirstArc* first_arc) {
+                                       FirstArc* first_arc) {
   SwitchingEvaluation out;
   if (model.params().spring.friction.coulomb != 0.0) {
     out.message = "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
@@ -147,8 +175,10 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   };
 
   const sim::SimOptions o = arc_options(model, options, t_f);
-  const bool continue_first_arc = first_arc != nullptr && first_arc->level == first &&
-                                  first_arc->grid.size() > 1 && b[1] <= first_arc->grid.t.back();
+  const bool continue_first_arc =
+      first_arc != nullptr && first_arc->level == first && b[1] <= first_arc->horizon &&
+      (b[1] <= first_arc->grid.t.back() ||
+       (extend_first_arc(model, *first_arc, b[1]) && b[1] <= first_arc->grid.t.back()));
 
   Vector z = Vector::Zero(n * (count + 1));
   Vector xdot_before(n), xdot_after(n);
@@ -161,10 +191,13 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     if (own >= 0) g[own] = phi_rate;
     return g;
   };
+  // Of extrema equal to rounding (a free undamped oscillation repeats its amplitude) the
+  // earliest stays: a later one replaces it only if larger by more than that, so the choice
+  // does not depend on how the arc was integrated.
   auto consider = [&](ArcPeak& peak, double t, const Vector& zz, const Vector& grad,
-                      double d_final_time = 0.0) {
+                      double d_final_time = 0.0, bool arc_start = false) {
     const double phi = zz[i_theta] - zz[i_q];
-    if (std::abs(phi) >= peak.abs_phi) {
+    if (arc_start || std::abs(phi) > peak.abs_phi * (1.0 + 1e-12)) {
       const double sign = phi >= 0.0 ? 1.0 : -1.0;
       peak.t = t;
       peak.abs_phi = std::abs(phi);
@@ -178,7 +211,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     const Vector u = level(k);
     ArcPeak peak;
     peak.gradient = Vector::Zero(count);
-    consider(peak, b[k], z, start_gradient);
+    consider(peak, b[k], z, start_gradient, 0.0, true);
     const double h = b[k + 1] - b[k];
     double start = b[k];  // where this arc's simulation starts
     if (k == 0 && h > 0.0 && continue_first_arc) {

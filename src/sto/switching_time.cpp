@@ -177,7 +177,7 @@ struct Context {
       const SwitchingEvaluation before = std::move(last);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
                                 problem->motor_velocity.max, t_f, search, gradients,
-                                first_arc ? &*first_arc : nullptr);
+                                first_arc ? &*first_arc : nullptr);  // extended as needed
       ++evaluations;
       if (!last.ok) failure = last.message;
       if (last.ok && gradients) note(x, before);
@@ -275,8 +275,8 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
         sim::fastest_adaptive_method(m, c.free_final_time ? p.final_time_range->max : p.final_time);
   c.options = &o;
   c.first_arc =
-      simulate_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
-                         c.free_final_time ? p.final_time_range->max : p.final_time, c.search);
+      start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
+                      c.free_final_time ? p.final_time_range->max : p.final_time, c.search);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);
@@ -323,6 +323,7 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
       opt.set_initial_step(0.05 * p.final_time);
     }
     double value = 0.0;
+    int fresh_starts = 0;
     for (bool again = true; again;) {
       again = false;
       try {
@@ -346,6 +347,19 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
         } else {
           status = ocp::Status::failed;
           message = "a simulation failed: " + c.failure;
+        }
+      } catch (const std::runtime_error& e) {
+        // NLOPT_FAILURE: SLSQP's QP subproblem failed (its constraints linearized inconsistent,
+        // or its least-squares iterations ran out; NLopt words both "more than iter SQP
+        // iterations"). Seen late in case E's 4-switch search, 2e-9 below its end: SLSQP
+        // starts afresh (a new quasi-Newton matrix) from the best feasible point, twice at most.
+        if (c.gradients && !c.best_x.empty() && fresh_starts < 2) {
+          ++fresh_starts;
+          x = c.best_x;
+          again = true;
+        } else {
+          status = ocp::Status::failed;
+          message = std::string("NLopt: ") + e.what();
         }
       } catch (const std::exception& e) {
         status = ocp::Status::failed;

@@ -33,20 +33,27 @@ struct SwitchingEvaluation {
 };
 
 /// The first arc of every command with the same first level starts at rest and differs only in
-/// its length. Simulated once over the longest it can be, on a fine grid, it lets each
-/// evaluation continue from the grid point before its first switch (a few steps) instead of
-/// simulating the arc again. Valid for the model, level, bounds and options it was made with.
+/// its length. Stored on a uniform grid as far as evaluations have asked for it (extended in
+/// steps of at least an eighth of the horizon), it lets each evaluation continue from the grid
+/// point before its first switch (a few steps) instead of simulating the arc again. Valid for
+/// the model, level, bounds and options it was started with.
 struct FirstArc {
   sim::Level level = sim::Level::upper;
+  Vector u;                            ///< the level's input
+  double horizon = 0.0;                ///< the latest a switch can be [s]
+  double spacing = 0.0;                ///< of the grid [s]
+  sim::SimOptions options;             ///< what the arc is simulated with
   sim::Trajectory grid;                ///< states on the grid, from the integrator's interpolant
   std::vector<sim::Crossing> extrema;  ///< the watch function's (φ̇) zeros on the way
 };
 
-/// The first arc of length `horizon` (a switch's latest time); nullopt if its simulation fails
-/// (the evaluations then simulate it themselves).
-std::optional<FirstArc> simulate_first_arc(const model::JointModel& model, sim::Level first,
-                                           double u_min, double u_max, double horizon,
-                                           const sim::SimOptions& options);
+/// The first arc's start (the state at rest, nothing simulated yet); nullopt for a horizon ≤ 0.
+std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Level first,
+                                        double u_min, double u_max, double horizon,
+                                        const sim::SimOptions& options);
+/// Simulates the stored arc on to at least `until` (at most its horizon); false if that
+/// simulation fails (the arc is then left as it was).
+bool extend_first_arc(const model::JointModel& model, FirstArc& arc, double until);
 
 /// Simulates the bang-bang command with switch times `tau` (ascending in [0, t_f]; equal times
 /// cancel) starting on `first`, and the forward sensitivities S_j = ∂x/∂τ_j:
@@ -58,12 +65,12 @@ std::optional<FirstArc> simulate_first_arc(const model::JointModel& model, sim::
 /// need saltation matrices).
 /// Without `with_gradients` only the values are computed (no sensitivity states): what a
 /// derivative-free method such as Nelder–Mead needs. `first_arc`, if given, must come from
-/// simulate_first_arc with the same model, level, bounds and options.
+/// start_first_arc with the same model, level, bounds and options; it is extended as needed.
 SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
                                        const sim::SimOptions& options, bool with_gradients = true,
-                                       const FirstArc* first_arc = nullptr);
+                                       FirstArc* first_arc = nullptr);
 
 /// The costate form of the same gradient, as Pontryagin's principle writes it:
 /// ∂q̇(t_f)/∂τ_j = λ(τ_j)ᵀ (f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺)), with λ integrated backwards from
