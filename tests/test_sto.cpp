@@ -116,6 +116,20 @@ TEST(Sto, QaThrowIsOptimalAgainstABisectionOnTheActiveLimit) {
   const ocp::Solution best = throw_at(lo);
   EXPECT_NEAR(a.switch_times.at(0), lo, 1e-8);
   EXPECT_NEAR(a.objective, best.objective, 1e-7 * best.objective);
+
+  // Issue 4's replanning throw: simulations at rtol 1e-6 (examples/qa_replanning.yaml) must give
+  // a command within 1e-6 of the optimum (measured: 1.2e-7) and inside the limit to 1e-7 rad
+  // (the deflection error at that tolerance, ~2e-8), in as few evaluations.
+  ocp::Problem fast = p;
+  fast.simulation.rel_tol = 1e-6;
+  sto::StoOptions one;
+  one.switches = 1;
+  const ocp::Solution r = sto::solve_switching_time(fast, one);
+  ASSERT_EQ(r.status, ocp::Status::converged) << r.message;
+  EXPECT_LE(r.iterations, 6);
+  const ocp::Solution replanned = throw_at(r.switch_times.at(0));
+  EXPECT_LT(std::abs(replanned.objective - best.objective), 1e-6 * best.objective);
+  EXPECT_LT(replanned.deflection_excess, 1e-7);
 }
 
 // The best release instant: with t_f free in [0.25, 0.7] s the one-back-swing throw releases at
