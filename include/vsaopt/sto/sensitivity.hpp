@@ -36,7 +36,8 @@ struct SwitchingEvaluation {
 /// its length. Stored on a uniform grid as far as evaluations have asked for it (extended in
 /// steps of at least an eighth of the horizon), it lets each evaluation continue from the grid
 /// point before its first switch (a few steps) instead of simulating the arc again. Valid for
-/// the model, level, bounds and options it was started with.
+/// the model, level, bounds and options it was started with; its options refer to the model,
+/// which must outlive it.
 struct FirstArc {
   sim::Level level = sim::Level::upper;
   Vector u;                            ///< the level's input
