@@ -38,13 +38,13 @@ double zero_residual(F&& f, const std::vector<double>& at, double t_f) {
   return worst / scale;
 }
 
-/// "; through a stiffness actuator lagging 5 ms: +21 %, 10 ms: …" for the report.
+/// "; through a first-order stiffness actuator lagging 5 ms: +21 %, 10 ms: … (footnote 10)".
 std::string lagged_gains(const AdjustmentFigures& adj, double q_dot_constant) {
-  std::string s = "; through a first-order stiffness actuator lagging";
+  std::string list;
   for (const AdjustmentFigures::Lagged& l : adj.lagged)
-    s += fmt(" %.0f ms: +%.0f %%,", 1e3 * l.time_constant, 100 * (l.q_dot / q_dot_constant - 1));
-  s.back() = ' ';
-  return s + "(footnote 10)";
+    list += (list.empty() ? " " : ", ") +
+            fmt("%.0f ms: +%.0f %%", 1e3 * l.time_constant, 100 * (l.q_dot / q_dot_constant - 1));
+  return "; through a first-order stiffness actuator lagging" + list + " (footnote 10)";
 }
 
 std::string switch_list(const std::vector<double>& t) {

@@ -51,7 +51,7 @@ struct Context {
   bool free_final_time = false;  // x = [τ_1 … τ_N, t_f]
   double phi_max = std::numeric_limits<double>::infinity();
   sim::SimOptions search;             ///< the problem's simulation options at the search tolerance
-  std::optional<FirstArc> first_arc;  ///< simulated once, continued by every evaluation
+  std::optional<FirstArc> first_arc;  ///< stored as far as asked for, continued by evaluations
   int evaluations = 0;
   std::vector<double> last_x;
   SwitchingEvaluation last;
@@ -267,16 +267,15 @@ ocp::Solution solve_fixed(const ocp::Problem& p, const model::JointModel& m, int
   c.free_final_time = p.final_time_range.has_value();
   c.search = p.simulation;
   c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
+  const double horizon = c.free_final_time ? p.final_time_range->max : p.final_time;
   // Chosen once per solve, not by `auto` inside every evaluation's simulations (an eigen-
   // decomposition of the augmented Jacobian per arc); the augmented system has the joint's
   // spectrum.
   if (c.search.method == sim::Method::automatic && !m.is_linear())
-    c.search.method =
-        sim::fastest_adaptive_method(m, c.free_final_time ? p.final_time_range->max : p.final_time);
+    c.search.method = sim::fastest_adaptive_method(m, horizon);
   c.options = &o;
   c.first_arc =
-      start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
-                      c.free_final_time ? p.final_time_range->max : p.final_time, c.search);
+      start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max, horizon, c.search);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);

@@ -53,15 +53,6 @@ class Dynamics {
     f(x, u, mode, xdot);
     jacobians(x, u, mode, fx, fu);
   }
-  /// f and (∂f/∂x)·S for the columns of `directions` (n×k) into `rates` (n×k): the right-hand
-  /// side of forward sensitivities. Models that can apply ∂f/∂x without forming it override it.
-  virtual void f_and_state_derivatives(const ConstVectorRef& x, const ConstVectorRef& u,
-                                       const Mode& mode, const ConstMatrixRef& directions,
-                                       VectorRef xdot, MatrixRef rates) const {
-    Matrix fx(state_dim(), state_dim()), fu(state_dim(), input_dim());
-    f_and_jacobians(x, u, mode, xdot, fx, fu);
-    rates.noalias() = fx * directions;
-  }
 
   /// Number of event functions g_i(x, u) whose zeros are the model's kinks.
   virtual int event_count() const { return 0; }

@@ -52,11 +52,12 @@ class JointModel final : public Dynamics {
                  MatrixRef fu) const override;
   void f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                        VectorRef xdot, MatrixRef fx, MatrixRef fu) const override;
-  /// Applies ∂f/∂x along each direction without forming it: a few multiplications per column
-  /// instead of an n×n Jacobian and a product (the switch-time sensitivities' right-hand side).
+  /// ẋ = f and (∂f/∂x)·S for the columns of `directions` (n×k) into `rates` (n×k), applying
+  /// ∂f/∂x without forming it: a few multiplications per column instead of an n×n Jacobian and
+  /// a product (the switch-time sensitivities' right-hand side).
   void f_and_state_derivatives(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                                const ConstMatrixRef& directions, VectorRef xdot,
-                               MatrixRef rates) const override;
+                               MatrixRef rates) const;
 
   int event_count() const override { return static_cast<int>(events_.size()); }
   void events(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
