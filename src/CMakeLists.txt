@@ -14,6 +14,7 @@ add_library(vsaopt SHARED
   sim/simulate_runge_kutta.cpp
   sim/joint_work.cpp
   ocp/status.cpp
+  ocp/optimality.cpp
   ocp/problem.cpp
   ocp/solution.cpp
   pmp/resonant_law.cpp
@@ -22,7 +23,10 @@ add_library(vsaopt SHARED
   pmp/linear_pmp.cpp
   pmp/closed_forms.cpp
   pmp/costates_along.cpp
+  pmp/certificate.cpp
   sto/sensitivity.cpp
+  sto/starts.cpp
+  sto/local_search.cpp
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp
   sto/velocity_window.cpp

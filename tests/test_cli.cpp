@@ -34,7 +34,7 @@ TEST(Cli, CheckPrintsTheProblemWithUnits) {
 TEST(Cli, SolveProgressLineMatchesTheMethod) {
   const CliRun sto = run("solve " + kExamples + "qa_joint.yaml --json");
   ASSERT_EQ(sto.status, 0) << sto.err;
-  EXPECT_NE(sto.err.find("trying 1 to 4 switches"), std::string::npos) << sto.err;
+  EXPECT_NE(sto.err.find("global phase over 0 to 12 switches"), std::string::npos) << sto.err;
   const fs::path file = fs::path(::testing::TempDir()) / "vsaopt_cli_collocation.yaml";
   std::ofstream(file) << "joint: {link_inertia: 1, motor: {model: velocity_source},\n"
                          "        spring: {model: linear, stiffness: 100}}\n"
@@ -145,7 +145,9 @@ TEST(Cli, SolveNonlinearJointBySwitchingTimeOptimization) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["method"], "switching_time");
-  EXPECT_EQ(j["status"], "converged");
+  // The bang-bang throw touches the limit; riding it does better (the certificate says so).
+  EXPECT_EQ(j["status"], "suboptimal");
+  EXPECT_EQ(j["optimality"]["verdict"], "inconsistent");
   EXPECT_EQ(j["first_level"], "lower");
   EXPECT_LE(j["deflection_excess"].get<double>(), 1e-8);
   EXPECT_GT(j["speed_gain"].get<double>(), 2.5);

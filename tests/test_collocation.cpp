@@ -193,7 +193,7 @@ TEST(Collocation, TorqueClipIsExactAfterBranchUpdates) {
   EXPECT_EQ(s.message.find(" 0 branch update"), std::string::npos) << s.message;
   EXPECT_LT(relative(s.objective_simulated, s.objective), 1e-3) << s.message;
   const ocp::Solution sto = sto::solve_switching_time(p);
-  ASSERT_EQ(sto.status, ocp::Status::converged) << sto.message;
+  ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
   EXPECT_LT(relative(s.objective_simulated, sto.objective), 1e-2)
       << s.objective_simulated << " vs " << sto.objective;
   int saturated = 0;  // points on the clip
@@ -212,7 +212,7 @@ TEST(Collocation, QaThrowIsAtLeastTheSwitchingTimeOptimum) {
   sto::StoOptions one;
   one.switches = 1;
   const ocp::Solution sto = sto::solve_switching_time(p, one);
-  ASSERT_EQ(sto.status, ocp::Status::converged) << sto.message;
+  ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
   const ocp::Solution s = solve_collocation(p);
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
   EXPECT_GT(s.objective_simulated, sto.objective * (1 - 1e-3))
@@ -237,7 +237,7 @@ TEST(Collocation, AgreesWithSwitchingTimeOnCasesEAndG) {
     o.switches = switches;
     o.max_time_s = 600.0;  // the sanitizer build is ~20x slower than release
     const ocp::Solution sto = sto::solve_switching_time(p, o);
-    ASSERT_EQ(sto.status, ocp::Status::converged) << name << ": " << sto.message;
+    ASSERT_TRUE(ocp::answered(sto.status)) << name << ": " << sto.message;
     EXPECT_LT(relative(s.objective_simulated, sto.objective), 1e-2)
         << name << ": " << s.objective_simulated << " vs " << sto.objective;
     EXPECT_GT(s.objective_simulated, sto.objective * (1 - 1e-3)) << name;

@@ -53,7 +53,7 @@ TEST(Sweep, FailedPointsAreRowsNotAborts) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(rows[0].solution.status, ocp::Status::failed);
   EXPECT_TRUE(std::isnan(rows[0].solution.objective));
-  EXPECT_EQ(rows[1].solution.status, ocp::Status::converged) << rows[1].solution.message;
+  EXPECT_TRUE(ocp::answered(rows[1].solution.status)) << rows[1].solution.message;
   EXPECT_GT(rows[1].speed_gain, 2.5);
   const std::string csv = to_csv({parse_axis("simulation.max_steps=10,200000")}, rows);
   std::istringstream in(csv);

@@ -94,6 +94,7 @@ struct SimulateFlags {
   std::string switch_times;
   std::string first_level;
   std::string stiffness;
+  std::string rest_until;
 };
 
 int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out) {
@@ -114,11 +115,24 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   }
   if (!f.first_level.empty())
     first = f.first_level == "upper" ? sim::Level::upper : sim::Level::lower;
+  double rest = 0.0;
+  if (!f.rest_until.empty()) {
+    const auto r = io::parse_quantity(f.rest_until, io::Dimension::time);
+    if (!r || !(*r >= 0.0 && *r < t_f))
+      throw io::InputError("--rest-until", 0, "",
+                           "expected a time in [0, t_f = " + std::to_string(t_f) + " s), got '" +
+                               f.rest_until + "'");
+    if (*r > 0.0 && !(problem.motor_velocity.min <= 0.0 && 0.0 <= problem.motor_velocity.max))
+      throw io::InputError("--rest-until", 0, "",
+                           "a rest at u = 0 needs 0 within control.motor_velocity");
+    rest = *r;
+  }
   for (std::size_t i = 0; i < switches.size(); ++i) {
-    if (!(switches[i] > 0.0 && switches[i] < t_f) || (i > 0 && !(switches[i] > switches[i - 1])))
+    if (!(switches[i] > rest && switches[i] < t_f) || (i > 0 && !(switches[i] > switches[i - 1])))
       throw io::InputError("--switch-times", 0, "",
-                           "switch times must increase strictly and lie inside (0, t_f = " +
-                               std::to_string(t_f) + " s)");
+                           "switch times must increase strictly and lie inside (" +
+                               std::string(rest > 0.0 ? "--rest-until" : "0") +
+                               ", t_f = " + std::to_string(t_f) + " s)");
   }
   std::optional<double> stiffness;
   if (problem.joint.spring.adjustable) {
@@ -141,13 +155,14 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   }
 
   const auto control = sim::bang_bang(switches, first, problem.motor_velocity.min,
-                                      problem.motor_velocity.max, t_f, stiffness);
+                                      problem.motor_velocity.max, t_f, stiffness, rest);
   const auto start = std::chrono::steady_clock::now();
   ocp::Solution sol = ocp::evaluate(problem, model, control);
   sol.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sol.switch_times = switches;
   sol.first_level = first;
+  sol.rest_until = rest;
   return emit(problem, model, sol, out);
 }
 
@@ -163,8 +178,8 @@ int run_solve(const std::string& file, const OutputFlags& out) {
   const bool switching_time =
       *method == ocp::SolverMethod::switching_time || *method == ocp::SolverMethod::nelder_mead;
   if (switching_time && !problem.solver.switches)
-    std::cerr << "vsaopt solve: trying 1 to " << sto::StoOptions{}.max_switches
-              << " switches ...\n";
+    std::cerr << "vsaopt solve: global phase over 0 to " << sto::StoOptions{}.max_switches
+              << " switches (stopping once the value stops growing) ...\n";
   return emit(problem, problem.model(), solve::solve(problem), out);
 }
 
@@ -192,8 +207,7 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
   int ok = 0;
   const sweep::Row* best = nullptr;
   for (const auto& r : rows) {
-    const bool good =
-        r.solution.status == ocp::Status::optimal || r.solution.status == ocp::Status::converged;
+    const bool good = ocp::answered(r.solution.status);
     ok += good;
     if (good && (!best || r.speed_gain > best->speed_gain)) best = &r;
   }
@@ -293,6 +307,10 @@ int main(int argc, char** argv) {
       ->type_name("T1,T2,...|resonant");
   simulate->add_option("--first-level", sim_flags.first_level, "Bound of the first arc")
       ->check(CLI::IsMember({"upper", "lower"}));
+  simulate
+      ->add_option("--rest-until", sim_flags.rest_until,
+                   "Hold u = 0 on [0, T) before the first arc (as solve's rest_until)")
+      ->type_name("T");
   simulate->add_option("--stiffness", sim_flags.stiffness,
                        "Constant stiffness command for an adjustable spring (K_J or sigma)");
   add_output_flags(simulate, out);

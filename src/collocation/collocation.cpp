@@ -101,12 +101,11 @@ std::vector<double> command_switches(const sim::Trajectory& tr, const model::Ran
   return s;
 }
 
-/// The command as Hermite–Simpson sees it: on each interval the quadratic through its node,
-/// midpoint and node values (clamped to the bounds), sampled `kSamplesPerInterval` times and
-/// held linearly between samples, so a simulation integrates the control the NLP optimized.
 constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
-sim::ControlSchedule interpolated_command(const sim::Trajectory& tr, const ocp::Problem& problem) {
+}  // namespace
+
+sim::ControlSchedule command_of(const sim::Trajectory& tr, const ocp::Problem& problem) {
   const std::vector<model::Range> bounds = problem.input_bounds();
   const auto m = static_cast<Eigen::Index>(bounds.size());
   model::Vector lo(m), hi(m);
@@ -132,6 +131,8 @@ sim::ControlSchedule interpolated_command(const sim::Trajectory& tr, const ocp::
   values.push_back(tr.u.row(tr.size() - 1).transpose().cwiseMax(lo).cwiseMin(hi));
   return sim::ControlSchedule::sampled(times, values, sim::Hold::linear);
 }
+
+namespace {
 
 std::string fmt(const char* format, double v) {
   char buf[96];
@@ -263,7 +264,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
                           std::to_string(mode_updates) + " branch update(s)" + notes;
     if (!result.message.empty()) message += "; " + result.message;
     if (options.resimulate) {
-      const auto command = interpolated_command(sol.trajectory, problem);
+      const auto command = command_of(sol.trajectory, problem);
       const ocp::Solution check = ocp::evaluate(problem, model, command);
       if (check.status == ocp::Status::converged) {
         sol.objective_simulated = check.objective;

@@ -33,6 +33,29 @@ double preset_deflection_limit(const ocp::Problem& p) {
   return std::isfinite(lim) ? lim : std::nan("");
 }
 
+/// NaN as JSON null (nlohmann writes null for non-finite numbers anyway; this says so).
+nlohmann::json number_or_null(double v) { return std::isfinite(v) ? nlohmann::json(v) : nullptr; }
+
+nlohmann::json optimality_json(const ocp::Optimality& o) {
+  return {{"verdict", std::string(ocp::to_string(o.verdict))},
+          {"checked_share", o.checked_share},
+          {"sign_gain", o.sign_gain},
+          {"worst_disagreement", o.worst_disagreement},
+          {"switch_residual", number_or_null(o.switch_residual)},
+          {"kkt_residual", number_or_null(o.kkt_residual)},
+          {"starts", o.starts},
+          {"winning_start", o.winning_start},
+          {"runner_up", number_or_null(o.runner_up)},
+          {"runner_up_gap", number_or_null(o.runner_up_gap)},
+          {"note", o.note},
+          {"units",
+           {{"sign_gain", "rad/s"},
+            {"switch_residual", "rad/s^2"},
+            {"kkt_residual", "rad/s^2"},
+            {"runner_up", "rad/s"},
+            {"runner_up_gap", "rad/s"}}}};
+}
+
 }  // namespace
 
 std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
@@ -56,11 +79,19 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["iterations"] = s.iterations;
   if (!std::isnan(s.objective_adjoint)) j["objective_adjoint"] = s.objective_adjoint;
   if (!std::isnan(s.objective_simulated)) j["objective_simulated"] = s.objective_simulated;
-  j["units"] = {
-      {"objective", "rad/s"},       {"final_time", "s"},           {"switch_times", "s"},
-      {"motor_velocity", "rad/s"},  {"max_abs_deflection", "rad"}, {"deflection_limit", "rad"},
-      {"deflection_excess", "rad"}, {"solve_time_s", "s"},         {"objective_adjoint", "rad/s"},
-      {"objective_simulated", "rad/s"}};
+  j["rest_until"] = s.rest_until;
+  j["optimality"] = optimality_json(s.optimality);
+  j["units"] = {{"objective", "rad/s"},
+                {"final_time", "s"},
+                {"switch_times", "s"},
+                {"motor_velocity", "rad/s"},
+                {"max_abs_deflection", "rad"},
+                {"deflection_limit", "rad"},
+                {"deflection_excess", "rad"},
+                {"solve_time_s", "s"},
+                {"objective_adjoint", "rad/s"},
+                {"objective_simulated", "rad/s"},
+                {"rest_until", "s"}};
   return j.dump(2) + "\n";
 }
 
@@ -117,6 +148,8 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   row("q_dot(t_f)", fmt("%.6g rad/s", s.objective) + fmt("  (%.6g deg/s)", s.objective * kDeg));
   row("speed gain", fmt("%.4g", s.speed_gain(p)) + "  (q_dot(t_f) / max|u|)");
   row("t_f", fmt("%.6g s", s.final_time));
+  if (s.rest_until > 0.0)
+    row("rest until", fmt("%.6g s", s.rest_until) + "  (u = 0 before the first arc)");
   std::string switches;
   for (double t : s.switch_times) switches += (switches.empty() ? "" : ", ") + fmt("%.6g", t);
   row("switch times", switches.empty() ? "none" : switches + " s");
@@ -128,6 +161,18 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   const double lim = preset_deflection_limit(p);
   if (std::isfinite(lim)) phi += fmt(";  limit %.6g rad", lim);
   row("max |phi|", phi);
+  const ocp::Optimality& o = s.optimality;
+  if (o.verdict != ocp::Verdict::not_checked) {
+    std::string line = std::string(ocp::to_string(o.verdict)) +
+                       fmt(" — PMP checked on %.0f %% of t_f", 100.0 * o.checked_share) +
+                       fmt(", first-order gain %.2g rad/s", o.sign_gain);
+    if (o.starts > 1) {
+      line += fmt("; %.0f starts", o.starts) + ", best from " + o.winning_start;
+      if (std::isfinite(o.runner_up_gap))
+        line += fmt(", runner-up %.3g rad/s below", o.runner_up_gap);
+    }
+    row("optimality", line);
+  }
   row("solve time", fmt("%.3g ms", s.solve_time_s * 1e3));
   if (s.iterations > 0) row("iterations", std::to_string(s.iterations));
   return out.str();

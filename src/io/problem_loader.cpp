@@ -207,7 +207,7 @@ void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
 }
 
 void read_solver(MapReader s, ocp::SolverSettings& settings) {
-  s.expect_keys({"method", "switches", "intervals", "refinements", "verbose"});
+  s.expect_keys({"method", "switches", "first_level", "intervals", "refinements", "verbose"});
   if (s.has("method")) {
     std::vector<std::string> names;
     for (auto m :
@@ -224,6 +224,12 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
     } else {
       settings.switches = static_cast<int>(s.integer("switches", 0, 1000));
     }
+  }
+  if (s.has("first_level")) {
+    const std::string level = s.word("first_level", {"auto", "lower", "upper"});
+    settings.first_level.reset();
+    if (level != "auto")
+      settings.first_level = level == "lower" ? sim::Level::lower : sim::Level::upper;
   }
   if (s.has("intervals")) settings.intervals = static_cast<int>(s.integer("intervals", 2, 20000));
   if (s.has("refinements"))

@@ -4,9 +4,10 @@
 
 namespace vsaopt::ocp {
 namespace {
-constexpr detail::EnumNames<Status, 6> kNames{{
+constexpr detail::EnumNames<Status, 7> kNames{{
     {Status::optimal, "optimal"},
     {Status::converged, "converged"},
+    {Status::suboptimal, "suboptimal"},
     {Status::max_iterations, "max_iterations"},
     {Status::infeasible, "infeasible"},
     {Status::singular, "singular"},
@@ -15,6 +16,10 @@ constexpr detail::EnumNames<Status, 6> kNames{{
 }  // namespace
 
 std::string_view to_string(Status status) { return detail::name_of(kNames, status, "failed"); }
+
+bool answered(Status status) {
+  return status == Status::optimal || status == Status::converged || status == Status::suboptimal;
+}
 
 std::optional<Status> status_from_string(std::string_view text) {
   return detail::value_of(kNames, text);

@@ -92,6 +92,8 @@ constexpr double kDeg = std::numbers::pi / 180.0;
 ocp::Solution best_throw(const ocp::Problem& p) {
   sto::StoOptions o;
   o.switches = 1;
+  o.first_level = sim::Level::lower;  // "throwing with striking out once", as the paper defines:
+  o.scan.rest = false;                // from rest at t = 0, no waiting first
   return succeeded(sto::solve_switching_time(p, o), "QA throw");
 }
 
@@ -137,7 +139,11 @@ std::pair<FigureData, FigureData> velocity_grid(double step_deg_s) {
     for (double s : sigmas) {
       sweep::Point pt;
       pt.problem = qa_throw(v, s);
+      // One back-swing, lower first, as the paper defines: bang-bang by definition, so not
+      // `auto` (which would also try collocation where riding the limit does better).
+      pt.problem.solver.method = ocp::SolverMethod::switching_time;
       pt.problem.solver.switches = 1;
+      pt.problem.solver.first_level = sim::Level::lower;
       pt.problem.simulation.samples = 11;
       points.push_back(std::move(pt));
     }
@@ -156,7 +162,7 @@ std::pair<FigureData, FigureData> velocity_grid(double step_deg_s) {
     std::vector<double> r7{velocities[i]}, r8{velocities[i]};
     for (std::size_t k = 0; k < sigmas.size(); ++k) {
       const sweep::Row& r = rows[i * sigmas.size() + k];
-      const bool usable = r.solution.status == ocp::Status::converged && r.speed_gain >= 1.0;
+      const bool usable = ocp::answered(r.solution.status) && r.speed_gain >= 1.0;
       r7.push_back(usable ? r.solution.objective / kDeg : std::nan(""));
       r8.push_back(usable ? r.speed_gain : std::nan(""));
     }

@@ -8,10 +8,11 @@
 
 namespace vsaopt::repro {
 
-/// `s` if its status is optimal or converged; otherwise throws std::runtime_error naming `what`,
-/// the status and the solver's message.
+/// `s` if it carries an answer (optimal, converged, or suboptimal: the paper's bang-bang throws
+/// are bang-bang by definition, and their certificate says where riding the limit would do
+/// better); otherwise throws std::runtime_error naming `what`, the status and the message.
 inline ocp::Solution succeeded(ocp::Solution s, const std::string& what) {
-  if (s.status != ocp::Status::optimal && s.status != ocp::Status::converged)
+  if (!ocp::answered(s.status))
     throw std::runtime_error(what + ": " + std::string(ocp::to_string(s.status)) + " — " +
                              s.message);
   return s;

@@ -65,24 +65,37 @@ Vector ControlSchedule::at(double t) const {
 }
 
 ControlSchedule bang_bang(const std::vector<double>& switch_times, Level first, double u_min,
-                          double u_max, double t_f, std::optional<double> stiffness) {
+                          double u_max, double t_f, std::optional<double> stiffness,
+                          double rest_until) {
   if (!(std::isfinite(u_min) && std::isfinite(u_max) && u_min < u_max))
     throw std::invalid_argument("bang-bang bounds need u_min < u_max");
+  if (!(rest_until >= 0.0 && rest_until < t_f))
+    throw std::invalid_argument("rest_until " + std::to_string(rest_until) +
+                                " s is not inside [0, t_f)");
+  if (rest_until > 0.0 && !(u_min <= 0.0 && 0.0 <= u_max))
+    throw std::invalid_argument("a rest arc needs u = 0 within the motor-velocity bounds");
+  auto level = [&](double value) {
+    Vector u(stiffness ? 2 : 1);
+    u[0] = value;
+    if (stiffness) u[1] = *stiffness;
+    return u;
+  };
   std::vector<double> breakpoints{0.0};
+  std::vector<Vector> levels;
+  if (rest_until > 0.0) {
+    breakpoints.push_back(rest_until);
+    levels.push_back(level(0.0));
+  }
   for (double t : switch_times) {
-    if (!(t > 0.0 && t < t_f))
-      throw std::invalid_argument("switch time " + std::to_string(t) + " s is not inside (0, t_f)");
+    if (!(t > rest_until && t < t_f))
+      throw std::invalid_argument("switch time " + std::to_string(t) + " s is not inside (" +
+                                  (rest_until > 0.0 ? "rest_until" : "0") + ", t_f)");
     breakpoints.push_back(t);
   }
   breakpoints.push_back(t_f);
-  std::vector<Vector> levels;
   bool upper = first == Level::upper;
-  for (std::size_t k = 0; k + 1 < breakpoints.size(); ++k, upper = !upper) {
-    Vector u(stiffness ? 2 : 1);
-    u[0] = upper ? u_max : u_min;
-    if (stiffness) u[1] = *stiffness;
-    levels.push_back(u);
-  }
+  for (std::size_t k = levels.size(); k + 1 < breakpoints.size(); ++k, upper = !upper)
+    levels.push_back(level(upper ? u_max : u_min));
   return ControlSchedule::piecewise_constant(std::move(breakpoints), std::move(levels));
 }
 

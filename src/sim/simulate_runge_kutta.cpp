@@ -45,6 +45,11 @@ class ErrorChecker {
     double worst = 0.0;
     for (std::size_t i = 0; i < k; ++i)
       worst = std::max(worst, std::abs(x_err[i]) / (abs_ + rel_ * std::abs(x_old[i])));
+    // A trial step that overflowed (the QA spring's exponential, after a rest at u = 0 let the
+    // proposal grow unchecked: zero error) is rejected and shrunk, not accepted as error-free
+    // (std::max ignores NaN).
+    for (std::size_t i = 0; i < x_err.size(); ++i)
+      if (!std::isfinite(x_err[i])) return std::numeric_limits<double>::infinity();
     return worst;
   }
 
@@ -164,6 +169,7 @@ SimResult simulate_runge_kutta(const model::Dynamics& model, const Vector& x0,
     };
     restart();
     if (dt <= 0.0) dt = 1e-3 * (t1 - t0);  // the controller grows it within a few steps
+    dt = std::min(dt, t1 - t0);            // a proposal grown on an arc at rest is no guide here
     long steps = 0;
 
     while (t < t1) {

@@ -1,10 +1,80 @@
 #include "vsaopt/solve/solve.hpp"
 
+#include <cmath>
+#include <cstdio>
+
 #include "vsaopt/collocation/collocation.hpp"
+#include "vsaopt/pmp/certificate.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
 namespace vsaopt::solve {
+namespace {
+
+std::string fmt(const char* format, double v) {
+  char buf[96];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+ocp::Solution by_collocation(const ocp::Problem& problem) {
+  collocation::CollocationOptions c;
+  if (problem.solver.intervals) c.intervals = *problem.solver.intervals;
+  if (problem.solver.refinements) c.refinements = *problem.solver.refinements;
+  if (problem.solver.verbose) c.ipopt.print_level = 5;
+  ocp::Solution sol = collocation::solve_collocation(problem, c);
+  if (ocp::answered(sol.status) && !sol.trajectory.t.empty()) {
+    const model::JointModel m = problem.model();
+    pmp::certify(problem, m, collocation::command_of(sol.trajectory, problem), {}, sol);
+  }
+  return sol;
+}
+
+/// A collocation answer the joint can use: its command, simulated, keeps the limit.
+bool usable_direct(const ocp::Solution& s) {
+  return ocp::answered(s.status) && std::isfinite(s.objective_simulated) &&
+         s.deflection_excess <= kDirectDeflectionTolerance;
+}
+
+/// `auto` on a one-input joint: the switching-time global phase, and collocation where a
+/// bang-bang command may not be the answer — none keeps the limit, or the certificate finds the
+/// maximum principle violated (a boundary arc riding the limit, an interior command of a
+/// torque-limited PD motor). The better command, simulated, is returned, and says so.
+ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOptions& o) {
+  ocp::Solution bang = sto::solve_switching_time(problem, o);
+  const bool doubtful =
+      !ocp::answered(bang.status) || bang.optimality.verdict == ocp::Verdict::inconsistent;
+  if (!doubtful || !collocation::collocation_unsupported_reason(problem).empty()) return bang;
+  ocp::Solution direct = by_collocation(problem);
+  if (usable_direct(direct) &&
+      (!ocp::answered(bang.status) || direct.objective_simulated > bang.objective)) {
+    const std::string why =
+        ocp::answered(bang.status)
+            ? fmt("collocation's command beats the best bang-bang command (%.9g rad/s)",
+                  bang.objective)
+            : "no bang-bang command keeps the limit (" + bang.message + "); collocation's does";
+    direct.message = "auto: " + why + "; q_dot(t_f) is its simulated value" +
+                     fmt(" (the NLP's own %.9g rad/s); ", direct.objective) + direct.message;
+    direct.objective = direct.objective_simulated;
+    direct.optimality.starts += bang.optimality.starts;
+    direct.solve_time_s += bang.solve_time_s;
+    direct.iterations += bang.iterations;
+    return direct;
+  }
+  const std::string tried =
+      usable_direct(direct)
+          ? fmt("collocation reached %.9g rad/s (simulated)", direct.objective_simulated)
+          : "collocation found no usable command (" + std::string(ocp::to_string(direct.status)) +
+                (std::isfinite(direct.deflection_excess)
+                     ? fmt(", deflection excess %.3g rad", direct.deflection_excess)
+                     : std::string()) +
+                ")";
+  bang.message = (bang.message.empty() ? "" : bang.message + "; ") + "auto: " + tried;
+  bang.solve_time_s += direct.solve_time_s;
+  return bang;
+}
+
+}  // namespace
 
 std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why) {
   using ocp::SolverMethod;
@@ -40,18 +110,28 @@ ocp::Solution solve(const ocp::Problem& problem) {
     sol.message = why;
     return sol;
   }
-  if (*method == ocp::SolverMethod::pmp) return pmp::solve_pmp(problem);
-  if (*method == ocp::SolverMethod::collocation) {
-    collocation::CollocationOptions c;
-    if (problem.solver.intervals) c.intervals = *problem.solver.intervals;
-    if (problem.solver.refinements) c.refinements = *problem.solver.refinements;
-    if (problem.solver.verbose) c.ipopt.print_level = 5;
-    return collocation::solve_collocation(problem, c);
+  if (*method == ocp::SolverMethod::pmp) {
+    ocp::Solution sol = pmp::solve_pmp(problem);
+    if (sol.status == ocp::Status::optimal) {
+      ocp::Optimality& o = sol.optimality;
+      o.verdict = ocp::Verdict::pmp_consistent;
+      o.checked_share = 1.0;
+      o.sign_gain = 0.0;
+      o.starts = 1;
+      o.winning_start = "pmp";
+      o.note =
+          "the maximum principle is sufficient here (linear joint, linear objective, box "
+          "bounds): the switch times are the sign changes of the exact switching function";
+    }
+    return sol;
   }
+  if (*method == ocp::SolverMethod::collocation) return by_collocation(problem);
   sto::StoOptions o;
   o.algorithm = *method == ocp::SolverMethod::nelder_mead ? sto::Algorithm::nelder_mead
                                                           : sto::Algorithm::slsqp;
   o.switches = problem.solver.switches;
+  o.first_level = problem.solver.first_level;
+  if (problem.solver.method == ocp::SolverMethod::automatic) return automatic_one_input(problem, o);
   return sto::solve_switching_time(problem, o);
 }
 

@@ -13,18 +13,19 @@ ocp::Solution throw_at(const ocp::Problem& base, double v, const StoOptions& opt
   p.simulation.samples = 51;  // the peaks are located exactly; the grid only feeds the output
   StoOptions o = options;
   o.switches = 1;
+  o.first_level = sim::Level::lower;  // one back-swing (Sec. 6.1)
   ++solves;
   return solve_switching_time(p, o);
 }
 
 /// The best throw touches the limit — or cannot even keep it, which reaches it too.
 bool reaches_limit(const ocp::Solution& s) {
-  return (s.status == ocp::Status::converged && s.deflection_excess > -kActive) ||
+  return (ocp::answered(s.status) && s.deflection_excess > -kActive) ||
          s.status == ocp::Status::infeasible;
 }
 
 bool keeps_limit(const ocp::Solution& s, double v) {
-  return s.status == ocp::Status::converged && s.objective >= v;
+  return ocp::answered(s.status) && s.objective >= v;
 }
 
 }  // namespace

@@ -28,6 +28,12 @@ struct CollocationOptions {
   bool resimulate = true;
 };
 
+/// The command as Hermite–Simpson sees it, from a collocation solution's trajectory: on each
+/// interval the quadratic through its node, midpoint and node values (clamped to the bounds),
+/// sampled 8 times and held linearly between samples, so a simulation integrates the control
+/// the NLP optimized.
+sim::ControlSchedule command_of(const sim::Trajectory& trajectory, const ocp::Problem& problem);
+
 /// Why collocation cannot take this problem (empty if it can).
 std::string collocation_unsupported_reason(const ocp::Problem& problem);
 

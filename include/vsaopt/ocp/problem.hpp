@@ -21,6 +21,8 @@ std::optional<SolverMethod> solver_method_from_string(std::string_view text);
 struct SolverSettings {
   SolverMethod method = SolverMethod::automatic;
   std::optional<int> switches;  ///< nullopt = auto
+  /// Switching-time methods: only commands that start on this level (nullopt = auto: both).
+  std::optional<sim::Level> first_level;
   // Collocation only (nullopt = the solver's default):
   std::optional<int> intervals;    ///< of the first, uniform mesh
   std::optional<int> refinements;  ///< rounds of mesh refinement near switches

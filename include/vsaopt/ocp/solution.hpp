@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "vsaopt/ocp/optimality.hpp"
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/ocp/status.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
@@ -21,6 +22,9 @@ struct Solution {
   double final_time = 0.0;                                      ///< t_f [s]
   std::vector<double> switch_times;                             ///< motor command switches [s]
   sim::Level first_level = sim::Level::upper;
+  /// The command rests at u = 0 on [0, rest_until) before its first bang-bang arc [s]: a
+  /// fixed-t_f throw that is best thrown later (switch times alone cannot say so).
+  double rest_until = 0.0;
   double max_abs_deflection = std::numeric_limits<double>::quiet_NaN();  ///< max |φ| [rad]
   /// The largest |φ| − φ_max(s) over the motion [rad]; ≤ 0 means the limit holds.
   double deflection_excess = -std::numeric_limits<double>::infinity();
@@ -37,6 +41,9 @@ struct Solution {
   /// Methods whose objective comes from a discretization (collocation): the returned command
   /// simulated by the accurate integrator, the value a real joint would reach [rad/s].
   double objective_simulated = std::numeric_limits<double>::quiet_NaN();
+
+  /// What was checked of the answer's optimality (pmp::certify), and the verdict.
+  Optimality optimality;
 
   /// q̇(t_f) / max |u|: the paper's speed gain (footnote 8).
   double speed_gain(const Problem& problem) const;

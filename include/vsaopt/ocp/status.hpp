@@ -8,8 +8,11 @@
 namespace vsaopt::ocp {
 
 enum class Status {
-  optimal,         ///< proven optimal (necessary and sufficient conditions hold)
-  converged,       ///< a local method met its tolerances (or a simulation completed)
+  optimal,    ///< proven optimal (necessary and sufficient conditions hold)
+  converged,  ///< a local method met its tolerances (or a simulation completed)
+  /// A local method met its tolerances, but the optimality certificate found the necessary
+  /// conditions violated (Solution::optimality says where): a better command exists.
+  suboptimal,
   max_iterations,  ///< stopped by an iteration or time limit
   infeasible,      ///< no admissible solution was found (e.g. a violated deflection limit)
   singular,        ///< a singular arc: the switching function vanishes on an interval
@@ -17,6 +20,8 @@ enum class Status {
 };
 
 std::string_view to_string(Status status);
+/// True for the statuses that carry a usable answer: optimal, converged, suboptimal.
+bool answered(Status status);
 std::optional<Status> status_from_string(std::string_view text);
 
 }  // namespace vsaopt::ocp

@@ -54,9 +54,12 @@ class ControlSchedule {
 };
 
 /// A bang-bang motor command between `u_min` and `u_max` that starts on `first` and switches to
-/// the other bound at each of `switch_times` (strictly inside (0, t_f)). If the model has a
-/// stiffness input, `stiffness` is held as its constant second component.
+/// the other bound at each of `switch_times` (strictly inside (rest_until, t_f)). If the model has
+/// a stiffness input, `stiffness` is held as its constant second component. With `rest_until`
+/// > 0 the command is u = 0 on [0, rest_until) first (0 must lie in [u_min, u_max]): a joint at
+/// rest stays there, so a fixed-t_f problem can use any shorter throw.
 ControlSchedule bang_bang(const std::vector<double>& switch_times, Level first, double u_min,
-                          double u_max, double t_f, std::optional<double> stiffness = std::nullopt);
+                          double u_max, double t_f, std::optional<double> stiffness = std::nullopt,
+                          double rest_until = 0.0);
 
 }  // namespace vsaopt::sim

@@ -10,6 +10,12 @@
 
 namespace vsaopt::solve {
 
+/// How far a collocation command, simulated, may exceed the deflection limit between its
+/// collocation points and still count as keeping it when `auto` compares it with a bang-bang
+/// command [rad]: 1e-5 rad (6e-4°) is below any physical meaning of a deflection limit; a value
+/// bought by a larger violation is not compared (at μ ~ 10 s⁻¹ it would be worth 1e-4 rad/s).
+inline constexpr double kDirectDeflectionTolerance = 1e-5;
+
 /// The method `solver.method` resolves to: `auto` is `pmp` for linear joints without a
 /// deflection limit, `switching_time` for other one-input joints, `collocation` for two inputs
 /// (the stiffness as a control); nullopt, with the reason in `why`, where the requested method
@@ -17,7 +23,11 @@ namespace vsaopt::solve {
 std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std::string& why);
 
 /// Solves with the resolved method; a problem no solver covers yet gets status `failed` with the
-/// reason (callers that want to tell the user first use resolve_method).
+/// reason (callers that want to tell the user first use resolve_method). Every answer carries
+/// its optimality certificate. `auto` on a one-input joint that PMP cannot prove runs the
+/// switching-time global phase, and collocation too where no bang-bang command keeps the limit
+/// or the certificate finds the maximum principle violated; it returns the better command
+/// (a collocation answer with q̇(t_f) its simulated value) and says so in the message.
 ocp::Solution solve(const ocp::Problem& problem);
 
 }  // namespace vsaopt::solve

@@ -8,6 +8,7 @@
 
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sto/starts.hpp"
 
 namespace vsaopt::sto {
 
@@ -22,11 +23,22 @@ enum class Algorithm {
 
 struct StoOptions {
   Algorithm algorithm = Algorithm::slsqp;
-  /// Number of switches; nullopt tries 1 … max_switches and keeps the best feasible.
+  /// Number of switches; nullopt tries 0, 1, 2, … and keeps adding switches while the best
+  /// value grows (at least up to the linearized optimum's count and 2), up to max_switches.
   std::optional<int> switches;
-  int max_switches = 4;
-  /// Starting switch times (ascending); default: half periods of the linearized joint back from
-  /// t_f (case A's law), evenly spread where t_f is too short for them.
+  int max_switches = 12;
+  /// Only commands that start on this level (the paper's figures: one back-swing, lower first);
+  /// nullopt tries both.
+  std::optional<sim::Level> first_level;
+  /// The global phase: starts from the brute-force scan, the linearized joint's exact optimum,
+  /// half periods, an even spread and the last count's answer with one more switch, both first
+  /// levels each; every start polished, the best kept (docs/theory.md §7). Off: one start, the
+  /// half periods (or initial_switch_times), the first level lower for odd counts.
+  bool global_phase = true;
+  /// The scan's grid and tolerance; `scan.rest = false` keeps every command moving from t = 0
+  /// (the paper's throws), true lets a fixed-t_f answer rest at u = 0 first.
+  ScanOptions scan;
+  /// A start of its own (ascending switch times) for the count of its size.
   std::vector<double> initial_switch_times;
   double x_tolerance = 1e-10;          ///< absolute, on switch times [s]
   double f_tolerance = 1e-12;          ///< relative, on the objective
@@ -40,11 +52,12 @@ struct StoOptions {
   double max_time_s = 30.0;
 };
 
-/// Maximizes q̇(t_f) over the switch times of a bang-bang command between the motor velocity
-/// bounds. The last arc is at the upper bound, so the first level follows from the number of
-/// switches (odd: start at the lower bound — the "striking out" back-swing). Status `converged`
-/// (a local optimum), `infeasible` (the best point violates the deflection limit by more than
-/// the tolerance), `max_iterations`, or `failed`. `iterations` counts model evaluations.
+/// Maximizes q̇(t_f) over the switch times and the first level of a bang-bang command between the
+/// motor velocity bounds (and over a rest at u = 0 first, where 0 is admissible and t_f fixed;
+/// over t_f where it is free). Status `converged` (the best local optimum of the starts),
+/// `suboptimal` (its certificate found the maximum principle violated: Solution::optimality),
+/// `infeasible` (no start kept the deflection limit within the tolerance), `max_iterations`, or
+/// `failed`. `iterations` counts model evaluations over all starts.
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options = {});
 
 }  // namespace vsaopt::sto

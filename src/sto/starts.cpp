@@ -1,0 +1,225 @@
+#include "vsaopt/sto/starts.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "vsaopt/pmp/linear_costates.hpp"
+#include "vsaopt/pmp/linear_pmp.hpp"
+
+namespace vsaopt::sto {
+namespace {
+
+using model::Matrix;
+using model::Vector;
+
+/// The inputs at rest: motor velocity 0, the stiffness variable (if any) at its preset.
+Vector rest_input(const ocp::Problem& p, const model::JointModel& m) {
+  Vector u = Vector::Zero(m.input_dim());
+  if (m.input_dim() > 1) u[1] = p.joint.spring.preset();
+  return u;
+}
+
+/// The scan's grid and the simulations on it: every arc is one constant level for a whole number
+/// of cells, its samples on the grid (k h from the arc's start), so a later arc continues from
+/// any sample of an earlier one.
+class GridScan {
+ public:
+  GridScan(const ocp::Problem& p, const model::JointModel& m, const ScanOptions& o)
+      : p_(p), m_(m), cells_(std::max(o.cells, 4)), h_(horizon_of(p) / cells_) {
+    options_ = p.simulation;
+    options_.rel_tol = std::max(p.simulation.rel_tol, o.rel_tol);
+    options_.abs_tol = std::max(p.simulation.abs_tol, 1e-3 * o.rel_tol);
+    options_.watch = nullptr;
+    options_.quadrature = {};
+    if (options_.method == sim::Method::automatic && !m.is_linear())
+      options_.method = sim::fastest_adaptive_method(m, horizon_of(p));
+    u0_ = rest_input(p, m);
+    phi_max_ = m.deflection_limit(u0_);
+    first_end_ = static_cast<int>(std::ceil(earliest_end(p, h_, o.rest) / h_ - 1e-9));
+    first_end_ = std::clamp(first_end_, 1, cells_);
+    coarse_step_ = std::max(1, cells_ / std::max(o.coarse_cells, 2));
+  }
+
+  int cells() const { return cells_; }
+  double h() const { return h_; }
+  int first_end() const { return first_end_; }
+  int coarse_step() const { return coarse_step_; }
+
+  double level_value(sim::Level level) const {
+    return level == sim::Level::upper ? p_.motor_velocity.max : p_.motor_velocity.min;
+  }
+
+  /// States at the `cells` + 1 samples of the arc at `level` from x0; empty if it failed.
+  Matrix arc(const Vector& x0, sim::Level level, int cells) const {
+    Vector u = u0_;
+    u[0] = level_value(level);
+    sim::SimOptions o = options_;
+    o.samples = cells + 1;
+    const auto control = sim::ControlSchedule::piecewise_constant({0.0, cells * h_}, {u});
+    const sim::SimResult run = sim::simulate(m_, x0, control, o);
+    if (!run.ok || !run.trajectory.x.allFinite()) return {};
+    return run.trajectory.x;
+  }
+
+  double q_dot(const Matrix& x, int k) const { return x(k, m_.q_dot_index()); }
+  /// |φ| − φ_max at sample k (−∞ without a limit).
+  double excess(const Matrix& x, int k) const {
+    if (!std::isfinite(phi_max_)) return -std::numeric_limits<double>::infinity();
+    return std::abs(m_.deflection(x.row(k).transpose())) - phi_max_;
+  }
+  int state_dim() const { return m_.state_dim(); }
+
+ private:
+  const ocp::Problem& p_;
+  const model::JointModel& m_;
+  int cells_;
+  double h_;
+  sim::SimOptions options_;
+  Vector u0_;
+  double phi_max_ = std::numeric_limits<double>::infinity();
+  int first_end_ = 0;
+  int coarse_step_ = 1;
+};
+
+/// The best grid command seen for one switch count and first level: feasible ones by value,
+/// else the least violating.
+struct Best {
+  bool have = false;
+  bool feasible = false;
+  double value = 0.0;
+  double excess = 0.0;
+  Start start;
+
+  void consider(sim::Level first, const std::vector<double>& tau, double end, double q_dot,
+                double prefix_excess) {
+    const bool ok = prefix_excess <= 0.0;
+    const bool take = !have || (ok && (!feasible || q_dot > value)) ||
+                      (!ok && !feasible && prefix_excess < excess);
+    if (!take) return;
+    have = true;
+    feasible = ok;
+    value = q_dot;
+    excess = prefix_excess;
+    start = Start{first, tau, end, "scan", q_dot};
+  }
+};
+
+}  // namespace
+
+sim::Level other(sim::Level level) {
+  return level == sim::Level::upper ? sim::Level::lower : sim::Level::upper;
+}
+
+double horizon_of(const ocp::Problem& problem) {
+  return problem.final_time_range ? problem.final_time_range->max : problem.final_time;
+}
+
+double earliest_end(const ocp::Problem& problem, double cell, bool rest) {
+  if (problem.final_time_range) return problem.final_time_range->min;
+  const bool may_rest =
+      rest && problem.motor_velocity.min <= 0.0 && 0.0 <= problem.motor_velocity.max;
+  return may_rest ? std::min(cell, problem.final_time) : problem.final_time;
+}
+
+std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointModel& model,
+                               const std::vector<sim::Level>& levels, const ScanOptions& options) {
+  const GridScan g(problem, model, options);
+  const int n = g.cells(), step = g.coarse_step();
+  std::vector<Start> found;
+  for (sim::Level first : levels) {
+    Best best[3];
+    const Matrix a1 = g.arc(Vector::Zero(g.state_dim()), first, n);
+    if (a1.size() == 0) continue;
+    std::vector<double> run1(static_cast<std::size_t>(n) + 1);
+    for (int k = 0; k <= n; ++k)
+      run1[static_cast<std::size_t>(k)] = std::max(k ? run1[k - 1] : -1e300, g.excess(a1, k));
+    for (int k = g.first_end(); k <= n; ++k)
+      best[0].consider(first, {}, k * g.h(), g.q_dot(a1, k), run1[static_cast<std::size_t>(k)]);
+    for (int i = 1; i < n; ++i) {
+      const Matrix a2 = g.arc(a1.row(i).transpose(), other(first), n - i);
+      if (a2.size() == 0) continue;
+      double run = run1[static_cast<std::size_t>(i)];
+      std::vector<double> run2(static_cast<std::size_t>(n - i) + 1, run);
+      for (int k = 1; k <= n - i; ++k) {
+        run = std::max(run, g.excess(a2, k));
+        run2[static_cast<std::size_t>(k)] = run;
+        if (i + k >= g.first_end())
+          best[1].consider(first, {i * g.h()}, (i + k) * g.h(), g.q_dot(a2, k), run);
+      }
+      if (i % step != 0) continue;
+      for (int j = i + step; j < n; j += step) {
+        const Matrix a3 = g.arc(a2.row(j - i).transpose(), first, n - j);
+        if (a3.size() == 0) continue;
+        double run3 = run2[static_cast<std::size_t>(j - i)];
+        for (int k = 1; k <= n - j; ++k) {
+          run3 = std::max(run3, g.excess(a3, k));
+          if (j + k >= g.first_end())
+            best[2].consider(first, {i * g.h(), j * g.h()}, (j + k) * g.h(), g.q_dot(a3, k), run3);
+        }
+      }
+    }
+    for (const Best& b : best)
+      if (b.have) found.push_back(b.start);
+  }
+  return found;
+}
+
+std::optional<Start> linearized_pmp_start(const ocp::Problem& problem,
+                                          const model::JointModel& model, double end) {
+  const Vector u0 = rest_input(problem, model);
+  const Vector x0 = Vector::Zero(model.state_dim());
+  Matrix a(model.state_dim(), model.state_dim()), b(model.state_dim(), model.input_dim());
+  model.jacobians(x0, u0, model.mode_at(x0, u0), a, b);
+  Vector c = Vector::Zero(model.state_dim());
+  c[model.q_dot_index()] = 1.0;
+  if (!a.allFinite() || !b.allFinite() || !(end > 0.0)) return std::nullopt;
+  const pmp::SwitchingStructure s =
+      pmp::analyze_switching(pmp::LinearCostates(a, b.leftCols(1), c, end));
+  if (s.singular) return std::nullopt;
+  return Start{s.first_level, s.switch_times, end, "linearized_pmp", 0.0};
+}
+
+Start half_period_start(const ocp::Problem& problem, const model::JointModel& model, int switches,
+                        sim::Level first, double end) {
+  const double half = std::numbers::pi / model.natural_frequency(problem.joint.spring.preset());
+  if (!(end - switches * half > 0.0)) {
+    Start s = even_spread_start(switches, first, end);
+    s.source = "half_periods";
+    return s;
+  }
+  Start s{first, {}, end, "half_periods", 0.0};
+  for (int k = 0; k < switches; ++k) s.switch_times.push_back(end - (switches - k) * half);
+  return s;
+}
+
+Start even_spread_start(int switches, sim::Level first, double end) {
+  Start s{first, {}, end, "even_spread", 0.0};
+  for (int k = 0; k < switches; ++k) s.switch_times.push_back(end * (k + 1) / (switches + 1));
+  return s;
+}
+
+Start with_switch_count(const Start& start, int switches) {
+  Start s = start;
+  s.source = start.source +
+             (switches > static_cast<int>(start.switch_times.size()) ? "+pulse" : "-switch");
+  while (static_cast<int>(s.switch_times.size()) > switches) {
+    s.switch_times.erase(s.switch_times.begin());
+    s.first = other(s.first);
+  }
+  const int add = switches - static_cast<int>(s.switch_times.size());
+  if (add <= 0) return s;
+  // Pulses of a twentieth of the horizon (or within the first arc, if that is shorter): long
+  // enough that the search feels them, short enough to leave the rest of the command as it was.
+  const double room = s.switch_times.empty() ? s.end : s.switch_times.front();
+  const double pulse = std::min(0.05 * s.end, 0.5 * room) / add;
+  std::vector<double> tau;
+  for (int k = 1; k <= add; ++k) tau.push_back(k * pulse);
+  tau.insert(tau.end(), s.switch_times.begin(), s.switch_times.end());
+  s.switch_times = std::move(tau);
+  if (add % 2 == 1) s.first = other(s.first);
+  return s;
+}
+
+}  // namespace vsaopt::sto
