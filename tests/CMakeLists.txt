@@ -37,6 +37,15 @@ vsaopt_test(test_collocation)
 # A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
 target_link_libraries(test_properties PRIVATE rapidcheck)
+vsaopt_test(test_certificate)
+vsaopt_test(test_crosscheck)
+# Issue 13's randomized set: the discovered test runs its first 40 cases, this the other 160 of
+# the 200. CI's release stage runs both; the sanitizer preset leaves both out (ASan is ~20x
+# slower, and the code is the same).
+add_test(NAME crosscheck_full COMMAND test_crosscheck)
+set_tests_properties(crosscheck_full PROPERTIES
+                     ENVIRONMENT "VSAOPT_CROSSCHECK_COUNT=200;VSAOPT_CROSSCHECK_FIRST=40"
+                     LABELS crosscheck_full TIMEOUT 3000)
 vsaopt_test(test_bad_inputs)
 add_dependencies(test_bad_inputs vsaopt_cli)
 vsaopt_test(test_cli)

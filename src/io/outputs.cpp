@@ -47,13 +47,17 @@ nlohmann::json optimality_json(const ocp::Optimality& o) {
           {"winning_start", o.winning_start},
           {"runner_up", number_or_null(o.runner_up)},
           {"runner_up_gap", number_or_null(o.runner_up_gap)},
+          {"collocation_value", number_or_null(o.collocation_value)},
+          {"collocation_excess", number_or_null(o.collocation_excess)},
           {"note", o.note},
           {"units",
            {{"sign_gain", "rad/s"},
             {"switch_residual", "rad/s^2"},
             {"kkt_residual", "rad/s^2"},
             {"runner_up", "rad/s"},
-            {"runner_up_gap", "rad/s"}}}};
+            {"runner_up_gap", "rad/s"},
+            {"collocation_value", "rad/s"},
+            {"collocation_excess", "rad"}}}};
 }
 
 }  // namespace

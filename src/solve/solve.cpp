@@ -26,6 +26,11 @@ ocp::Solution by_collocation(const ocp::Problem& problem) {
   if (ocp::answered(sol.status) && !sol.trajectory.t.empty()) {
     const model::JointModel m = problem.model();
     pmp::certify(problem, m, collocation::command_of(sol.trajectory, problem), {}, sol);
+    if (sol.status == ocp::Status::converged &&
+        sol.optimality.verdict == ocp::Verdict::inconsistent) {
+      sol.status = ocp::Status::suboptimal;
+      sol.message += "; " + sol.optimality.note;
+    }
   }
   return sol;
 }
@@ -56,6 +61,8 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
     direct.message = "auto: " + why + "; q_dot(t_f) is its simulated value" +
                      fmt(" (the NLP's own %.9g rad/s); ", direct.objective) + direct.message;
     direct.objective = direct.objective_simulated;
+    direct.optimality.collocation_value = direct.objective_simulated;
+    direct.optimality.collocation_excess = direct.deflection_excess;
     direct.optimality.starts += bang.optimality.starts;
     direct.solve_time_s += bang.solve_time_s;
     direct.iterations += bang.iterations;
@@ -70,6 +77,8 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
                      : std::string()) +
                 ")";
   bang.message = (bang.message.empty() ? "" : bang.message + "; ") + "auto: " + tried;
+  bang.optimality.collocation_value = direct.objective_simulated;
+  bang.optimality.collocation_excess = direct.deflection_excess;
   bang.solve_time_s += direct.solve_time_s;
   return bang;
 }

@@ -7,6 +7,7 @@
 
 #include "vsaopt/pmp/linear_costates.hpp"
 #include "vsaopt/pmp/linear_pmp.hpp"
+#include "vsaopt/sto/sensitivity.hpp"
 
 namespace vsaopt::sto {
 namespace {
@@ -64,11 +65,22 @@ class GridScan {
   }
 
   double q_dot(const Matrix& x, int k) const { return x(k, m_.q_dot_index()); }
-  /// |φ| − φ_max at sample k (−∞ without a limit).
+  /// |φ| − φ_max at sample k (−∞ without a limit); at a local maximum of |φ| on the samples,
+  /// the vertex of the parabola through it and its neighbours: a peak between samples (12 ms
+  /// apart on a 0.6 s horizon) can exceed both by more than the limit's width of interest.
   double excess(const Matrix& x, int k) const {
     if (!std::isfinite(phi_max_)) return -std::numeric_limits<double>::infinity();
-    return std::abs(m_.deflection(x.row(k).transpose())) - phi_max_;
+    auto abs_phi = [&](int j) { return std::abs(m_.deflection(x.row(j).transpose())); };
+    const double here = abs_phi(k);
+    if (k == 0 || k + 1 >= x.rows()) return here - phi_max_;
+    const double before = abs_phi(k - 1), after = abs_phi(k + 1);
+    const double curvature = 0.5 * (before - 2.0 * here + after), slope = 0.5 * (after - before);
+    if (here >= before && here >= after && curvature < 0.0)
+      return here - slope * slope / (4.0 * curvature) - phi_max_;
+    return here - phi_max_;
   }
+  double phi_max() const { return phi_max_; }
+  const sim::SimOptions& options() const { return options_; }
   int state_dim() const { return m_.state_dim(); }
 
  private:
@@ -83,26 +95,46 @@ class GridScan {
   int coarse_step_ = 1;
 };
 
-/// The best grid command seen for one switch count and first level: feasible ones by value,
-/// else the least violating.
+/// The best grid commands seen for one switch count and first level: up to kKept that keep the
+/// limit on the grid, ranked by value and at least two cells apart in some instant (neighbours
+/// of one grid point share its fate when the exact check follows), and the least violating one.
 struct Best {
-  bool have = false;
-  bool feasible = false;
-  double value = 0.0;
-  double excess = 0.0;
-  Start start;
+  static constexpr int kKept = 6;
+  std::vector<Start> feasible;  ///< best first
+  bool have_fallback = false;
+  double fallback_excess = 0.0;
+  Start fallback;
+  double cell = 0.0;
+
+  static bool near(const Start& a, const Start& b, double cell) {
+    if (std::abs(a.end - b.end) >= 1.5 * cell) return false;
+    for (std::size_t k = 0; k < a.switch_times.size(); ++k)
+      if (std::abs(a.switch_times[k] - b.switch_times[k]) >= 1.5 * cell) return false;
+    return true;
+  }
 
   void consider(sim::Level first, const std::vector<double>& tau, double end, double q_dot,
                 double prefix_excess) {
-    const bool ok = prefix_excess <= 0.0;
-    const bool take = !have || (ok && (!feasible || q_dot > value)) ||
-                      (!ok && !feasible && prefix_excess < excess);
-    if (!take) return;
-    have = true;
-    feasible = ok;
-    value = q_dot;
-    excess = prefix_excess;
-    start = Start{first, tau, end, "scan", q_dot};
+    if (prefix_excess > 0.0) {
+      if (feasible.empty() && (!have_fallback || prefix_excess < fallback_excess)) {
+        have_fallback = true;
+        fallback_excess = prefix_excess;
+        fallback = Start{first, tau, end, "scan", q_dot};
+      }
+      return;
+    }
+    if (static_cast<int>(feasible.size()) == kKept && q_dot <= feasible.back().value) return;
+    const Start s{first, tau, end, "scan", q_dot};
+    for (std::size_t i = 0; i < feasible.size(); ++i) {
+      if (!near(feasible[i], s, cell)) continue;
+      if (q_dot <= feasible[i].value) return;  // a better neighbour is kept already
+      feasible.erase(feasible.begin() + static_cast<std::ptrdiff_t>(i));
+      break;
+    }
+    const auto at = std::find_if(feasible.begin(), feasible.end(),
+                                 [&](const Start& f) { return f.value < q_dot; });
+    feasible.insert(at, s);
+    if (static_cast<int>(feasible.size()) > kKept) feasible.pop_back();
   }
 };
 
@@ -130,6 +162,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
   std::vector<Start> found;
   for (sim::Level first : levels) {
     Best best[3];
+    for (Best& b : best) b.cell = g.h();
     const Matrix a1 = g.arc(Vector::Zero(g.state_dim()), first, n);
     if (a1.size() == 0) continue;
     std::vector<double> run1(static_cast<std::size_t>(n) + 1);
@@ -160,8 +193,26 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         }
       }
     }
-    for (const Best& b : best)
-      if (b.have) found.push_back(b.start);
+    // The grid's judgement checked exactly (peaks located, evaluate_switching): the best that
+    // keeps the limit per count, else the grid's least violating command.
+    for (const Best& b : best) {
+      bool kept = false;
+      for (const Start& s : b.feasible) {
+        const SwitchingEvaluation e =
+            evaluate_switching(model, s.switch_times, s.first, problem.motor_velocity.min,
+                               problem.motor_velocity.max, s.end, g.options(), false);
+        if (!e.ok) continue;
+        double worst = -std::numeric_limits<double>::infinity();
+        for (const ArcPeak& pk : e.peaks) worst = std::max(worst, pk.abs_phi - g.phi_max());
+        if (worst <= 0.0) {
+          found.push_back(s);
+          kept = true;
+          break;
+        }
+      }
+      if (!kept && !b.feasible.empty()) found.push_back(b.feasible.front());
+      if (!kept && b.feasible.empty() && b.have_fallback) found.push_back(b.fallback);
+    }
   }
   return found;
 }
@@ -219,6 +270,14 @@ Start with_switch_count(const Start& start, int switches) {
   tau.insert(tau.end(), s.switch_times.begin(), s.switch_times.end());
   s.switch_times = std::move(tau);
   if (add % 2 == 1) s.first = other(s.first);
+  return s;
+}
+
+Start with_switch_appended(const Start& start) {
+  Start s = start;
+  s.source = start.source + "+final_switch";
+  const double room = s.end - (s.switch_times.empty() ? 0.0 : s.switch_times.back());
+  s.switch_times.push_back(s.end - std::min(0.05 * s.end, 0.5 * room));
   return s;
 }
 

@@ -33,7 +33,11 @@ bool same_start(const Start& a, const Start& b) {
 class GlobalPhase {
  public:
   GlobalPhase(const ocp::Problem& p, const model::JointModel& m, const StoOptions& o)
-      : p_(p), m_(m), o_(o) {
+      : p_(p), m_(m), o_(o), per_start_(o) {
+    // A start that has not converged in this many evaluations is crawling (SLSQP along a
+    // limit with t_f free took 2704 on a linear joint of the cross-check); the winner gets the
+    // whole budget again in finish().
+    per_start_.max_evaluations = std::min(o.max_evaluations, kPerStartEvaluations);
     if (o.first_level) {
       levels_ = {*o.first_level};
     } else {
@@ -82,8 +86,11 @@ class GlobalPhase {
     for (sim::Level level : levels_) add(half_period_start(p_, m_, switches, level, end));
     add(even_spread_start(
         switches, allowed(default_first(switches)) ? default_first(switches) : levels_[0], end));
-    if (have_best_ && best_.switch_times.size() < static_cast<std::size_t>(switches))
+    if (have_best_ && best_.switch_times.size() < static_cast<std::size_t>(switches)) {
       add(with_switch_count(start_of(best_), switches));
+      if (best_.switch_times.size() + 1 == static_cast<std::size_t>(switches))
+        add(with_switch_appended(start_of(best_)));
+    }
     return starts;
   }
 
@@ -91,10 +98,17 @@ class GlobalPhase {
   bool run(int switches) {
     const double before = have_best_ ? best_.value : -1e300;
     const bool had = have_best_ && usable(best_);
-    for (const Start& s : starts_for(switches)) {
-      Candidate c = search_from(p_, m_, s, o_);
+    std::vector<Start> starts = starts_for(switches);
+    for (std::size_t i = 0; i < starts.size(); ++i) {
+      const Start s = starts[i];
+      Candidate c = search_from(p_, m_, s, per_start_);
       evaluations_ += c.evaluations;
       ++starts_;
+      // With symmetric bounds the mirrored command of a symmetric joint reaches −q̇ with the
+      // same |φ|: an answer below zero, mirrored, is a start of its own (issue 13: −31.16 rad/s).
+      const bool symmetric = p_.motor_velocity.min == -p_.motor_velocity.max;
+      if (symmetric && c.status != ocp::Status::failed && c.value < 0.0 && allowed(other(c.first)))
+        starts.push_back(Start{other(c.first), c.switch_times, c.end, s.source + "+mirror", 0.0});
       if (usable(c)) answers_.push_back(c.value);
       if (!have_best_ || better(c, best_, tolerance())) {
         best_ = std::move(c);
@@ -115,6 +129,28 @@ class GlobalPhase {
       none.final_time = p_.final_time;
       none.message = "no start to search from";
       return none;
+    }
+    if (best_.status == ocp::Status::max_iterations || !best_.message.empty()) {
+      // The winner stopped short of its tolerances (budget, NLopt's roundoff limit): once more
+      // from where it stopped, with a fresh quasi-Newton matrix and the whole budget.
+      Candidate again = search_from(p_, m_, start_of(best_), o_);
+      evaluations_ += again.evaluations;
+      ++starts_;
+      if (!better(best_, again, tolerance())) best_ = std::move(again);
+    }
+    if (p_.final_time_range && usable(best_) &&
+        (best_.end <= p_.final_time_range->min + o_.x_tolerance ||
+         best_.end >= p_.final_time_range->max - o_.x_tolerance)) {
+      // Released at an end of its range: the same search with t_f fixed there, where the
+      // Newton step onto the active limits applies (SLSQP with t_f on its bound and the limit
+      // active stopped 0.9 % short on a QA throw of the cross-check).
+      ocp::Problem fixed = p_;
+      fixed.final_time_range.reset();
+      fixed.final_time = best_.end;
+      Candidate again = search_from(fixed, m_, start_of(best_), o_);
+      evaluations_ += again.evaluations;
+      ++starts_;
+      if (better(again, best_, tolerance())) best_ = std::move(again);
     }
     LocalResult r = sto::finish(p_, m_, best_, o_);
     ocp::Solution sol = std::move(r.solution);
@@ -163,7 +199,9 @@ class GlobalPhase {
 
   const ocp::Problem& p_;
   const model::JointModel& m_;
+  static constexpr int kPerStartEvaluations = 300;
   const StoOptions& o_;
+  StoOptions per_start_;
   std::vector<sim::Level> levels_;
   std::vector<Start> scanned_;
   std::optional<Start> linearized_;

@@ -49,6 +49,10 @@ struct Optimality {
   std::string winning_start;
   double runner_up = std::numeric_limits<double>::quiet_NaN();
   double runner_up_gap = std::numeric_limits<double>::quiet_NaN();
+  /// `auto` only: the simulated value of the collocation command it also ran, and by how much
+  /// that command exceeds the deflection limit (NaN if it ran none) [rad/s], [rad].
+  double collocation_value = std::numeric_limits<double>::quiet_NaN();
+  double collocation_excess = std::numeric_limits<double>::quiet_NaN();
   std::string note;  ///< what was and was not checked, in words
 };
 

@@ -29,7 +29,7 @@ struct Start {
 /// the back-swing's basin, 32 already lose 3 % of the one-switch value (performance.md).
 struct ScanOptions {
   int cells = 48;         ///< of the one-switch scan over [0, horizon] (switch and end instants)
-  int coarse_cells = 12;  ///< of the two-switch scan (both switches on this coarser grid)
+  int coarse_cells = 16;  ///< of the two-switch scan (both switches on this coarser grid)
   double rel_tol = 1e-4;  ///< of its simulations
   /// With t_f fixed and 0 an admissible motor velocity, scan commands that rest at u = 0 first
   /// (end before t_f) too.
@@ -71,6 +71,10 @@ Start even_spread_start(int switches, sim::Level first, double end);
 /// dropped), or with a short pulse of the other level put before its first arc for each switch
 /// added: a start for the next switch count from the best answer of the last.
 Start with_switch_count(const Start& start, int switches);
+
+/// `start` with one more switch a twentieth of the horizon (or half its last arc) before its
+/// end: the last arc split, a short final arc at the other level.
+Start with_switch_appended(const Start& start);
 
 sim::Level other(sim::Level level);
 
