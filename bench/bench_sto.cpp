@@ -8,6 +8,7 @@
 #include "solve_loop.hpp"
 #include "vsaopt/repro/figures.hpp"
 #include "vsaopt/repro/paper_setups.hpp"
+#include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
 namespace {
@@ -33,6 +34,24 @@ void run_one_switch(benchmark::State& state, sto::Algorithm algorithm) {
 }
 
 void BM_StoQaThrowSlsqp(benchmark::State& state) { run_one_switch(state, sto::Algorithm::slsqp); }
+// Issue 13's rows. One local search, the global phase off (issue 4's benchmark as it was).
+void BM_StoQaThrowLocalOnly(benchmark::State& state) {
+  sto::StoOptions o;
+  o.switches = 1;
+  o.global_phase = false;
+  run(state, qa_throw(), o);
+}
+// The global phase with every switch count (`switches: auto`), the certificate included.
+void BM_StoQaThrowGlobalAuto(benchmark::State& state) { run(state, qa_throw(), {}); }
+// `vsaopt solve` with method auto: the global phase, and collocation where the certificate finds
+// the bang-bang answer improvable (it is here: riding σ does better).
+void BM_SolveAutoQaThrow(benchmark::State& state) {
+  const ocp::Problem p = qa_throw();
+  bench::time_solves(state, "evaluations", [&] { return solve::solve(p); });
+}
+BENCHMARK(BM_StoQaThrowLocalOnly)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_StoQaThrowGlobalAuto)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SolveAutoQaThrow)->Unit(benchmark::kMillisecond)->Iterations(3);
 void BM_StoQaThrowNelderMead(benchmark::State& state) {
   run_one_switch(state, sto::Algorithm::nelder_mead);
 }

@@ -100,8 +100,8 @@ std::vector<Case> random_cases(int count, unsigned seed) {
         p.motor_velocity = {-v, v};
         p.final_time = uniform(0.3, 0.7);
         std::snprintf(name, sizeof name,
-                      "torque-limited M=%.3f K=%.1f kp=%.0f kd=%.1f tau=%.2f phi_max=%.3f v=%.2f "
-                      "t_f=%.3f",
+                      "torque-limited M=%.9g K=%.9g kp=%.9g kd=%.9g tau=%.9g phi_max=%.9g v=%.9g "
+                      "t_f=%.9g",
                       p.joint.link_inertia, p.joint.spring.stiffness, p.joint.motor.kp,
                       p.joint.motor.kd, *p.joint.motor.torque_limit, p.joint.deflection_limit.value,
                       v, p.final_time);

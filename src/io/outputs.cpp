@@ -167,9 +167,13 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   row("max |phi|", phi);
   const ocp::Optimality& o = s.optimality;
   if (o.verdict != ocp::Verdict::not_checked) {
-    std::string line = std::string(ocp::to_string(o.verdict)) +
-                       fmt(" — PMP checked on %.0f %% of t_f", 100.0 * o.checked_share) +
-                       fmt(", first-order gain %.2g rad/s", o.sign_gain);
+    std::string line = std::string(ocp::to_string(o.verdict));
+    if (o.verdict == ocp::Verdict::local_only) {
+      line += " — " + o.note;
+    } else {
+      line += fmt(" — PMP checked on %.0f %% of t_f", 100.0 * o.checked_share) +
+              fmt(", first-order gain %.2g rad/s", o.sign_gain);
+    }
     if (o.starts > 1) {
       line += fmt("; %.0f starts", o.starts) + ", best from " + o.winning_start;
       if (std::isfinite(o.runner_up_gap))

@@ -64,6 +64,9 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
     direct.optimality.collocation_value = direct.objective_simulated;
     direct.optimality.collocation_excess = direct.deflection_excess;
     direct.optimality.starts += bang.optimality.starts;
+    direct.optimality.winning_start = "collocation";
+    direct.optimality.runner_up = bang.objective;
+    direct.optimality.runner_up_gap = direct.objective - bang.objective;
     direct.solve_time_s += bang.solve_time_s;
     direct.iterations += bang.iterations;
     return direct;

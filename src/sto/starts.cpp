@@ -193,11 +193,15 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         }
       }
     }
-    // The grid's judgement checked exactly (peaks located, evaluate_switching): the best that
-    // keeps the limit per count, else the grid's least violating command.
+    // The grid's judgement checked exactly (peaks located, evaluate_switching): the best six
+    // that keep the limit per count, each a start (the torque clip makes the landscape rough:
+    // on two torque-limited joints of the cross-check the best grid point's basin was 2-4 %
+    // below another's), else the grid's least violating command.
+    constexpr int kVerifiedKept = 6;
     for (const Best& b : best) {
-      bool kept = false;
+      int kept = 0;
       for (const Start& s : b.feasible) {
+        if (kept == kVerifiedKept) break;
         const SwitchingEvaluation e =
             evaluate_switching(model, s.switch_times, s.first, problem.motor_velocity.min,
                                problem.motor_velocity.max, s.end, g.options(), false);
@@ -206,12 +210,11 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         for (const ArcPeak& pk : e.peaks) worst = std::max(worst, pk.abs_phi - g.phi_max());
         if (worst <= 0.0) {
           found.push_back(s);
-          kept = true;
-          break;
+          ++kept;
         }
       }
-      if (!kept && !b.feasible.empty()) found.push_back(b.feasible.front());
-      if (!kept && b.feasible.empty() && b.have_fallback) found.push_back(b.fallback);
+      if (kept == 0 && !b.feasible.empty()) found.push_back(b.feasible.front());
+      if (kept == 0 && b.feasible.empty() && b.have_fallback) found.push_back(b.fallback);
     }
   }
   return found;

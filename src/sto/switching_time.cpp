@@ -80,7 +80,15 @@ class GlobalPhase {
       }
       return starts;
     }
-    for (const Start& s : scanned_) add(s);
+    for (const Start& s : scanned_) {
+      add(s);
+      // A grid command with one switch fewer, given one more: the scan's two-switch grid is
+      // coarser than its one-switch grid.
+      if (static_cast<int>(s.switch_times.size()) + 1 == switches) {
+        add(with_switch_count(s, switches));
+        add(with_switch_appended(s));
+      }
+    }
     if (linearized_ && switches <= static_cast<int>(linearized_->switch_times.size()))
       add(with_switch_count(*linearized_, switches));
     for (sim::Level level : levels_) add(half_period_start(p_, m_, switches, level, end));

@@ -12,9 +12,11 @@ namespace vsaopt::solve {
 
 /// How far a collocation command, simulated, may exceed the deflection limit between its
 /// collocation points and still count as keeping it when `auto` compares it with a bang-bang
-/// command [rad]: 1e-5 rad (6e-4°) is below any physical meaning of a deflection limit; a value
-/// bought by a larger violation is not compared (at μ ~ 10 s⁻¹ it would be worth 1e-4 rad/s).
-inline constexpr double kDirectDeflectionTolerance = 1e-5;
+/// command [rad]. Collocation keeps the limit at its points only; between them the default
+/// meshes overshoot by 2e-6 (QA throw) to 4e-4 rad (torque-limited PD motor). 1e-4 rad (0.006°)
+/// is below any physical meaning of a spring's range; the excess is reported with the answer
+/// (`deflection_excess`), and larger ones are not compared.
+inline constexpr double kDirectDeflectionTolerance = 1e-4;
 
 /// The method `solver.method` resolves to: `auto` is `pmp` for linear joints without a
 /// deflection limit, `switching_time` for other one-input joints, `collocation` for two inputs
