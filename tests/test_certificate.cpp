@@ -71,19 +71,27 @@ TEST(Certificate, GlobalPhaseFindsAndCertifiesTheLinearOptimum) {
   EXPECT_LT(s.optimality.kkt_residual, 1e-4);
 }
 
-// The joint is symmetric: a command and its mirror reach ±q̇. The global phase tries both first
-// levels, so the answer is never the negative one (issue 13: −31.16 rad/s, "converged").
-TEST(Certificate, MirroredCommandIsAStartOfItsOwn) {
+/// Issue 13's series-elastic joint with a torque-limited PD motor (M = 0.05, pt2_jtf with
+/// B = 0.01, K_P = 2000, K_D = 40, 8 N m; |φ| ≤ 0.3 rad; t_f = 0.6 s) at stiffness K_J and motor
+/// velocity v.
+ocp::Problem torque_limited_joint(double stiffness, double v) {
   ocp::Problem p;
   p.source = "issue 13";
   p.joint.link_inertia = 0.05;
-  p.joint.spring.stiffness = 36.0;
+  p.joint.spring.stiffness = stiffness;
   p.joint.motor = {model::MotorKind::pt2_jtf, 0.01, 2000.0, 40.0, 8.0};
   p.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
   p.joint.deflection_limit.value = 0.3;
-  p.motor_velocity = {-12.0, 12.0};
+  p.motor_velocity = {-v, v};
   p.final_time = 0.6;
   p.simulation.samples = 11;
+  return p;
+}
+
+// The joint is symmetric: a command and its mirror reach ±q̇. The global phase tries both first
+// levels, so the answer is never the negative one (issue 13: −31.16 rad/s, "converged").
+TEST(Certificate, MirroredCommandIsAStartOfItsOwn) {
+  const ocp::Problem p = torque_limited_joint(36.0, 12.0);
   const ocp::Solution s = sto::solve_switching_time(p);
   ASSERT_TRUE(ocp::answered(s.status)) << s.message;
   EXPECT_GT(s.objective, 31.16);  // the mirrored old answer
@@ -131,16 +139,7 @@ TEST(Certificate, OneSwitchQaThrowsAwayFromThePaperAndTheRestFirst) {
 // Issue 13: with K_J = 10 no bang-bang command with few switches keeps |φ| ≤ 0.3 rad, but the
 // joint can be driven within it: `auto` must not say `infeasible` while collocation finds one.
 TEST(Certificate, AutoFallsBackToCollocationBeforeSayingInfeasible) {
-  ocp::Problem p;
-  p.source = "issue 13";
-  p.joint.link_inertia = 0.05;
-  p.joint.spring.stiffness = 10.0;
-  p.joint.motor = {model::MotorKind::pt2_jtf, 0.01, 2000.0, 40.0, 8.0};
-  p.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
-  p.joint.deflection_limit.value = 0.3;
-  p.motor_velocity = {-6.0, 6.0};
-  p.final_time = 0.6;
-  p.simulation.samples = 11;
+  const ocp::Problem p = torque_limited_joint(10.0, 6.0);
   const ocp::Solution s = solve::solve(p);
   EXPECT_TRUE(ocp::answered(s.status)) << ocp::to_string(s.status) << ": " << s.message;
   EXPECT_GT(s.objective, 6.0) << s.message;

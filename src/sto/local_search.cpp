@@ -516,6 +516,10 @@ bool better(const Candidate& a, const Candidate& b, double tolerance) {
   if (!usable(a))
     return a.status != ocp::Status::failed &&
            (b.status == ocp::Status::failed || a.excess < b.excess);
+  // A tie in value (two starts on one optimum) goes to the one nearer inside the limit: a point
+  // 6e-9 rad outside is worth 1e-9 more and would otherwise win.
+  if (std::abs(a.value - b.value) <= 1e-9 * std::max(1.0, std::abs(b.value)))
+    return std::max(a.excess, 0.0) < std::max(b.excess, 0.0);
   return a.value > b.value;
 }
 

@@ -193,11 +193,11 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         }
       }
     }
-    // The grid's judgement checked exactly (peaks located, evaluate_switching): the best six
+    // The grid's judgement checked exactly (peaks located, evaluate_switching): the best three
     // that keep the limit per count, each a start (the torque clip makes the landscape rough:
     // on two torque-limited joints of the cross-check the best grid point's basin was 2-4 %
     // below another's), else the grid's least violating command.
-    constexpr int kVerifiedKept = 6;
+    constexpr int kVerifiedKept = 3;
     for (const Best& b : best) {
       int kept = 0;
       for (const Start& s : b.feasible) {

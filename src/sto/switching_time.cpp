@@ -80,11 +80,14 @@ class GlobalPhase {
       }
       return starts;
     }
-    for (const Start& s : scanned_) {
+    for (std::size_t k = 0; k < scanned_.size(); ++k) {
+      const Start& s = scanned_[k];
       add(s);
-      // A grid command with one switch fewer, given one more: the scan's two-switch grid is
-      // coarser than its one-switch grid.
-      if (static_cast<int>(s.switch_times.size()) + 1 == switches) {
+      // The best grid command with one switch fewer (the first of its count and level), given
+      // one more: the scan's two-switch grid is coarser than its one-switch grid.
+      const bool first_of_kind = k == 0 || scanned_[k - 1].first != s.first ||
+                                 scanned_[k - 1].switch_times.size() != s.switch_times.size();
+      if (first_of_kind && static_cast<int>(s.switch_times.size()) + 1 == switches) {
         add(with_switch_count(s, switches));
         add(with_switch_appended(s));
       }
@@ -140,8 +143,11 @@ class GlobalPhase {
     }
     if (best_.status == ocp::Status::max_iterations || !best_.message.empty()) {
       // The winner stopped short of its tolerances (budget, NLopt's roundoff limit): once more
-      // from where it stopped, with a fresh quasi-Newton matrix and the whole budget.
-      Candidate again = search_from(p_, m_, start_of(best_), o_);
+      // from where it stopped, with a fresh quasi-Newton matrix and three starts' budget (a
+      // crawl along a limit took 24 s with the whole 3000 on a cross-check joint).
+      StoOptions more = o_;
+      more.max_evaluations = std::min(o_.max_evaluations, 3 * kPerStartEvaluations);
+      Candidate again = search_from(p_, m_, start_of(best_), more);
       evaluations_ += again.evaluations;
       ++starts_;
       if (!better(best_, again, tolerance())) best_ = std::move(again);
@@ -198,8 +204,9 @@ class GlobalPhase {
   }
 
  private:
-  /// A candidate keeps the limit if the answer would not be called infeasible (finish()).
-  double tolerance() const { return 10 * o_.constraint_tolerance; }
+  /// A candidate keeps the limit within the search's constraint tolerance (its answer is called
+  /// infeasible only beyond 10 times that, finish()).
+  double tolerance() const { return o_.constraint_tolerance; }
   bool usable(const Candidate& c) const {
     return (c.status == ocp::Status::converged || c.status == ocp::Status::max_iterations) &&
            c.excess <= tolerance();
