@@ -170,6 +170,43 @@ TEST(Pmp, OptimumIsNonDecreasingInFinalTimeAndProportionalToV) {
   }
 }
 
+// On a damped joint g(τ) decays like e^(−ζωτ), so the switching function s(t) = g(t_f − t) sinks
+// into its rounding (~1e-13 of its peak) hundreds of periods before t_f. The first level used to
+// be read mid-way through the first arc, in that noise, and came out wrong in 8 of 24 joints and
+// horizons tried, flipping every arc: case D's parameters at 9000 periods gave −876.3 rad/s with
+// the forward and adjoint values agreeing. J* is non-decreasing in t_f (see above) and converges
+// (the integrand decays): checked at 1000, 3000 and 9000 periods.
+TEST(Pmp, LongHorizonsOfADampedJointKeepGrowingTowardsTheirLimit) {
+  ocp::Problem p;
+  p.source = "test";
+  p.joint = testing::linear_joint(MotorKind::pt2_jtf);
+  p.joint.link_inertia = 1.0;
+  p.joint.spring.stiffness = 100.0;  // ω = 10 rad/s
+  p.joint.motor.inertia = 0.5;
+  p.motor_velocity = {-1.0, 1.0};
+  p.simulation.samples = 11;
+  const double period = 2.0 * std::numbers::pi / 10.0;
+  for (const auto& [kp, kd] : {std::pair{1e4, 150.0}, std::pair{1e3, 1000.0}}) {  // case D; damped
+    p.joint.motor.kp = kp;
+    p.joint.motor.kd = kd;
+    std::vector<double> values;
+    pmp::PmpOptions values_only;
+    values_only.dense_output = false;
+    for (double periods : {1000.0, 3000.0, 9000.0}) {
+      p.final_time = periods * period;
+      const ocp::Solution s = pmp::solve_pmp(p, values_only);
+      ASSERT_EQ(s.status, ocp::Status::optimal) << kd << ", " << periods << ": " << s.message;
+      values.push_back(s.objective);
+    }
+    // 1e-9: the values sum thousands of arcs' exact responses, each to rounding.
+    const double rounding = 1e-9 * values[0];
+    EXPECT_GT(values[0], 0.0) << kd;
+    EXPECT_GE(values[1], values[0] - rounding) << kd;
+    EXPECT_GE(values[2], values[1] - rounding) << kd;
+    EXPECT_LE(values[2] - values[1], values[1] - values[0] + rounding) << kd;
+  }
+}
+
 TEST(Pmp, CaseAAtHalfPeriodDoublesTheLinkVelocity) {
   ocp::Problem p;
   p.joint = testing::linear_joint(MotorKind::velocity_source);

@@ -101,7 +101,6 @@ SwitchingStructure analyze_switching(const model::Dynamics& model, const Vector&
 }
 
 SwitchingStructure analyze_switching(const LinearCostates& costates, const PmpOptions& options) {
-  const double t_f = costates.final_time();
   SwitchingStructure out;
   std::vector<double> t, s;
   bracketing_grid(costates, options, t, s);
@@ -117,11 +116,19 @@ SwitchingStructure analyze_switching(const LinearCostates& costates, const PmpOp
     out.singular = true;
     return out;
   }
-  out.switch_times = find_switch_times(costates, options, t, s, 1e-13 * s_max);
-  // The first arc's level: the sign of s inside it (not at t = 0, where s may vanish).
-  const double first_end = out.switch_times.empty() ? t_f : out.switch_times.front();
-  out.first_level =
-      costates.switching(0.5 * first_end) > 0.0 ? sim::Level::upper : sim::Level::lower;
+  const double zero_band = 1e-13 * s_max;
+  out.switch_times = find_switch_times(costates, options, t, s, zero_band);
+  // The first arc's level: the sign of s at the first grid point where it is clearly not zero
+  // (it lies before the first switch). Not at t = 0, where s may vanish, nor mid-arc: on a long
+  // horizon of a damped joint s decays like e^(−ζω(t_f − t)) and underflows to 0 thousands of
+  // periods before t_f, and a level read there flipped every arc (case D at 3000 periods:
+  // q̇(t_f) = −876.3 rad/s with forward and adjoint agreeing; tests/test_pmp.cpp).
+  out.first_level = sim::Level::lower;
+  for (double v : s) {
+    if (std::abs(v) <= zero_band) continue;
+    out.first_level = v > 0.0 ? sim::Level::upper : sim::Level::lower;
+    break;
+  }
   return out;
 }
 
@@ -176,7 +183,7 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
     forward.switch_times = sol.switch_times;
     forward.first_level = sol.first_level;
     sol = std::move(forward);
-    if (sol.status == ocp::Status::failed) return sol;
+    if (sol.status != ocp::Status::converged) return sol;  // failed, or out of time
     const int samples = sol.trajectory.size();
     sol.costates = costates.sample_costates(samples - 1);
     sol.switching_function = sol.costates * prop.B().col(0);
