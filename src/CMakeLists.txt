@@ -5,7 +5,9 @@ add_library(vsaopt SHARED
   model/joint_model.cpp
   model/presets.cpp
   model/stiffness_law.cpp
+  model/time_scale.cpp
   sim/control_schedule.cpp
+  sim/deadline.cpp
   sim/trajectory.cpp
   sim/exact_propagator.cpp
   sim/simulate.cpp
@@ -16,6 +18,7 @@ add_library(vsaopt SHARED
   ocp/status.cpp
   ocp/optimality.cpp
   ocp/problem.cpp
+  ocp/run_control.cpp
   ocp/solution.cpp
   pmp/resonant_law.cpp
   pmp/modal_switching.cpp

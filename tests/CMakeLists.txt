@@ -38,6 +38,7 @@ vsaopt_test(test_collocation)
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
 target_link_libraries(test_properties PRIVATE rapidcheck)
 vsaopt_test(test_certificate)
+vsaopt_test(test_budgets)
 vsaopt_test(test_crosscheck)
 # Issue 13's randomized set: the discovered test runs its first 40 cases, this the other 160 of
 # the 200. CI's release stage runs both; the sanitizer preset leaves both out (ASan is ~20x

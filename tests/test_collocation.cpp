@@ -235,7 +235,7 @@ TEST(Collocation, AgreesWithSwitchingTimeOnCasesEAndG) {
     }
     sto::StoOptions o;
     o.switches = switches;
-    o.max_time_s = 600.0;  // the sanitizer build is ~20x slower than release
+    p.solver.max_time = 600.0;  // the sanitizer build is ~20x slower than release
     const ocp::Solution sto = sto::solve_switching_time(p, o);
     ASSERT_TRUE(ocp::answered(sto.status)) << name << ": " << sto.message;
     EXPECT_LT(relative(s.objective_simulated, sto.objective), 1e-2)

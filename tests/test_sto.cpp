@@ -176,6 +176,8 @@ TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {
   p.final_time_range = model::Range{0.15, 0.8};
   // 5°/s resolution keeps the run short (it also runs under ASan); bisection returns v_min
   // within 5°/s above and v_max within 5°/s below the 0.5°/s values (36.7 and 109.0°/s).
+  // The bisection has one budget: 3 s in release, 108 s under ASan, past the default 60 s.
+  p.solver.max_time = 1800.0;
   const sto::VelocityWindow w = sto::velocity_window(p, 30 * kDeg, 120 * kDeg, 5 * kDeg);
   ASSERT_TRUE(w.ok) << w.message;
   EXPECT_GT(w.v_min, 35 * kDeg);

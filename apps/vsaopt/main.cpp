@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "picture_commands.hpp"
+#include "progress_line.hpp"
 #include "vsaopt/io/atomic_files.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
@@ -42,6 +43,18 @@ struct OutputFlags {
   bool json = false;
   std::string out_dir;
 };
+
+/// `--max-time T`: the budget of each solve, over the file's `solver.max_time`.
+void add_max_time_flag(CLI::App* cmd, std::string& max_time, const char* what) {
+  cmd->add_option("--max-time", max_time, what)->type_name("T");
+}
+
+/// The problem in `file` with `--max-time` applied (if given).
+ocp::Problem load_with_budget(const std::string& file, const std::string& max_time) {
+  ocp::Problem problem = io::load_problem(file);
+  if (!max_time.empty()) problem.solver.max_time = cli::parse_max_time(max_time);
+  return problem;
+}
 
 void add_output_flags(CLI::App* cmd, OutputFlags& flags) {
   cmd->add_flag("--json", flags.json, "Print one JSON object on stdout instead of the table");
@@ -97,8 +110,9 @@ struct SimulateFlags {
   std::string rest_until;
 };
 
-int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out) {
-  const ocp::Problem problem = io::load_problem(file);
+int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out,
+                 const std::string& max_time) {
+  const ocp::Problem problem = load_with_budget(file, max_time);
   const model::JointModel model = problem.model();
   const double t_f = problem.final_time;
 
@@ -166,8 +180,8 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   return emit(problem, model, sol, out);
 }
 
-int run_solve(const std::string& file, const OutputFlags& out) {
-  const ocp::Problem problem = io::load_problem(file);
+int run_solve(const std::string& file, const OutputFlags& out, const std::string& max_time) {
+  const ocp::Problem problem = load_with_budget(file, max_time);
   std::string why;
   const std::optional<ocp::SolverMethod> method = solve::resolve_method(problem, why);
   if (!method) {
@@ -179,30 +193,44 @@ int run_solve(const std::string& file, const OutputFlags& out) {
       *method == ocp::SolverMethod::switching_time || *method == ocp::SolverMethod::nelder_mead;
   if (switching_time && !problem.solver.switches)
     std::cerr << "vsaopt solve: global phase over 0 to " << sto::StoOptions{}.max_switches
-              << " switches (stopping once the value stops growing) ...\n";
-  return emit(problem, problem.model(), solve::solve(problem), out);
+              << " switches (stopping once the value stops growing), budget "
+              << problem.solver.max_time << " s ...\n";
+  cli::ProgressLine line("vsaopt solve");
+  return emit(problem, problem.model(), solve::solve(problem, {{}, line.callback()}), out);
 }
 
 int run_sweep(const std::string& file, const std::vector<std::string>& sets,
-              const std::string& out_dir) {
-  const ocp::Problem base = io::load_problem(file);  // the file itself must be valid
+              const std::string& out_dir, const std::string& max_time,
+              const std::string& max_total_time) {
+  const ocp::Problem base = load_with_budget(file, max_time);  // the file itself must be valid
+  sim::Deadline sweep_deadline;
+  if (!max_total_time.empty())
+    sweep_deadline = sim::Deadline::after(cli::parse_max_time(max_total_time, "--max-total-time"));
   std::vector<sweep::Axis> axes;
   for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
   std::ifstream in(file, std::ios::binary);
   std::stringstream text;
   text << in.rdbuf();
-  const std::vector<sweep::Point> points = sweep::expand(text.str(), file, axes);
+  std::vector<sweep::Point> points = sweep::expand(text.str(), file, axes);
+  if (!max_time.empty())
+    for (sweep::Point& p : points) p.problem.solver.max_time = base.solver.max_time;
   std::cerr << "vsaopt sweep: " << points.size() << " points of " << base.source << '\n';
   const auto start = std::chrono::steady_clock::now();
   int next_report = 1;
-  const auto rows = sweep::run(points, [&](int done, int total) {
-    if (done * 10 >= next_report * total || done == total) {
-      const double s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "vsaopt sweep: %d/%d points, %.1f s\n", done, total, s);
-      while (next_report * total <= done * 10) ++next_report;
-    }
-  });
+  double last_line = 0.0;
+  // A line at every tenth of the points, and at least every 5 s while points finish.
+  const auto rows = sweep::run(
+      points,
+      [&](int done, int total) {
+        const double s =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        if (done * 10 >= next_report * total || done == total || s - last_line >= 5.0) {
+          std::fprintf(stderr, "vsaopt sweep: %d/%d points, %.1f s\n", done, total, s);
+          last_line = s;
+          while (next_report * total <= done * 10) ++next_report;
+        }
+      },
+      sweep_deadline);
   io::write_files_atomically(out_dir, {{"sweep.csv", sweep::to_csv(axes, rows)}});
   int ok = 0;
   const sweep::Row* best = nullptr;
@@ -225,8 +253,8 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
 }
 
 int run_window(const std::string& file, const std::string& from, const std::string& to,
-               const std::string& resolution, bool json) {
-  const ocp::Problem problem = io::load_problem(file);
+               const std::string& resolution, bool json, const std::string& max_time) {
+  const ocp::Problem problem = load_with_budget(file, max_time);
   auto velocity = [](const std::string& flag, const std::string& text) {
     const auto v = io::parse_quantity(text, io::Dimension::angular_velocity);
     if (!v || !(*v > 0.0))
@@ -253,6 +281,7 @@ int run_window(const std::string& file, const std::string& from, const std::stri
                               {"solves", w.solves},
                               {"time_s", secs},
                               {"message", w.message},
+                              {"timed_out", w.timed_out},
                               {"units", {{"v_min", "rad/s"}, {"v_max", "rad/s"}}}};
     std::cout << j.dump(2) << '\n';
   } else if (w.ok) {
@@ -314,10 +343,16 @@ int main(int argc, char** argv) {
   simulate->add_option("--stiffness", sim_flags.stiffness,
                        "Constant stiffness command for an adjustable spring (K_J or sigma)");
   add_output_flags(simulate, out);
+  std::string max_time;
+  add_max_time_flag(simulate, max_time,
+                    "Budget of the simulation (default: solver.max_time, 60 s)");
 
   CLI::App* solve = app.add_subcommand("solve", "Solve the problem with solver.method");
   solve->add_option("FILE", file, "Problem file (YAML)")->required();
   add_output_flags(solve, out);
+  add_max_time_flag(solve, max_time,
+                    "Wall-clock budget of the solve, e.g. 30s or 2min (default: solver.max_time, "
+                    "60 s); past it: status time_limit with the best point so far");
 
   std::vector<std::string> sweep_sets;
   std::string sweep_out = "out/sweep";
@@ -332,6 +367,13 @@ int main(int argc, char** argv) {
   sweep_cmd->add_option("--out", sweep_out, "Output folder for sweep.csv")
       ->type_name("DIR")
       ->capture_default_str();
+  std::string sweep_total_time;
+  add_max_time_flag(sweep_cmd, max_time, "Budget of each point (default: solver.max_time, 60 s)");
+  sweep_cmd
+      ->add_option("--max-total-time", sweep_total_time,
+                   "Budget of the whole sweep; points not done by then are rows with status "
+                   "time_limit (default: none, each point bounded by its own)")
+      ->type_name("T");
 
   std::string window_from = "5 deg/s", window_to = "300 deg/s", window_resolution = "0.5 deg/s";
   bool window_json = false;
@@ -343,6 +385,8 @@ int main(int argc, char** argv) {
   window->add_option("--resolution", window_resolution, "Bisection resolution")
       ->capture_default_str();
   window->add_flag("--json", window_json, "Print one JSON object");
+  add_max_time_flag(window, max_time,
+                    "Budget of the whole bisection (default: solver.max_time, 60 s)");
 
   std::string figure_name;
   std::string figure_out = "out/figures";
@@ -378,14 +422,15 @@ int main(int argc, char** argv) {
 
   try {
     if (check->parsed()) return run_check(file);
-    if (simulate->parsed()) return run_simulate(file, sim_flags, out);
-    if (solve->parsed()) return run_solve(file, out);
+    if (simulate->parsed()) return run_simulate(file, sim_flags, out, max_time);
+    if (solve->parsed()) return run_solve(file, out, max_time);
     if (figure->parsed()) return run_figure(figure_name, figure_out);
     if (reproduce->parsed()) return cli::run_reproduce(reproduce_out);
     if (plot->parsed()) return cli::run_plot(plot_dir);
-    if (sweep_cmd->parsed()) return run_sweep(file, sweep_sets, sweep_out);
+    if (sweep_cmd->parsed())
+      return run_sweep(file, sweep_sets, sweep_out, max_time, sweep_total_time);
     if (window->parsed())
-      return run_window(file, window_from, window_to, window_resolution, window_json);
+      return run_window(file, window_from, window_to, window_resolution, window_json, max_time);
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;

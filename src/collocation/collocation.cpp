@@ -178,12 +178,37 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     int refinements = 0, mode_updates = 0, total_iterations = 0;
     std::string notes;
     bool warm = false;
+    const sim::Deadline deadline = ocp::solve_deadline(problem, options.run.deadline);
+    bool timed_out = false;
     for (;;) {
       IpoptSettings settings = options.ipopt;
       settings.warm_start = warm;
+      settings.run.deadline = deadline;
+      if (options.run.progress) {
+        const std::string stage = "collocation, " + std::to_string(mesh.intervals()) +
+                                  " intervals (" + std::to_string(refinements) + " refinements)";
+        settings.run.progress = [&options, stage,
+                                 total_iterations](const ocp::Progress& iteration) {
+          ocp::Progress p = iteration;
+          p.stage = stage;
+          p.evaluations += total_iterations;
+          options.run.progress(p);
+        };
+      }
       warm = false;
       result = solve_with_ipopt(*nlp, start, settings);
       total_iterations += result.iterations;
+      if (result.status == ocp::Status::time_limit) {
+        timed_out = true;
+        if (!accepted) break;  // IPOPT's iterate, as far as it got
+        notes += "; a re-solve after " + std::to_string(mode_updates) + " branch update(s) and " +
+                 std::to_string(refinements) + " refinement(s) was cut short, the previous " +
+                 "solution is returned";
+        nlp = std::move(accepted);
+        result = std::move(accepted_result);
+        mesh = nlp->mesh();
+        break;
+      }
       if (result.status != ocp::Status::converged) {
         if (!accepted) break;
         // A re-solve on new branches or a finer mesh failed: the last converged one stands.
@@ -196,6 +221,10 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         break;
       }
       accepted_result = result;
+      if (deadline.passed()) {
+        timed_out = true;
+        break;
+      }
       const std::vector<model::Mode> new_modes =
           nlp->updated_modes(result.point.z, result.point.multipliers);
       if (new_modes != nlp->modes()) {
@@ -237,6 +266,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     sol.status = result.status;
     if (result.point.z.size() != nlp->variable_count()) {
       sol.message = result.message;
+      if (timed_out) ocp::mark_time_limit(sol, deadline, "waiting for IPOPT");
       return sol;
     }
     const Vector& z = result.point.z;
@@ -265,7 +295,9 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     if (!result.message.empty()) message += "; " + result.message;
     if (options.resimulate) {
       const auto command = command_of(sol.trajectory, problem);
-      const ocp::Solution check = ocp::evaluate(problem, model, command);
+      ocp::Problem bounded = problem;
+      bounded.simulation.deadline = timed_out ? ocp::report_deadline(deadline) : deadline;
+      const ocp::Solution check = ocp::evaluate(bounded, model, command);
       if (check.status == ocp::Status::converged) {
         sol.objective_simulated = check.objective;
         sol.max_abs_deflection = check.max_abs_deflection;
@@ -279,6 +311,11 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
       }
     }
     sol.message = message;
+    if (timed_out) {
+      // The iterate need not satisfy its defects: the simulated command is what it is worth.
+      if (std::isfinite(sol.objective_simulated)) sol.objective = sol.objective_simulated;
+      ocp::mark_time_limit(sol, deadline, std::to_string(total_iterations) + " IPOPT iterations");
+    }
   } catch (const std::exception& e) {
     sol.status = ocp::Status::failed;
     sol.message = std::string("collocation: ") + e.what();

@@ -17,8 +17,8 @@ Eigen::Map<const Vector> view(const Number* p, Index n) { return {p, n}; }
 /// IPOPT's callback interface over an `Nlp`; copies the final iterate out.
 class TnlpBridge final : public Ipopt::TNLP {
  public:
-  TnlpBridge(const Nlp& nlp, const NlpPoint& start, bool warm)
-      : nlp_(nlp), start_(start), warm_(warm) {}
+  TnlpBridge(const Nlp& nlp, const NlpPoint& start, const IpoptSettings& settings)
+      : nlp_(nlp), start_(start), warm_(settings.warm_start), settings_(settings) {}
 
   NlpPoint result;
   double result_objective = 0.0;
@@ -103,6 +103,23 @@ class TnlpBridge final : public Ipopt::TNLP {
     return true;
   }
 
+  /// After every iteration: progress, and a stop once the deadline has passed.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index iter, Number obj_value, Number inf_pr,
+                             Number, Number, Number, Number, Number, Number, Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    if (settings_.run.progress) {
+      ocp::Progress p;
+      p.evaluations = iter;
+      p.best = -obj_value;
+      p.best_feasible = inf_pr <= settings_.tolerance;
+      p.remaining_s = settings_.run.deadline.remaining_s();
+      settings_.run.progress(p);
+    }
+    timed_out = settings_.run.deadline.passed();
+    return !timed_out;
+  }
+  bool timed_out = false;
+
   void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* z_l,
                          const Number* z_u, Index m, const Number*, const Number* lambda,
                          Number obj, const Ipopt::IpoptData*,
@@ -118,6 +135,7 @@ class TnlpBridge final : public Ipopt::TNLP {
   const Nlp& nlp_;
   const NlpPoint& start_;
   bool warm_;
+  const IpoptSettings& settings_;
   Vector scratch_;
 };
 
@@ -136,7 +154,9 @@ std::string describe(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Maximum_Iterations_Exceeded:
       return "IPOPT: iteration limit reached";
     case Ipopt::Maximum_CpuTime_Exceeded:
-      return "IPOPT: time limit reached";
+      return "IPOPT: CPU-time limit reached";
+    case Ipopt::User_Requested_Stop:
+      return "IPOPT: stopped at the deadline";
     case Ipopt::Restoration_Failed:
       return "IPOPT: restoration phase failed";
     case Ipopt::Error_In_Step_Computation:
@@ -158,8 +178,10 @@ ocp::Status map_status(Ipopt::ApplicationReturnStatus s) {
     case Ipopt::Infeasible_Problem_Detected:
       return ocp::Status::infeasible;
     case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded:
       return ocp::Status::max_iterations;
+    case Ipopt::Maximum_CpuTime_Exceeded:
+    case Ipopt::User_Requested_Stop:  // only the deadline asks IPOPT to stop
+      return ocp::Status::time_limit;
     default:
       return ocp::Status::failed;
   }
@@ -181,7 +203,8 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
     o.SetStringValue("sb", "yes");  // no banner
     o.SetNumericValue("tol", settings.tolerance);
     o.SetIntegerValue("max_iter", settings.max_iterations);
-    o.SetNumericValue("max_cpu_time", settings.max_cpu_time_s);
+    o.SetNumericValue("max_cpu_time",
+                      std::min(settings.max_cpu_time_s, settings.run.deadline.remaining_s() + 1.0));
     o.SetStringValue("mu_strategy", "adaptive");
     // QAMD ordering. Measured (docs/performance.md): case E, 200 intervals, 286 ms against 473 ms
     // with MUMPS' automatic choice; the QA-joint with σ free (~450 intervals) 8 s against 13 s.
@@ -199,7 +222,12 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
       out.message = "IPOPT could not be initialized";
       return out;
     }
-    Ipopt::SmartPtr<TnlpBridge> bridge = new TnlpBridge(nlp, start, settings.warm_start);
+    if (settings.run.deadline.passed()) {  // waited for the lock past it
+      out.status = ocp::Status::time_limit;
+      out.message = "IPOPT: not started, the deadline passed";
+      return out;
+    }
+    Ipopt::SmartPtr<TnlpBridge> bridge = new TnlpBridge(nlp, start, settings);
     const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(bridge);
     out.status = map_status(rc);
     out.message = describe(rc);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "vsaopt/model/spring.hpp"
+#include "vsaopt/model/time_scale.hpp"
 
 namespace vsaopt::io {
 namespace {
@@ -248,10 +249,15 @@ std::string problem_report(const ocp::Problem& p) {
                             fmt("%.6g] rad/s", p.motor_velocity.max) +
                             fmt("  ([%.4g, ", p.motor_velocity.min * kDeg) +
                             fmt("%.4g] deg/s)", p.motor_velocity.max * kDeg));
-  row("final time t_f", fmt("%.6g s", p.final_time));
+  const std::string horizon = p.final_time_range ? fmt("free in [%.6g, ", p.final_time_range->min) +
+                                                       fmt("%.6g] s", p.final_time_range->max)
+                                                 : fmt("%.6g s", p.final_time);
+  row("final time t_f", horizon + fmt("  (%.3g natural periods at the stiffest setting)",
+                                      model::natural_periods(p.joint, p.final_time)));
   row("objective", "maximize q_dot(t_f) (eq. 4)");
   row("solver", std::string(ocp::to_string(p.solver.method)) + ", switches " +
-                    (p.solver.switches ? std::to_string(*p.solver.switches) : "auto"));
+                    (p.solver.switches ? std::to_string(*p.solver.switches) : "auto") +
+                    fmt(", budget %.6g s", p.solver.max_time));
   row("model", m.is_linear() ? "linear (exact propagation)" : "nonlinear (adaptive, CVODES)");
   return out.str();
 }

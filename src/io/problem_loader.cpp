@@ -1,10 +1,12 @@
 #include "vsaopt/io/problem_loader.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <numbers>
 #include <sstream>
 
 #include "vsaopt/model/presets.hpp"
+#include "vsaopt/model/time_scale.hpp"
 #include "yaml_reader.hpp"
 
 namespace vsaopt::io {
@@ -207,7 +209,8 @@ void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
 }
 
 void read_solver(MapReader s, ocp::SolverSettings& settings) {
-  s.expect_keys({"method", "switches", "first_level", "intervals", "refinements", "verbose"});
+  s.expect_keys(
+      {"method", "switches", "first_level", "intervals", "refinements", "verbose", "max_time"});
   if (s.has("method")) {
     std::vector<std::string> names;
     for (auto m :
@@ -235,7 +238,30 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
   if (s.has("refinements"))
     settings.refinements = static_cast<int>(s.integer("refinements", 0, 10));
   if (s.has("verbose")) settings.verbose = s.word("verbose", {"true", "false"}) == "true";
+  if (s.has("max_time")) {
+    settings.max_time = s.number("max_time", kTime);
+    if (settings.max_time > ocp::SolverSettings::kLongestMaxTime)
+      s.fail(s.node()["max_time"], "max_time",
+             "expected a budget of at most 1e6 s (a finite wall-clock limit), got " +
+                 detail::describe(s.node()["max_time"]));
+  }
   s.finish();
+}
+
+/// Refuses horizons of more natural periods than model::kMaxNaturalPeriods, with the numbers.
+void check_time_scale(MapReader& h, const ocp::Problem& p) {
+  const double periods = model::natural_periods(p.joint, p.final_time);
+  if (!(periods > model::kMaxNaturalPeriods)) return;
+  const double omega = model::stiffest_natural_frequency(p.joint);
+  char buf[400];
+  std::snprintf(buf, sizeof buf,
+                "t_f %s %.3g s is about %.2g natural periods of this joint (omega = %.3g rad/s at "
+                "its stiffest setting); an optimal command switches about twice per period, "
+                "beyond what the solvers resolve: expected at most %.0e periods (t_f <= %.3g s)",
+                p.final_time_range ? "up to" : "=", p.final_time, periods, omega,
+                model::kMaxNaturalPeriods,
+                model::kMaxNaturalPeriods * 2.0 * std::numbers::pi / omega);
+  h.fail(h.node()["final_time"], "final_time", buf);
 }
 
 /// Checks yaml-cpp cannot be trusted with: NUL bytes (binary files), and flow-collection nesting
@@ -314,6 +340,7 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
     } else {
       p.final_time = h.number("final_time", kTime);
     }
+    check_time_scale(h, p);
     h.finish();
   }
   if (top.has("objective")) top.word("objective", {"link_velocity"});

@@ -15,7 +15,7 @@ struct Unit {
 };
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr std::array<Unit, 12> kUnits{{
+constexpr std::array<Unit, 13> kUnits{{
     {Dimension::angle, "rad", 1.0},
     {Dimension::angle, "deg", kDeg},
     {Dimension::angle, "°", kDeg},
@@ -26,6 +26,7 @@ constexpr std::array<Unit, 12> kUnits{{
     {Dimension::angular_velocity, "rpm", 2.0 * std::numbers::pi / 60.0},
     {Dimension::time, "s", 1.0},
     {Dimension::time, "ms", 1e-3},
+    {Dimension::time, "min", 60.0},
     {Dimension::plain, "", 1.0},
     {Dimension::plain, "", 1.0},
 }};

@@ -14,6 +14,7 @@ double Solution::speed_gain(const Problem& problem) const {
 Solution evaluate(const Problem& problem, const model::JointModel& model,
                   const sim::ControlSchedule& control) {
   sim::SimOptions options = problem.simulation;
+  options.deadline = options.deadline.earlier(sim::Deadline::after(problem.solver.max_time));
   options.watch = [&model](const model::Vector& x, const model::Vector& u) {
     return model.deflection_rate(x, u);
   };
@@ -24,7 +25,7 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
       sim::simulate(model, model::Vector::Zero(model.state_dim()), control, options);
   sol.trajectory = run.trajectory;
   if (!run.ok) {
-    sol.status = Status::failed;
+    sol.status = run.timed_out ? Status::time_limit : Status::failed;
     sol.message = run.message;
     return sol;
   }

@@ -4,11 +4,12 @@
 
 namespace vsaopt::ocp {
 namespace {
-constexpr detail::EnumNames<Status, 7> kNames{{
+constexpr detail::EnumNames<Status, 8> kNames{{
     {Status::optimal, "optimal"},
     {Status::converged, "converged"},
     {Status::suboptimal, "suboptimal"},
     {Status::max_iterations, "max_iterations"},
+    {Status::time_limit, "time_limit"},
     {Status::infeasible, "infeasible"},
     {Status::singular, "singular"},
     {Status::failed, "failed"},

@@ -1,6 +1,7 @@
 #include "vsaopt/sim/simulate.hpp"
 
 #include <Eigen/Eigenvalues>
+#include <cstdio>
 #include <stdexcept>
 
 #include "simulate_internal.hpp"
@@ -21,6 +22,13 @@ void SampleRecorder::record(int j, const Vector& x, const Vector& u, const Vecto
   traj.x.row(j) = x.transpose();
   traj.u.row(j) = u.transpose();
   if (quad != nullptr) traj.quadrature.row(j) = quad->transpose();
+}
+
+std::string out_of_time(const Deadline& deadline, double t) {
+  char buf[128];
+  std::snprintf(buf, sizeof buf, "stopped at t = %.6g s: the time budget (%.3g s) ran out", t,
+                deadline.budget_s());
+  return buf;
 }
 
 }  // namespace detail
@@ -59,6 +67,11 @@ SimResult simulate(const model::Dynamics& model, const Vector& x0, const Control
   if (method != Method::adaptive && has_quadrature)
     throw std::invalid_argument("quadratures need the adaptive method");
   SimResult result;
+  if (options.deadline.passed()) {  // the back ends look at the clock only every so often
+    result.timed_out = true;
+    result.message = detail::out_of_time(options.deadline, 0.0);
+    return result;
+  }
   switch (method) {
     case Method::exact:
       result = detail::simulate_exact(model, x0, control, options);

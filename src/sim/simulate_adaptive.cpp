@@ -32,12 +32,18 @@ struct Callbacks {
   Matrix fu;
   int n_events = 0;
   std::string last_error;
+  long rhs_calls = 0;
+  bool timed_out = false;  ///< the deadline passed: rhs refused to go on
 
   void set_time(double t) { u = u0 + (t - t0) * rate; }
 };
 
 int rhs(double t, N_Vector y, N_Vector ydot, void* data) {
   auto& cb = *static_cast<Callbacks*>(data);
+  if (++cb.rhs_calls % kDeadlineCheckEvery == 0 && cb.options->deadline.passed()) {
+    cb.timed_out = true;
+    return -1;  // unrecoverable: CVode returns CV_RHSFUNC_FAIL at once
+  }
   cb.set_time(t);
   const long n = N_VGetLength_Serial(y);
   Map out(N_VGetArrayPointer(ydot), n);
@@ -215,6 +221,11 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
         continue;
       }
       const int flag = CVode(cv.mem, t_out, cv.y, &t, CV_NORMAL);
+      if (flag < 0 && cb.timed_out) {
+        result.timed_out = true;
+        result.message = out_of_time(options.deadline, t);
+        return result;
+      }
       if (flag < 0)
         return fail("integration failed at t = " + std::to_string(t) + " s: " + flag_name(flag));
       x = Map(N_VGetArrayPointer(cv.y), n);

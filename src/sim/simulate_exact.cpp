@@ -75,6 +75,11 @@ SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
   result.breakpoint_states.push_back(x);
   for (int k = 0; k < control.segment_count(); ++k) {
     const double t0 = control.start(k);
+    if (k % kDeadlineCheckEvery == kDeadlineCheckEvery - 1 && options.deadline.passed()) {
+      result.timed_out = true;
+      result.message = out_of_time(options.deadline, t0);
+      return result;
+    }
     const double h = control.end(k) - t0;
     const Vector& u0 = control.value(k);
     const Vector& rate = control.rate(k);

@@ -14,6 +14,13 @@ struct SampleRecorder {
   Trajectory& traj;
 };
 
+/// How often (in steps, right-hand sides or arcs) a back end looks at the clock: a clock read
+/// costs ~25 ns, a step of the cheapest model ~1 µs.
+inline constexpr long kDeadlineCheckEvery = 256;
+
+/// The message of a run stopped by its deadline at time t.
+std::string out_of_time(const Deadline& deadline, double t);
+
 SimResult simulate_exact(const model::Dynamics& model, const Vector& x0,
                          const ControlSchedule& control, const SimOptions& options);
 SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,

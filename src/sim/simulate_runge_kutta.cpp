@@ -186,6 +186,11 @@ SimResult simulate_runge_kutta(const model::Dynamics& model, const Vector& x0,
                       " s: the step size fell below rounding");
         continue;
       }
+      if (steps % kDeadlineCheckEvery == 0 && options.deadline.passed()) {
+        result.timed_out = true;
+        result.message = out_of_time(options.deadline, t);
+        return result;
+      }
       if (++steps > options.max_steps)
         return fail("integration failed at t = " + std::to_string(t) + " s: more than " +
                     std::to_string(options.max_steps) + " steps on one segment");

@@ -17,8 +17,9 @@ std::string fmt(const char* format, double v) {
   return buf;
 }
 
-ocp::Solution by_collocation(const ocp::Problem& problem) {
+ocp::Solution by_collocation(const ocp::Problem& problem, const ocp::RunControl& run) {
   collocation::CollocationOptions c;
+  c.run = run;
   if (problem.solver.intervals) c.intervals = *problem.solver.intervals;
   if (problem.solver.refinements) c.refinements = *problem.solver.refinements;
   if (problem.solver.verbose) c.ipopt.print_level = 5;
@@ -50,7 +51,20 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
   const bool doubtful =
       !ocp::answered(bang.status) || bang.optimality.verdict == ocp::Verdict::inconsistent;
   if (!doubtful || !collocation::collocation_unsupported_reason(problem).empty()) return bang;
-  ocp::Solution direct = by_collocation(problem);
+  if (bang.status == ocp::Status::time_limit || o.run.deadline.passed()) return bang;
+  ocp::Solution direct = by_collocation(problem, o.run);
+  if (direct.status == ocp::Status::time_limit && !ocp::answered(bang.status)) {
+    // The budget ran out in collocation: its point, unless the bang-bang one is closer to usable.
+    const bool bang_closer =
+        std::isfinite(bang.objective) && !(direct.deflection_excess < bang.deflection_excess);
+    if (!bang_closer) {
+      direct.message = "auto: switching-time answered " + std::string(ocp::to_string(bang.status)) +
+                       "; " + direct.message;
+      direct.solve_time_s += bang.solve_time_s;
+      direct.iterations += bang.iterations;
+      return direct;
+    }
+  }
   if (usable_direct(direct) &&
       (!ocp::answered(bang.status) || direct.objective_simulated > bang.objective)) {
     const std::string why =
@@ -112,7 +126,9 @@ std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std
   return std::nullopt;
 }
 
-ocp::Solution solve(const ocp::Problem& problem) {
+ocp::Solution solve(const ocp::Problem& problem, const ocp::RunControl& control) {
+  ocp::RunControl run = control;
+  run.deadline = ocp::solve_deadline(problem, control.deadline);
   std::string why;
   const auto method = resolve_method(problem, why);
   if (!method) {
@@ -123,7 +139,9 @@ ocp::Solution solve(const ocp::Problem& problem) {
     return sol;
   }
   if (*method == ocp::SolverMethod::pmp) {
-    ocp::Solution sol = pmp::solve_pmp(problem);
+    ocp::Problem bounded = problem;
+    bounded.simulation.deadline = run.deadline;
+    ocp::Solution sol = pmp::solve_pmp(bounded);
     if (sol.status == ocp::Status::optimal) {
       ocp::Optimality& o = sol.optimality;
       o.verdict = ocp::Verdict::pmp_consistent;
@@ -137,12 +155,13 @@ ocp::Solution solve(const ocp::Problem& problem) {
     }
     return sol;
   }
-  if (*method == ocp::SolverMethod::collocation) return by_collocation(problem);
+  if (*method == ocp::SolverMethod::collocation) return by_collocation(problem, run);
   sto::StoOptions o;
   o.algorithm = *method == ocp::SolverMethod::nelder_mead ? sto::Algorithm::nelder_mead
                                                           : sto::Algorithm::slsqp;
   o.switches = problem.solver.switches;
   o.first_level = problem.solver.first_level;
+  o.run = run;
   if (problem.solver.method == ocp::SolverMethod::automatic) return automatic_one_input(problem, o);
   return sto::solve_switching_time(problem, o);
 }

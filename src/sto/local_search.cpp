@@ -3,11 +3,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <algorithm>
-#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <nlopt.hpp>
-#include <numbers>
 #include <optional>
 
 #include "vsaopt/sto/sensitivity.hpp"
@@ -33,6 +32,13 @@ struct Context {
   std::vector<double> last_x;
   SwitchingEvaluation last;
   std::string failure;
+  bool timed_out = false;  ///< an evaluation stopped at the deadline: the search ends
+  // The best point evaluated so far by the global phase's ranking (within the constraint
+  // tolerance first, then the higher q̇; else the smaller excess): what a search stopped by its
+  // deadline returns, without another simulation.
+  std::vector<double> seen_x;
+  double seen_q_dot = -std::numeric_limits<double>::infinity();
+  double seen_excess = std::numeric_limits<double>::infinity();
   // NLopt's SLSQP applies its x and f tolerances only between major iterations; at a vertex of
   // the deflection constraints it can keep proposing points 1e-14 s apart (measured: 7 of 12
   // evaluations of the QA throw). Two feasible evaluations within both tolerances end the search.
@@ -40,6 +46,79 @@ struct Context {
   bool stalled = false;
   std::vector<double> best_x;  ///< the best feasible evaluated point
   double best_q_dot = -std::numeric_limits<double>::infinity();
+
+  double excess_of(const SwitchingEvaluation& e) const {
+    double worst = -std::numeric_limits<double>::infinity();
+    for (const ArcPeak& p : e.peaks) worst = std::max(worst, p.abs_phi - phi_max);
+    return worst;
+  }
+  void remember(const std::vector<double>& x, const SwitchingEvaluation& e) {
+    const double excess = excess_of(e);
+    const double tol = options->constraint_tolerance;
+    const bool inside = excess <= tol, was_inside = seen_excess <= tol;
+    const bool wins = seen_x.empty() || (inside && !was_inside) ||
+                      (inside && was_inside && e.q_dot > seen_q_dot) ||
+                      (!inside && !was_inside && excess < seen_excess);
+    if (!wins) return;
+    seen_x = x;
+    seen_q_dot = e.q_dot;
+    seen_excess = excess;
+  }
+  /// The command at x: switches pushed onto 0 or t_f vanish (one dropped at 0 flips the first
+  /// level), coinciding ones cancel pairwise. Value and excess are left for the caller.
+  Candidate candidate_at(const std::vector<double>& x, ocp::Status status,
+                         const std::string& message) const {
+    const double t_f = final_time(x);
+    std::vector<double> tau(x.begin(), x.begin() + switches);
+    std::sort(tau.begin(), tau.end());
+    Candidate out;
+    out.first = first;
+    for (double t : tau) {
+      if (t <= 0.0) {
+        out.first = other(out.first);
+      } else if (t < t_f) {
+        if (!out.switch_times.empty() && t - out.switch_times.back() <= 1e-12) {
+          out.switch_times.pop_back();
+        } else {
+          out.switch_times.push_back(t);
+        }
+      }
+    }
+    out.end = t_f;
+    out.status = status;
+    out.message = message;
+    out.evaluations = evaluations;
+    return out;
+  }
+  /// A search stopped by its deadline: the best point seen, with its own evaluation's numbers
+  /// (value −∞ if nothing was evaluated in time).
+  Candidate seen_candidate(const std::string& message) const {
+    if (seen_x.empty()) {
+      Candidate none;
+      none.first = first;
+      none.status = ocp::Status::time_limit;
+      none.message = message;
+      none.evaluations = evaluations;
+      return none;
+    }
+    Candidate out = candidate_at(seen_x, ocp::Status::time_limit, message);
+    out.value = seen_q_dot;
+    out.excess = seen_excess;
+    return out;
+  }
+
+  /// Tells the caller how the search is going (the receiver throttles).
+  void report() const {
+    if (!options->run.progress) return;
+    ocp::Progress p;
+    p.evaluations = evaluations;
+    if (!seen_x.empty()) {
+      p.best = seen_q_dot;
+      p.best_feasible = seen_excess <= options->constraint_tolerance;
+    }
+    p.remaining_s = search.deadline.remaining_s();
+    options->run.progress(p);
+  }
 
   bool feasible(const SwitchingEvaluation& e) const {
     return std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
@@ -157,8 +236,11 @@ struct Context {
                                 first_arc ? &*first_arc : nullptr);  // extended as needed
       ++evaluations;
       if (!last.ok) failure = last.message;
+      timed_out = timed_out || last.timed_out;
+      if (last.ok) remember(x, last);
       if (last.ok && gradients) note(x, before);
       last_x = x;
+      report();
     }
     return last;
   }
@@ -209,6 +291,7 @@ void ordering_constraints(unsigned m, double* result, unsigned n, const double* 
 double objective_nelder_mead(unsigned n, const double* x, double*, void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
+  if (c.timed_out) throw nlopt::forced_stop();
   if (!e.ok) return std::numeric_limits<double>::max();
   double peak = 0.0;
   for (const ArcPeak& p : e.peaks) peak = std::max(peak, p.abs_phi);
@@ -225,8 +308,9 @@ ocp::Status status_of(nlopt::result r) {
     case nlopt::ROUNDOFF_LIMITED:
       return ocp::Status::converged;
     case nlopt::MAXEVAL_REACHED:
-    case nlopt::MAXTIME_REACHED:
       return ocp::Status::max_iterations;
+    case nlopt::MAXTIME_REACHED:
+      return ocp::Status::time_limit;
     default:
       return ocp::Status::failed;
   }
@@ -276,6 +360,17 @@ void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, 
         {e.peaks[static_cast<std::size_t>(active[r2])].t, mu[static_cast<Eigen::Index>(r2)]});
 }
 
+/// SLSQP's quadratic subproblem is a dense least-squares solve, O(n³) per iteration, that the
+/// deadline cannot interrupt: 7 s per iteration at 1000 switches. Beyond this many variables the
+/// gradient search is NLopt's CCSAQ (conservative convex separable approximations, inequality
+/// constraints, O(n·m) per inner iteration), which returns to the evaluations often.
+constexpr unsigned kLargestSlsqpDimension = 100;
+
+nlopt::algorithm algorithm_for(bool gradients, unsigned dim) {
+  if (!gradients) return nlopt::LN_NELDERMEAD;
+  return dim <= kLargestSlsqpDimension ? nlopt::LD_SLSQP : nlopt::LD_CCSAQ;
+}
+
 /// One local search; `p` may have t_f free (then `start.end` is its first value).
 Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const Start& start,
                       const StoOptions& o) {
@@ -288,6 +383,7 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
   c.switches = switches;
   c.free_final_time = p.final_time_range.has_value();
   c.search = p.simulation;
+  c.search.deadline = p.simulation.deadline.earlier(o.run.deadline);
   c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
   const double horizon = horizon_of(p);
   // Chosen once per solve, not by `auto` inside every evaluation's simulations (an eigen-
@@ -311,7 +407,7 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
   ocp::Status status = ocp::Status::converged;
   std::string message;
   if (dim > 0) {
-    nlopt::opt opt(c.gradients ? nlopt::LD_SLSQP : nlopt::LN_NELDERMEAD, dim);
+    nlopt::opt opt(algorithm_for(c.gradients, dim), dim);
     std::vector<double> lower(dim, 0.0), upper(dim, p.final_time);
     if (c.free_final_time) {
       lower.back() = p.final_time_range->min;
@@ -324,7 +420,9 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
     opt.set_xtol_abs(o.x_tolerance);
     opt.set_ftol_rel(o.f_tolerance);
     opt.set_maxeval(o.max_evaluations);
-    opt.set_maxtime(o.max_time_s);
+    // NLopt reads 0 as "no limit"; evaluations stop at the deadline themselves as well.
+    if (!c.search.deadline.never())
+      opt.set_maxtime(std::max(c.search.deadline.remaining_s(), 1e-6));
     if (c.gradients) {
       opt.set_max_objective(objective_slsqp, &c);
       if (std::isfinite(c.phi_max))
@@ -348,7 +446,9 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
         status = ocp::Status::converged;
         message = "NLopt stopped at its roundoff limit";
       } catch (const nlopt::forced_stop&) {
-        if (c.on_active_limits) {
+        if (c.timed_out) {
+          status = ocp::Status::time_limit;
+        } else if (c.on_active_limits) {
           if (std::optional<std::vector<double>> polished = c.polish()) {
             x = std::move(*polished);
           } else {
@@ -383,40 +483,24 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
       }
     }
   }
-  const double t_f = c.final_time(x);
-  std::vector<double> tau(x.begin(), x.begin() + switches);
-  std::sort(tau.begin(), tau.end());
-  // Switches pushed onto 0 or t_f vanish (one dropped at 0 flips the first level), and
-  // coinciding ones cancel pairwise.
-  Candidate out;
-  out.first = c.first;
-  for (double t : tau) {
-    if (t <= 0.0) {
-      out.first = other(out.first);
-    } else if (t < t_f) {
-      if (!out.switch_times.empty() && t - out.switch_times.back() <= 1e-12) {
-        out.switch_times.pop_back();
-      } else {
-        out.switch_times.push_back(t);
-      }
-    }
-  }
-  out.end = t_f;
-  out.status = status;
-  out.message = message;
+  // Out of time: the best point seen stands, as the search evaluated it.
+  if (status == ocp::Status::time_limit || c.search.deadline.passed())
+    return c.seen_candidate(message);
+  Candidate out = c.candidate_at(x, status, message);
   // Ranked by the search's own evaluation of the final point (at the search tolerance).
   const SwitchingEvaluation& e =
       evaluate_switching(m, out.switch_times, out.first, p.motor_velocity.min, p.motor_velocity.max,
-                         t_f, c.search, false, c.first_arc ? &*c.first_arc : nullptr);
+                         out.end, c.search, false, c.first_arc ? &*c.first_arc : nullptr);
   ++c.evaluations;
   out.evaluations = c.evaluations;
+  if (!e.ok && e.timed_out) return c.seen_candidate(message);
   if (!e.ok) {
     out.status = ocp::Status::failed;
     out.message = "a simulation failed: " + e.message;
     return out;
   }
   out.value = e.q_dot;
-  for (const ArcPeak& pk : e.peaks) out.excess = std::max(out.excess, pk.abs_phi - c.phi_max);
+  out.excess = c.excess_of(e);
   return out;
 }
 
@@ -456,7 +540,7 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
   const double end = delayed ? c.end : t_f;
   // The multipliers and the KKT residual, from one evaluation with gradients (in the frame the
   // search ran in).
-  if (o.algorithm == Algorithm::slsqp) {
+  if (o.algorithm == Algorithm::slsqp && c.status != ocp::Status::time_limit) {
     sim::SimOptions search = p.simulation;
     search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
     if (search.method == sim::Method::automatic && !m.is_linear())
@@ -497,9 +581,23 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
   sol.rest_until = delayed ? rest : 0.0;
   sol.iterations = c.evaluations;
   if (sol.status == ocp::Status::failed) return out;
+  const bool report_timed_out = sol.status == ocp::Status::time_limit;
+  if (report_timed_out) {
+    // Not even the report's simulation finished in time: the search's own numbers stand.
+    sol.objective = c.value;
+    sol.deflection_excess = c.excess;
+    char buf[160];
+    std::snprintf(buf, sizeof buf,
+                  "not re-simulated in time at the problem's tolerance: q_dot(t_f) and the "
+                  "deflection excess are the search's own (rel_tol %.1e)",
+                  std::max(p.simulation.rel_tol, o.search_rel_tol));
+    sol.message = buf;
+  }
   sol.status = c.status == ocp::Status::failed ? ocp::Status::failed : c.status;
-  if (!c.message.empty()) sol.message = c.message;
-  if (sol.deflection_excess > 10 * o.constraint_tolerance) {
+  if (!c.message.empty())
+    sol.message = report_timed_out ? sol.message + "; " + c.message : c.message;
+  if (sol.status != ocp::Status::time_limit &&
+      sol.deflection_excess > 10 * o.constraint_tolerance) {
     sol.status = ocp::Status::infeasible;
     sol.message = "the best command found exceeds the deflection limit by " +
                   std::to_string(sol.deflection_excess) + " rad";
@@ -507,11 +605,14 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
   return out;
 }
 
+bool usable_within(const Candidate& c, double tolerance) {
+  return (c.status == ocp::Status::converged || c.status == ocp::Status::max_iterations ||
+          c.status == ocp::Status::time_limit) &&
+         c.excess <= tolerance;
+}
+
 bool better(const Candidate& a, const Candidate& b, double tolerance) {
-  const auto usable = [&](const Candidate& c) {
-    return (c.status == ocp::Status::converged || c.status == ocp::Status::max_iterations) &&
-           c.excess <= tolerance;
-  };
+  const auto usable = [&](const Candidate& c) { return usable_within(c, tolerance); };
   if (usable(a) != usable(b)) return usable(a);
   if (!usable(a))
     return a.status != ocp::Status::failed &&

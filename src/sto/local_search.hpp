@@ -46,8 +46,12 @@ bool rests(const ocp::Problem& problem, const Start& start);
 LocalResult finish(const ocp::Problem& problem, const model::JointModel& model,
                    const Candidate& candidate, const StoOptions& options);
 
-/// a is the better candidate: usable (converged or max_iterations, within `tolerance` of the
-/// limit) before not, then the higher value (or, both unusable, the smaller excess).
+/// A candidate worth ranking by value: its search converged or stopped at a limit (iterations,
+/// time) at a point within `tolerance` of the deflection limit.
+bool usable_within(const Candidate& c, double tolerance);
+
+/// a is the better candidate: usable before not, then the higher value (or, both unusable, the
+/// smaller excess).
 bool better(const Candidate& a, const Candidate& b, double tolerance);
 
 }  // namespace vsaopt::sto

@@ -229,6 +229,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       const sim::SimResult r =
           sim::simulate(aug[static_cast<std::size_t>(k)], z.head(carried), control, o);
       if (!r.ok) {
+        out.timed_out = r.timed_out;
         out.message = r.message;
         return out;
       }

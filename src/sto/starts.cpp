@@ -156,10 +156,15 @@ double earliest_end(const ocp::Problem& problem, double cell, bool rest) {
 }
 
 std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointModel& model,
-                               const std::vector<sim::Level>& levels, const ScanOptions& options) {
+                               const std::vector<sim::Level>& levels, const ScanOptions& options,
+                               const ocp::ProgressFn& progress) {
   const GridScan g(problem, model, options);
   const int n = g.cells(), step = g.coarse_step();
+  // Past the deadline (problem.simulation.deadline) every simulation fails at once; the scan
+  // stops and returns what it has checked.
+  const sim::Deadline& deadline = problem.simulation.deadline;
   std::vector<Start> found;
+  int arcs = 0;
   for (sim::Level first : levels) {
     Best best[3];
     for (Best& b : best) b.cell = g.h();
@@ -170,8 +175,16 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       run1[static_cast<std::size_t>(k)] = std::max(k ? run1[k - 1] : -1e300, g.excess(a1, k));
     for (int k = g.first_end(); k <= n; ++k)
       best[0].consider(first, {}, k * g.h(), g.q_dot(a1, k), run1[static_cast<std::size_t>(k)]);
-    for (int i = 1; i < n; ++i) {
+    for (int i = 1; i < n && !deadline.passed(); ++i) {
+      if (progress) {
+        ocp::Progress p;
+        p.stage = "switching-time global phase: scanning the grid";
+        p.evaluations = arcs;
+        p.remaining_s = deadline.remaining_s();
+        progress(p);
+      }
       const Matrix a2 = g.arc(a1.row(i).transpose(), other(first), n - i);
+      ++arcs;
       if (a2.size() == 0) continue;
       double run = run1[static_cast<std::size_t>(i)];
       std::vector<double> run2(static_cast<std::size_t>(n - i) + 1, run);
@@ -182,8 +195,9 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
           best[1].consider(first, {i * g.h()}, (i + k) * g.h(), g.q_dot(a2, k), run);
       }
       if (i % step != 0) continue;
-      for (int j = i + step; j < n; j += step) {
+      for (int j = i + step; j < n && !deadline.passed(); j += step) {
         const Matrix a3 = g.arc(a2.row(j - i).transpose(), first, n - j);
+        ++arcs;
         if (a3.size() == 0) continue;
         double run3 = run2[static_cast<std::size_t>(j - i)];
         for (int k = 1; k <= n - j; ++k) {
@@ -201,7 +215,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
     for (const Best& b : best) {
       int kept = 0;
       for (const Start& s : b.feasible) {
-        if (kept == kVerifiedKept) break;
+        if (kept == kVerifiedKept || deadline.passed()) break;
         const SwitchingEvaluation e =
             evaluate_switching(model, s.switch_times, s.first, problem.motor_velocity.min,
                                problem.motor_velocity.max, s.end, g.options(), false);

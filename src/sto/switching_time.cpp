@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 
 #include "local_search.hpp"
 #include "vsaopt/pmp/certificate.hpp"
@@ -32,8 +33,16 @@ bool same_start(const Start& a, const Start& b) {
 /// The global phase's bookkeeping: every start's answer, the best so far, the runner-up.
 class GlobalPhase {
  public:
-  GlobalPhase(const ocp::Problem& p, const model::JointModel& m, const StoOptions& o)
-      : p_(p), m_(m), o_(o), per_start_(o) {
+  /// `deadline` bounds everything: the scan, every start, the re-searches of finish().
+  GlobalPhase(const ocp::Problem& p, const model::JointModel& m, const StoOptions& o,
+              const sim::Deadline& deadline)
+      : p_(bounded_by(p, deadline)), m_(m), o_(o), deadline_(deadline) {
+    o_.run.deadline = deadline;
+    o_.run.progress =
+        o.run.progress ? ocp::ProgressFn([this, user = o.run.progress](
+                                             const ocp::Progress& search) { report(user, search); })
+                       : ocp::ProgressFn();
+    per_start_ = o_;
     // A start that has not converged in this many evaluations is crawling (SLSQP along a
     // limit with t_f free took 2704 on a linear joint of the cross-check); the winner gets the
     // whole budget again in finish().
@@ -44,10 +53,15 @@ class GlobalPhase {
       levels_ = {sim::Level::lower, sim::Level::upper};
     }
     if (o.global_phase) {
-      scanned_ = scan_starts(p, m, levels_, o.scan);
-      linearized_ = linearized_pmp_start(p, m, horizon_of(p));
+      stage_ = "switching-time global phase: scanning the grid";
+      scanned_ = scan_starts(p_, m, levels_, o.scan, o_.run.progress);
+      linearized_ = linearized_pmp_start(p_, m, horizon_of(p_));
     }
   }
+  GlobalPhase(const GlobalPhase&) = delete;  // its progress callback points at it
+  GlobalPhase& operator=(const GlobalPhase&) = delete;
+
+  bool out_of_time() const { return deadline_.passed(); }
 
   /// The count below which `switches: auto` does not stop: the linearized optimum's, and 2.
   int least_count() const {
@@ -109,8 +123,11 @@ class GlobalPhase {
   bool run(int switches) {
     const double before = have_best_ ? best_.value : -1e300;
     const bool had = have_best_ && usable(best_);
+    stage_ = "switching-time global phase, " + std::to_string(switches) + " switch" +
+             (switches == 1 ? "" : "es");
     std::vector<Start> starts = starts_for(switches);
     for (std::size_t i = 0; i < starts.size(); ++i) {
+      if (out_of_time()) return false;
       const Start s = starts[i];
       Candidate c = search_from(p_, m_, s, per_start_);
       evaluations_ += c.evaluations;
@@ -126,6 +143,7 @@ class GlobalPhase {
         winner_ = s.source;
         have_best_ = true;
       }
+      if (o_.run.progress) o_.run.progress(ocp::Progress{});  // the global counts only
     }
     if (!usable(best_)) return true;  // nothing feasible yet: keep looking
     if (!had) return true;
@@ -134,13 +152,20 @@ class GlobalPhase {
 
   /// The best answer, re-simulated, with its certificate and the global phase's counts.
   ocp::Solution finish() {
-    if (!have_best_) {
+    const bool timed_out = out_of_time() || (have_best_ && best_.status == ocp::Status::time_limit);
+    if (!have_best_ || (timed_out && best_.value == -std::numeric_limits<double>::infinity())) {
       ocp::Solution none;
       none.method = o_.algorithm == Algorithm::slsqp ? "switching_time" : "nelder_mead";
       none.final_time = p_.final_time;
-      none.message = "no start to search from";
+      none.iterations = evaluations_;
+      if (timed_out) {
+        ocp::mark_time_limit(none, deadline_, done());
+      } else {
+        none.message = "no start to search from";
+      }
       return none;
     }
+    if (timed_out) return finish_out_of_time();
     if (best_.status == ocp::Status::max_iterations || !best_.message.empty()) {
       // The winner stopped short of its tolerances (budget, NLopt's roundoff limit): once more
       // from where it stopped, with a fresh quasi-Newton matrix and three starts' budget (a
@@ -166,7 +191,9 @@ class GlobalPhase {
       ++starts_;
       if (better(again, best_, tolerance())) best_ = std::move(again);
     }
+    if (out_of_time()) return finish_out_of_time();  // the re-searches used it up
     LocalResult r = sto::finish(p_, m_, best_, o_);
+    if (r.solution.status == ocp::Status::time_limit) return finish_out_of_time();
     ocp::Solution sol = std::move(r.solution);
     sol.iterations = evaluations_;
     ocp::Optimality& opt = sol.optimality;
@@ -204,18 +231,56 @@ class GlobalPhase {
   }
 
  private:
+  static ocp::Problem bounded_by(ocp::Problem p, const sim::Deadline& deadline) {
+    p.simulation.deadline = p.simulation.deadline.earlier(deadline);
+    return p;
+  }
+  std::string done() const {
+    return std::to_string(starts_) + " start(s) and " + std::to_string(evaluations_) +
+           " evaluations (" + stage_ + ")";
+  }
+
+  /// The best point so far as a `time_limit` answer: simulated once more at the problem's
+  /// tolerance within ocp::report_deadline, not certified.
+  ocp::Solution finish_out_of_time() {
+    ocp::Problem report = p_;
+    report.simulation.deadline = ocp::report_deadline(deadline_);
+    Candidate c = best_;
+    c.status = ocp::Status::time_limit;
+    LocalResult r = sto::finish(report, m_, c, o_);
+    ocp::Solution sol = std::move(r.solution);
+    sol.iterations = evaluations_;
+    sol.optimality.starts = starts_;
+    sol.optimality.winning_start = winner_;
+    ocp::mark_time_limit(sol, deadline_, done());
+    return sol;
+  }
+
+  /// Forwards one search's progress with the global phase's counts and best so far.
+  void report(const ocp::ProgressFn& user, const ocp::Progress& search) const {
+    ocp::Progress p = search;
+    p.stage = stage_;
+    p.starts_done = starts_;
+    p.evaluations = evaluations_ + search.evaluations;
+    if (have_best_ && usable(best_) && (!search.best_feasible || !(search.best > best_.value))) {
+      p.best = best_.value;
+      p.best_feasible = true;
+    }
+    p.remaining_s = deadline_.remaining_s();
+    user(p);
+  }
+
   /// A candidate keeps the limit within the search's constraint tolerance (its answer is called
   /// infeasible only beyond 10 times that, finish()).
   double tolerance() const { return o_.constraint_tolerance; }
-  bool usable(const Candidate& c) const {
-    return (c.status == ocp::Status::converged || c.status == ocp::Status::max_iterations) &&
-           c.excess <= tolerance();
-  }
+  bool usable(const Candidate& c) const { return usable_within(c, tolerance()); }
 
-  const ocp::Problem& p_;
+  const ocp::Problem p_;  ///< the problem, its simulations bounded by the deadline
   const model::JointModel& m_;
   static constexpr int kPerStartEvaluations = 300;
-  const StoOptions& o_;
+  StoOptions o_;
+  sim::Deadline deadline_;
+  std::string stage_;
   StoOptions per_start_;
   std::vector<sim::Level> levels_;
   std::vector<Start> scanned_;
@@ -232,12 +297,12 @@ class GlobalPhase {
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const model::JointModel m = problem.model();
-  GlobalPhase phase(problem, m, options);
+  GlobalPhase phase(problem, m, options, ocp::solve_deadline(problem, options.run.deadline));
   if (options.switches) {
     phase.run(*options.switches);
   } else {
     const int least = std::min(phase.least_count(), options.max_switches);
-    for (int n = 0; n <= options.max_switches; ++n)
+    for (int n = 0; n <= options.max_switches && !phase.out_of_time(); ++n)
       if (!phase.run(n) && n >= least) break;
   }
   ocp::Solution best = phase.finish();

@@ -12,6 +12,7 @@
 
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/solve/solve.hpp"
 
 namespace vsaopt::sweep {
@@ -91,6 +92,12 @@ Axis parse_axis(const std::string& spec) {
 
 std::vector<Point> expand(const std::string& problem_text, const std::string& source,
                           const std::vector<Axis>& axes) {
+  double count = 1.0;
+  for (const Axis& a : axes) count *= static_cast<double>(a.values.size());
+  if (count > kMaxPoints)
+    throw io::InputError("--set", 0, "",
+                         "the axes make " + format(count, "") + " points, over " +
+                             format(kMaxPoints, "") + ": split the sweep");
   std::vector<Point> points;
   std::vector<std::size_t> index(axes.size(), 0);
   for (;;) {
@@ -126,7 +133,7 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
 }
 
 std::vector<Row> run(const std::vector<Point>& points,
-                     const std::function<void(int, int)>& progress) {
+                     const std::function<void(int, int)>& progress, const sim::Deadline& total) {
   std::vector<Row> rows(points.size());
   std::mutex lock;
   int done = 0;
@@ -134,7 +141,14 @@ std::vector<Row> run(const std::vector<Point>& points,
     Row row;
     row.values = points[i].values;
     try {
-      row.solution = solve::solve(points[i].problem);
+      if (total.passed()) {
+        row.solution.method = std::string(ocp::to_string(points[i].problem.solver.method));
+        row.solution.final_time = points[i].problem.final_time;
+        ocp::mark_time_limit(row.solution, total, "");
+        row.solution.message = "not started: " + row.solution.message;
+      } else {
+        row.solution = solve::solve(points[i].problem, ocp::RunControl{total, {}});
+      }
     } catch (const std::exception& e) {  // a sweep records failures, it never aborts on one
       row.solution = ocp::Solution{};
       row.solution.message = e.what();

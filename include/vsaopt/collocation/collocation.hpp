@@ -26,6 +26,10 @@ struct CollocationOptions {
   /// Also simulate the returned command with the accurate integrator (objective_simulated,
   /// exact max |φ| and deflection excess).
   bool resimulate = true;
+  /// A deadline shared with other work (the problem's `solver.max_time` applies as well) and
+  /// progress reports (every IPOPT iteration). Past the deadline the last converged NLP, or else
+  /// IPOPT's current iterate, is returned with status `time_limit`.
+  ocp::RunControl run;
 };
 
 /// The command as Hermite–Simpson sees it, from a collocation solution's trajectory: on each

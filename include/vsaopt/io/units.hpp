@@ -11,7 +11,7 @@ namespace vsaopt::io {
 enum class Dimension {
   angle,             ///< rad (also deg, mrad)
   angular_velocity,  ///< rad/s (also deg/s, rpm)
-  time,              ///< s (also ms)
+  time,              ///< s (also ms, min)
   plain,             ///< no unit accepted
 };
 

@@ -27,6 +27,13 @@ struct SolverSettings {
   std::optional<int> intervals;    ///< of the first, uniform mesh
   std::optional<int> refinements;  ///< rounds of mesh refinement near switches
   bool verbose = false;            ///< let the NLP solver print its iteration log
+  /// The wall-clock budget of one solve [s], every method and loop included (issue 20): a run
+  /// that reaches it returns status `time_limit` with the best point found so far.
+  double max_time = kDefaultMaxTime;
+
+  static constexpr double kDefaultMaxTime = 60.0;
+  /// The largest budget a file may ask for (11.6 days): a budget must be finite.
+  static constexpr double kLongestMaxTime = 1e6;
 };
 
 struct Problem {

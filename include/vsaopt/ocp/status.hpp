@@ -13,10 +13,13 @@ enum class Status {
   /// A local method met its tolerances, but the optimality certificate found the necessary
   /// conditions violated (Solution::optimality says where): a better command exists.
   suboptimal,
-  max_iterations,  ///< stopped by an iteration or time limit
-  infeasible,      ///< no admissible solution was found (e.g. a violated deflection limit)
-  singular,        ///< a singular arc: the switching function vanishes on an interval
-  failed,          ///< numerical failure; the message says why
+  max_iterations,  ///< stopped by an iteration limit
+  /// Stopped by the wall-clock budget (`solver.max_time`) with the best point found so far,
+  /// which may not keep the limit (the message says which).
+  time_limit,
+  infeasible,  ///< no admissible solution was found (e.g. a violated deflection limit)
+  singular,    ///< a singular arc: the switching function vanishes on an interval
+  failed,      ///< numerical failure; the message says why
 };
 
 std::string_view to_string(Status status);

@@ -10,6 +10,7 @@
 
 #include "vsaopt/model/dynamics.hpp"
 #include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/sim/deadline.hpp"
 #include "vsaopt/sim/trajectory.hpp"
 
 namespace vsaopt::sim {
@@ -53,6 +54,8 @@ struct SimOptions {
   int error_controlled_states = 0;
   WatchFunction watch;    ///< optional
   Quadrature quadrature;  ///< optional
+  /// The run stops (ok = false, timed_out) once this passes: the solve's budget (issue 20).
+  Deadline deadline;
 };
 
 /// A located zero of an event or watch function.
@@ -65,7 +68,8 @@ struct Crossing {
 
 struct SimResult {
   bool ok = false;
-  std::string message;  ///< why it failed; empty when ok
+  bool timed_out = false;  ///< stopped by SimOptions::deadline (then ok = false)
+  std::string message;     ///< why it failed; empty when ok
   Method method_used = Method::automatic;
   Trajectory trajectory;         ///< on the uniform grid
   Vector x_final;                ///< x(t_f), exactly at t_f (not interpolated)
@@ -82,7 +86,8 @@ struct SimResult {
 Method fastest_adaptive_method(const model::Dynamics& model, double t_f);
 
 /// Simulates ẋ = f(x, u(t)) from x(0) = x0 over [0, t_f] of `control`. Never throws for a
-/// failed integration: the result says why (NaN state, too many steps, chattering events).
+/// failed integration: the result says why (NaN state, too many steps, chattering events, the
+/// deadline passed).
 /// Throws std::invalid_argument for inconsistent arguments (dimensions, exact on a nonlinear
 /// model, a quadrature with exact propagation).
 SimResult simulate(const model::Dynamics& model, const Vector& x0, const ControlSchedule& control,

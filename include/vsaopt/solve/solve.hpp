@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/ocp/solution.hpp"
 
 namespace vsaopt::solve {
@@ -30,6 +31,8 @@ std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std
 /// switching-time global phase, and collocation too where no bang-bang command keeps the limit
 /// or the certificate finds the maximum principle violated; it returns the better command
 /// (a collocation answer with q̇(t_f) its simulated value) and says so in the message.
-ocp::Solution solve(const ocp::Problem& problem);
+/// Everything shares one budget: `solver.max_time` from the call, or `run.deadline` if earlier
+/// (status `time_limit` with the best point so far); `run.progress` hears how it goes.
+ocp::Solution solve(const ocp::Problem& problem, const ocp::RunControl& run = {});
 
 }  // namespace vsaopt::solve

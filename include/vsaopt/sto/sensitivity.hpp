@@ -25,6 +25,7 @@ struct ArcPeak {
 
 struct SwitchingEvaluation {
   bool ok = false;
+  bool timed_out = false;  ///< a simulation stopped at SimOptions::deadline
   std::string message;
   double q_dot = 0.0;          ///< q̇(t_f) [rad/s]
   Vector gradient;             ///< ∂q̇(t_f)/∂τ_j

@@ -10,6 +10,7 @@
 
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/run_control.hpp"
 
 namespace vsaopt::sto {
 
@@ -49,9 +50,11 @@ double earliest_end(const ocp::Problem& problem, double cell, bool rest);
 /// the fine grid that earliest_end allows, judged on the grid's samples (deflection limit
 /// included, up to what lies between samples). Returns, per switch count and first level, the
 /// best grid command that keeps the limit (or, if none does, the least violating one), ranked
-/// best first. Simulations that fail are skipped.
+/// best first. Simulations that fail are skipped; once problem.simulation.deadline passes the
+/// scan returns what it has. `progress`, if given, hears of every row of the grid.
 std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointModel& model,
-                               const std::vector<sim::Level>& levels, const ScanOptions& options);
+                               const std::vector<sim::Level>& levels, const ScanOptions& options,
+                               const ocp::ProgressFn& progress = {});
 
 /// The exact optimum (Pontryagin) of the joint linearized at rest at its preset stiffness, for
 /// a command ending at `end`: its switch times and first level. nullopt if the switching

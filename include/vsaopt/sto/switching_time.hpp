@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/ocp/solution.hpp"
 #include "vsaopt/sto/starts.hpp"
 
@@ -49,15 +50,18 @@ struct StoOptions {
   /// evaluations (docs/theory.md §7, "Search tolerance and optimality").
   double search_rel_tol = 1e-9;
   int max_evaluations = 3000;
-  double max_time_s = 30.0;
+  /// A deadline shared with other work (the problem's `solver.max_time` applies as well) and
+  /// progress reports (after every evaluation; the receiver throttles).
+  ocp::RunControl run;
 };
 
 /// Maximizes q̇(t_f) over the switch times and the first level of a bang-bang command between the
 /// motor velocity bounds (and over a rest at u = 0 first, where 0 is admissible and t_f fixed;
 /// over t_f where it is free). Status `converged` (the best local optimum of the starts),
 /// `suboptimal` (its certificate found the maximum principle violated: Solution::optimality),
-/// `infeasible` (no start kept the deflection limit within the tolerance), `max_iterations`, or
-/// `failed`. `iterations` counts model evaluations over all starts.
+/// `infeasible` (no start kept the deflection limit within the tolerance), `max_iterations`,
+/// `time_limit` (the budget ran out: the best point so far, uncertified) or `failed`.
+/// `iterations` counts model evaluations over all starts.
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options = {});
 
 }  // namespace vsaopt::sto

@@ -9,6 +9,7 @@
 
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sim/deadline.hpp"
 
 namespace vsaopt::sweep {
 
@@ -29,8 +30,12 @@ struct Point {
   ocp::Problem problem;
 };
 
+/// Most points one sweep may have: each is parsed and kept in memory before any solve.
+inline constexpr double kMaxPoints = 1e6;
+
 /// Every combination of the axes' values applied to the problem text; each point is parsed and
-/// validated here, so a bad value stops the sweep before any solve (io::InputError).
+/// validated here, so a bad value stops the sweep before any solve (io::InputError), as do more
+/// than kMaxPoints points.
 std::vector<Point> expand(const std::string& problem_text, const std::string& source,
                           const std::vector<Axis>& axes);
 
@@ -42,8 +47,12 @@ struct Row {
 
 /// Solves every point in parallel (TBB); `progress(done, total)` is called from worker threads
 /// under a lock. Never throws for a failing point: its row carries the status and message.
+/// Each point has its own budget (`solver.max_time` from its start); `total` bounds the sweep:
+/// points still running then stop with `time_limit`, points not started are rows with status
+/// `time_limit` and "not started".
 std::vector<Row> run(const std::vector<Point>& points,
-                     const std::function<void(int, int)>& progress = {});
+                     const std::function<void(int, int)>& progress = {},
+                     const sim::Deadline& total = {});
 
 /// The rows as CSV: the swept keys, then status, method, objective [rad/s], objective_deg_s,
 /// speed_gain, final_time [s], switches, switch_times [s, space-separated],
