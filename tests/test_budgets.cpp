@@ -193,7 +193,10 @@ TEST(Budgets, HorizonsBeyondTenThousandPeriodsAreBadInputAndBelowAreNot) {
 }
 
 TEST(Budgets, TheDefaultBudgetIsSixtySecondsAndFilesCanSetIt) {
-  EXPECT_EQ(example("qa_joint").solver.max_time, 60.0);
+  EXPECT_EQ(example("qa_joint").solver.max_time, ocp::SolverSettings::kDefaultMaxTime);
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_EQ(ocp::SolverSettings::kDefaultMaxTime, 60.0);
+#endif
   const ocp::Problem p = io::parse_problem(
       "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 1}\nhorizon: {final_time: 0.5}\n"
       "solver: {max_time: 2 min}\n",

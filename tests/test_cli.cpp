@@ -4,6 +4,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -201,6 +202,7 @@ TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
   for (std::string line; std::getline(csv, line);) ++lines;
   EXPECT_EQ(lines, 1 + 6);
   EXPECT_NE(r.err.find("6/6 points"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("points/s, about 0 s left"), std::string::npos) << r.err;  // issue 19.8
   const fs::path bad_dir = fs::path(::testing::TempDir()) / "vsaopt_cli_sweep_bad";
   fs::remove_all(bad_dir);
   const CliRun bad =
@@ -210,6 +212,68 @@ TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(fs::exists(bad_dir));
+}
+
+// Issue 19, item 3: a bad --out is found before the work (case H takes 8 s by collocation).
+TEST(Cli, AnUnwritableOutIsFoundBeforeTheWork) {
+  const fs::path blocker = fs::path(::testing::TempDir()) / "cli_not_a_folder";
+  { std::ofstream(blocker) << "x"; }
+  const std::string out = (blocker / "sub").string();
+  for (const std::string& command :
+       {"solve " + kExamples + "case_h.yaml --out " + out,
+        "sweep " + kExamples + "case_h.yaml --set control.motor_velocity=1,2 --out " + out,
+        "reproduce --out " + out}) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const CliRun r = run(command);
+    const double took =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_EQ(r.status, 1) << command << ": " << r.err;
+    EXPECT_NE(r.err.find("cannot create the output folder"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("is not a folder"), std::string::npos) << r.err;
+    // Before: 8 s (solve), 14 s (sweep), 30 s (reproduce) of work, then the error.
+    EXPECT_LT(took, 5.0) << command;
+  }
+}
+
+// Issue 19, item 4: --set and --method on solve, validated like the file.
+TEST(Cli, SolveTakesSetAndMethodOverTheFile) {
+  const CliRun r = run("solve " + kExamples +
+                       "case_a.yaml --json --set horizon.final_time=0.6 --set "
+                       "control.motor_velocity=2 --method switching_time");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["method"], "switching_time");
+  EXPECT_DOUBLE_EQ(j["final_time"].get<double>(), 0.6);
+  EXPECT_DOUBLE_EQ(j["motor_velocity"][1].get<double>(), 2.0);
+
+  const CliRun bad_value = run("solve " + kExamples + "case_a.yaml --set horizon.final_time=-1");
+  EXPECT_EQ(bad_value.status, 2);
+  EXPECT_NE(bad_value.err.find("horizon.final_time: expected a positive number"), std::string::npos)
+      << bad_value.err;
+  const CliRun bad_method = run("solve " + kExamples + "case_a.yaml --method magic");
+  EXPECT_EQ(bad_method.status, 2);
+  EXPECT_NE(bad_method.err.find("solver.method: expected one of auto | pmp"), std::string::npos)
+      << bad_method.err;
+  const CliRun a_list = run("solve " + kExamples + "case_a.yaml --set horizon.final_time=1,2");
+  EXPECT_EQ(a_list.status, 2);
+  EXPECT_NE(a_list.err.find("one value per key"), std::string::npos) << a_list.err;
+}
+
+// Issue 19, item 6: - reads standard input for check, simulate and solve.
+TEST(Cli, DashReadsTheProblemFromStandardInput) {
+  const std::string file = kExamples + "case_a.yaml";
+  const CliRun checked = run("check -", file);
+  ASSERT_EQ(checked.status, 0) << checked.err;
+  EXPECT_NE(checked.out.find("case-a (<stdin>)"), std::string::npos) << checked.out;
+  const CliRun solved = run("solve - --json", file);
+  ASSERT_EQ(solved.status, 0) << solved.err;
+  EXPECT_EQ(nlohmann::json::parse(solved.out)["status"], "optimal");
+  const CliRun simulated = run("simulate - --switch-times resonant --json", file);
+  ASSERT_EQ(simulated.status, 0) << simulated.err;
+  const CliRun bad = run(
+      "check -", std::string(VSAOPT_SOURCE_DIR) + "/tests/bad_inputs/19_negative_final_time.yaml");
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err.rfind("vsaopt: <stdin>:11: horizon.final_time:", 0), 0u) << bad.err;
 }
 
 TEST(Cli, SolveWithAMethodThatCannotTakeTheProblemSaysWhy) {

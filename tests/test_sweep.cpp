@@ -23,8 +23,8 @@ TEST(Sweep, ListsAndRangesKeepTheirUnits) {
 }
 
 TEST(Sweep, BadSpecificationsAreInputErrors) {
-  for (const char* bad :
-       {"no_equals", "=1,2", "k=", "k=a,b", "k=1:2", "k=2:1:0.5", "k=1:2:0", "k=1deg:2rad:1deg"})
+  for (const char* bad : {"no_equals", "=1,2", "k=", "k=a:b:c", "k=1,,2", "k=1:2", "k=2:1:0.5",
+                          "k=1:2:0", "k=1deg:2rad:1deg"})
     EXPECT_THROW(parse_axis(bad), io::InputError) << bad;
 }
 
@@ -73,6 +73,29 @@ TEST(Sweep, ParallelRunsMatchOneByOne) {
     const auto alone = run({points[i]});
     EXPECT_EQ(alone[0].solution.objective, together[i].solution.objective) << i;
   }
+}
+
+// Issue 19, item 5: words can be swept (methods, levels, model names), and the CSV records them.
+TEST(Sweep, WordsAreSweptAsTheyAreWritten) {
+  const Axis a = parse_axis("solver.method=auto, collocation");
+  EXPECT_EQ(a.values, (std::vector<std::string>{"auto", "collocation"}));
+  const auto points = expand(kQaThrow, "qa.yaml", {a});
+  ASSERT_EQ(points.size(), 2u);
+  EXPECT_EQ(points[0].problem.solver.method, ocp::SolverMethod::automatic);
+  EXPECT_EQ(points[1].problem.solver.method, ocp::SolverMethod::collocation);
+  try {
+    expand(kQaThrow, "qa.yaml", {parse_axis("solver.method=auto,magic")});
+    ADD_FAILURE() << "accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("solver.method: expected one of"), std::string::npos)
+        << e.what();
+  }
+  std::vector<Row> rows(2);
+  rows[0].values = points[0].values;
+  rows[1].values = points[1].values;
+  const std::string csv = to_csv({a}, rows);
+  EXPECT_NE(csv.find("\nauto,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\ncollocation,"), std::string::npos) << csv;
 }
 
 }  // namespace

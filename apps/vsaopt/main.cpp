@@ -49,11 +49,37 @@ void add_max_time_flag(CLI::App* cmd, std::string& max_time, const char* what) {
   cmd->add_option("--max-time", max_time, what)->type_name("T");
 }
 
-/// The problem in `file` with `--max-time` applied (if given).
-ocp::Problem load_with_budget(const std::string& file, const std::string& max_time) {
-  ocp::Problem problem = io::load_problem(file);
+/// The problem in `file` (`-`: standard input) with `--set KEY=VALUE` settings (validated by the
+/// loader like the file) and `--max-time` applied.
+ocp::Problem load_with_flags(
+    const std::string& file, const std::string& max_time,
+    const std::vector<std::pair<std::string, std::string>>& settings = {}) {
+  const std::string text = io::read_problem_text(file);
+  const std::string source = io::source_name(file);
+  ocp::Problem problem = io::parse_problem(text, source);  // the file itself must be valid
+  if (!settings.empty()) problem = sweep::with_settings(text, source, settings);
   if (!max_time.empty()) problem.solver.max_time = cli::parse_max_time(max_time);
   return problem;
+}
+
+/// `--set KEY=VALUE` (one value each) and `--method NAME` as settings for load_with_flags.
+std::vector<std::pair<std::string, std::string>> solve_settings(
+    const std::vector<std::string>& sets, const std::string& method) {
+  std::vector<std::pair<std::string, std::string>> settings;
+  for (const std::string& spec : sets) {
+    const sweep::Axis a = sweep::parse_axis(spec);
+    if (a.values.size() != 1)
+      throw io::InputError("--set", 0, "",
+                           "'" + spec + "': solve takes one value per key (sweep takes lists)");
+    settings.emplace_back(a.key, a.values.front());
+  }
+  if (!method.empty()) settings.emplace_back("solver.method", method);
+  return settings;
+}
+
+/// An unwritable --out is found before the work, not after it.
+void check_out(const std::string& dir) {
+  if (!dir.empty()) io::check_output_folder(dir);
 }
 
 void add_output_flags(CLI::App* cmd, OutputFlags& flags) {
@@ -112,7 +138,8 @@ struct SimulateFlags {
 
 int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out,
                  const std::string& max_time) {
-  const ocp::Problem problem = load_with_budget(file, max_time);
+  const ocp::Problem problem = load_with_flags(file, max_time);
+  check_out(out.out_dir);
   const model::JointModel model = problem.model();
   const double t_f = problem.final_time;
 
@@ -180,8 +207,10 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   return emit(problem, model, sol, out);
 }
 
-int run_solve(const std::string& file, const OutputFlags& out, const std::string& max_time) {
-  const ocp::Problem problem = load_with_budget(file, max_time);
+int run_solve(const std::string& file, const OutputFlags& out, const std::string& max_time,
+              const std::vector<std::pair<std::string, std::string>>& settings) {
+  const ocp::Problem problem = load_with_flags(file, max_time, settings);
+  check_out(out.out_dir);
   std::string why;
   const std::optional<ocp::SolverMethod> method = solve::resolve_method(problem, why);
   if (!method) {
@@ -202,16 +231,17 @@ int run_solve(const std::string& file, const OutputFlags& out, const std::string
 int run_sweep(const std::string& file, const std::vector<std::string>& sets,
               const std::string& out_dir, const std::string& max_time,
               const std::string& max_total_time) {
-  const ocp::Problem base = load_with_budget(file, max_time);  // the file itself must be valid
+  const ocp::Problem base = load_with_flags(file, max_time);  // the file itself must be valid
+  check_out(out_dir);
   sim::Deadline sweep_deadline;
   if (!max_total_time.empty())
     sweep_deadline = sim::Deadline::after(cli::parse_max_time(max_total_time, "--max-total-time"));
   std::vector<sweep::Axis> axes;
   for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  std::vector<sweep::Point> points = sweep::expand(text.str(), file, axes);
+  const std::string text = file == "-" ? std::string() : io::read_problem_text(file);
+  if (file == "-")
+    throw io::InputError("-", 0, "", "a sweep reads its problem from a file, not standard input");
+  std::vector<sweep::Point> points = sweep::expand(text, file, axes);
   if (!max_time.empty())
     for (sweep::Point& p : points) p.problem.solver.max_time = base.solver.max_time;
   std::cerr << "vsaopt sweep: " << points.size() << " points of " << base.source << '\n';
@@ -225,7 +255,10 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
         const double s =
             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
         if (done * 10 >= next_report * total || done == total || s - last_line >= 5.0) {
-          std::fprintf(stderr, "vsaopt sweep: %d/%d points, %.1f s\n", done, total, s);
+          const double rate = done / std::max(s, 1e-9);
+          std::fprintf(stderr,
+                       "vsaopt sweep: %d/%d points, %.1f s, %.3g points/s, about %.0f s left\n",
+                       done, total, s, rate, (total - done) / rate);
           last_line = s;
           while (next_report * total <= done * 10) ++next_report;
         }
@@ -254,7 +287,7 @@ int run_sweep(const std::string& file, const std::vector<std::string>& sets,
 
 int run_window(const std::string& file, const std::string& from, const std::string& to,
                const std::string& resolution, bool json, const std::string& max_time) {
-  const ocp::Problem problem = load_with_budget(file, max_time);
+  const ocp::Problem problem = load_with_flags(file, max_time);
   auto velocity = [](const std::string& flag, const std::string& text) {
     const auto v = io::parse_quantity(text, io::Dimension::angular_velocity);
     if (!v || !(*v > 0.0))
@@ -305,6 +338,7 @@ int run_figure(const std::string& name, const std::string& out_dir) {
     throw io::InputError("figure", 0, "",
                          "no data for figure " + name + " yet; available: " + list);
   }
+  check_out(out_dir);
   std::cerr << "vsaopt figure: computing Fig. " << name << " ...\n";
   const repro::FigureData f = repro::figure(name);
   io::write_files_atomically(out_dir, {{f.file_name, f.to_csv()}});
@@ -325,11 +359,11 @@ int main(int argc, char** argv) {
   SimulateFlags sim_flags;
 
   CLI::App* check = app.add_subcommand("check", "Validate a problem file and print it with units");
-  check->add_option("FILE", file, "Problem file (YAML)")->required();
+  check->add_option("FILE", file, "Problem file (YAML; - reads standard input)")->required();
 
   CLI::App* simulate =
       app.add_subcommand("simulate", "Simulate a bang-bang motor command and report q_dot(t_f)");
-  simulate->add_option("FILE", file, "Problem file (YAML)")->required();
+  simulate->add_option("FILE", file, "Problem file (YAML; - reads standard input)")->required();
   simulate
       ->add_option("--switch-times", sim_flags.switch_times,
                    "Switch times, e.g. 0.1,0.25 or 100ms,250ms; 'resonant' for eq. (10)")
@@ -348,8 +382,16 @@ int main(int argc, char** argv) {
                     "Budget of the simulation (default: solver.max_time, 60 s)");
 
   CLI::App* solve = app.add_subcommand("solve", "Solve the problem with solver.method");
-  solve->add_option("FILE", file, "Problem file (YAML)")->required();
+  solve->add_option("FILE", file, "Problem file (YAML; - reads standard input)")->required();
   add_output_flags(solve, out);
+  std::vector<std::string> solve_sets;
+  std::string solve_method;
+  solve
+      ->add_option("--set", solve_sets,
+                   "KEY=VALUE: set a key of the file, e.g. horizon.final_time=0.4 (as sweep's)")
+      ->type_name("KEY=VALUE");
+  solve->add_option("--method", solve_method, "Solver, over solver.method (auto, pmp, ...)")
+      ->type_name("NAME");
   add_max_time_flag(solve, max_time,
                     "Wall-clock budget of the solve, e.g. 30s or 2min (default: solver.max_time, "
                     "60 s); past it: status time_limit with the best point so far");
@@ -423,7 +465,8 @@ int main(int argc, char** argv) {
   try {
     if (check->parsed()) return run_check(file);
     if (simulate->parsed()) return run_simulate(file, sim_flags, out, max_time);
-    if (solve->parsed()) return run_solve(file, out, max_time);
+    if (solve->parsed())
+      return run_solve(file, out, max_time, solve_settings(solve_sets, solve_method));
     if (figure->parsed()) return run_figure(figure_name, figure_out);
     if (reproduce->parsed()) return cli::run_reproduce(reproduce_out);
     if (plot->parsed()) return cli::run_plot(plot_dir);

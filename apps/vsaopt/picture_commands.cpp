@@ -28,6 +28,7 @@ std::string utc_now() {
 }  // namespace
 
 int run_reproduce(const std::string& out_dir) {
+  io::check_output_folder(out_dir);  // before the 30 s of work, not after
   const auto t0 = std::chrono::steady_clock::now();
   const repro::PaperRun run = repro::run_paper(
       [](const std::string& line) { std::cerr << "vsaopt reproduce " << line << " ...\n"; });

@@ -41,4 +41,20 @@ void write_files_atomically(const std::string& dir,
   }
 }
 
+void check_output_folder(const std::string& dir) {
+  std::error_code ec;
+  fs::path existing = fs::absolute(fs::path(dir), ec);
+  if (ec) throw std::runtime_error(dir + ": cannot create the output folder: " + ec.message());
+  // The folder itself, or the nearest ancestor that exists: where create_directories would start.
+  while (!fs::exists(existing, ec) && existing.has_parent_path() &&
+         existing.parent_path() != existing)
+    existing = existing.parent_path();
+  if (!fs::is_directory(existing, ec))
+    throw std::runtime_error(dir + ": cannot create the output folder: " + existing.string() +
+                             " is not a folder");
+  if (::access(existing.c_str(), W_OK | X_OK) != 0)
+    throw std::runtime_error(dir + ": cannot create the output folder: " + existing.string() +
+                             " is not writable");
+}
+
 }  // namespace vsaopt::io

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iostream>
 #include <numbers>
 #include <sstream>
 
@@ -356,19 +357,33 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   return p;
 }
 
-ocp::Problem load_problem(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, 0, "", "cannot open the file for reading");
+std::string read_problem_text(const std::string& path) {
+  const bool from_stdin = path == "-";
+  std::ifstream file;
+  if (!from_stdin) {
+    file.open(path, std::ios::binary);
+    if (!file) throw InputError(path, 0, "", "cannot open the file for reading");
+  }
+  std::istream& in = from_stdin ? std::cin : file;
+  const std::string source = from_stdin ? std::string(kStdinSource) : path;
   std::string text;
   char buffer[4096];
   while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
     text.append(buffer, static_cast<std::size_t>(in.gcount()));
     if (text.size() > kMaxProblemFileBytes)
-      throw InputError(path, 0, "",
+      throw InputError(source, 0, "",
                        "file is larger than " + std::to_string(kMaxProblemFileBytes) +
                            " bytes; a problem file is a few hundred bytes");
   }
-  return parse_problem(text, path);
+  return text;
+}
+
+std::string source_name(const std::string& path) {
+  return path == "-" ? std::string(kStdinSource) : path;
+}
+
+ocp::Problem load_problem(const std::string& path) {
+  return parse_problem(read_problem_text(path), source_name(path));
 }
 
 }  // namespace vsaopt::io

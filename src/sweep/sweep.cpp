@@ -3,11 +3,13 @@
 #include <tbb/parallel_for.h>
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "vsaopt/io/input_error.hpp"
@@ -24,14 +26,22 @@ std::string trim(std::string s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
-/// "65deg/s" → (65, "deg/s"); fails unless the text starts with a finite number.
-std::pair<double, std::string> split_number(const std::string& spec, const std::string& item) {
+/// "65deg/s" → (65, "deg/s"); nullopt unless the text starts with a finite number.
+std::optional<std::pair<double, std::string>> number_and_unit(const std::string& item) {
   const std::string t = trim(item);
   char* end = nullptr;
   const double v = std::strtod(t.c_str(), &end);
-  if (end == t.c_str() || !std::isfinite(v))
-    throw io::InputError("--set", 0, "", "'" + spec + "': expected numbers, got '" + t + "'");
-  return {v, trim(std::string(end))};
+  if (end == t.c_str() || !std::isfinite(v)) return std::nullopt;
+  return std::pair{v, trim(std::string(end))};
+}
+
+/// The same, failing for anything else (the ends and step of a range).
+std::pair<double, std::string> split_number(const std::string& spec, const std::string& item) {
+  const auto n = number_and_unit(item);
+  if (!n)
+    throw io::InputError("--set", 0, "",
+                         "'" + spec + "': a range takes numbers, got '" + trim(item) + "'");
+  return *n;
 }
 
 std::string format(double v, const std::string& unit) {
@@ -79,6 +89,18 @@ Axis parse_axis(const std::string& spec) {
     return axis;
   }
   const auto items = split(values, ',');
+  // Words (a method, a first level, a model or preset name) are kept as they are: the loader
+  // checks them like any value of the file.
+  const bool words = std::any_of(items.begin(), items.end(),
+                                 [](const std::string& i) { return !number_and_unit(i); });
+  if (words) {
+    for (const std::string& item : items) {
+      if (trim(item).empty())
+        throw io::InputError("--set", 0, "", "'" + spec + "': an empty value in the list");
+      axis.values.push_back(trim(item));
+    }
+    return axis;
+  }
   std::vector<std::pair<double, std::string>> parsed;
   for (const std::string& item : items) parsed.push_back(split_number(spec, item));
   // "3,6,9deg": a unit on the last item only applies to all.
@@ -88,6 +110,28 @@ Axis parse_axis(const std::string& spec) {
     only_last = only_last && parsed[i].second.empty();
   for (const auto& [v, u] : parsed) axis.values.push_back(format(v, only_last ? last_unit : u));
   return axis;
+}
+
+ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
+                           const std::vector<std::pair<std::string, std::string>>& settings) {
+  YAML::Node root = YAML::Load(problem_text);
+  std::string label;
+  for (const auto& [key, value] : settings) {
+    YAML::Node node = root;
+    for (const std::string& part : split(key, '.')) {
+      if (!node.IsMap() && node.IsDefined() && !node.IsNull())
+        throw io::InputError(source, 0, key, "--set names a key inside a value that is not a map");
+      YAML::Node child = node[part];
+      node.reset(child);
+    }
+    node = value;
+    label += (label.empty() ? "" : ", ") + key + "=" + value;
+  }
+  YAML::Emitter out;
+  out << root;
+  ocp::Problem p = io::parse_problem(out.c_str(), source + " [" + label + "]");
+  p.source = source;
+  return p;
 }
 
 std::vector<Point> expand(const std::string& problem_text, const std::string& source,
@@ -101,26 +145,13 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
   std::vector<Point> points;
   std::vector<std::size_t> index(axes.size(), 0);
   for (;;) {
-    YAML::Node root = YAML::Load(problem_text);
     Point point;
-    std::string label;
+    std::vector<std::pair<std::string, std::string>> settings;
     for (std::size_t a = 0; a < axes.size(); ++a) {
-      YAML::Node node = root;
-      for (const std::string& part : split(axes[a].key, '.')) {
-        if (!node.IsMap() && node.IsDefined() && !node.IsNull())
-          throw io::InputError(source, 0, axes[a].key,
-                               "--set names a key inside a value that is not a map");
-        YAML::Node child = node[part];
-        node.reset(child);
-      }
-      node = axes[a].values[index[a]];
+      settings.emplace_back(axes[a].key, axes[a].values[index[a]]);
       point.values.push_back(axes[a].values[index[a]]);
-      label += (label.empty() ? "" : ", ") + axes[a].key + "=" + axes[a].values[index[a]];
     }
-    YAML::Emitter out;
-    out << root;
-    point.problem = io::parse_problem(out.c_str(), source + " [" + label + "]");
-    point.problem.source = source;
+    point.problem = with_settings(problem_text, source, settings);
     points.push_back(std::move(point));
     std::size_t a = 0;  // odometer over the axes, last axis fastest
     for (a = axes.size(); a-- > 0;) {

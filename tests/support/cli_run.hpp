@@ -17,12 +17,14 @@ struct CliRun {
   std::string err;
 };
 
-inline CliRun run(const std::string& args) {
+/// Runs `vsaopt ARGS` with standard input from `stdin_file`.
+inline CliRun run(const std::string& args, const std::string& stdin_file = "/dev/null") {
   // One stderr file per test: ctest runs the tests of this file in parallel processes.
   const std::string err_file = ::testing::TempDir() + "/vsaopt_cli_stderr_" +
                                ::testing::UnitTest::GetInstance()->current_test_info()->name() +
                                ".txt";
-  const std::string cmd = std::string(VSAOPT_CLI) + " " + args + " 2>" + err_file + " </dev/null";
+  const std::string cmd =
+      std::string(VSAOPT_CLI) + " " + args + " 2>" + err_file + " <" + stdin_file;
   CliRun r;
   FILE* pipe = popen(cmd.c_str(), "r");
   char buf[4096];

@@ -15,4 +15,9 @@ namespace vsaopt::io {
 void write_files_atomically(const std::string& dir,
                             const std::vector<std::pair<std::string, std::string>>& files);
 
+/// Throws std::runtime_error (the message write_files_atomically would give) unless `dir` is a
+/// writable folder or could be created as one: checked before a long run so that a bad `--out`
+/// is found before the work, not after. Creates nothing.
+void check_output_folder(const std::string& dir);
+
 }  // namespace vsaopt::io

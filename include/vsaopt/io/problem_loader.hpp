@@ -17,9 +17,19 @@ inline constexpr std::size_t kMaxProblemFileBytes = 1 << 20;
 /// on deep nesting, so deeper files are rejected before it sees them.
 inline constexpr int kMaxNestingDepth = 64;
 
-/// Reads and validates a problem file. Throws InputError (one line naming the file, the line,
-/// the key path and what was expected) for anything that is not a valid problem.
+/// What messages call standard input.
+inline constexpr const char* kStdinSource = "<stdin>";
+
+/// Reads and validates a problem file (`-`: standard input). Throws InputError (one line naming
+/// the file, the line, the key path and what was expected) for anything that is not a valid
+/// problem.
 ocp::Problem load_problem(const std::string& path);
+
+/// The text of a problem file (`-`: standard input, read once), at most kMaxProblemFileBytes;
+/// throws InputError if it cannot be read or is larger.
+std::string read_problem_text(const std::string& path);
+/// The name messages use for `path`: the path, or kStdinSource for `-`.
+std::string source_name(const std::string& path);
 
 /// The same for text already in memory; `source` names it in messages.
 ocp::Problem parse_problem(const std::string& text, const std::string& source);

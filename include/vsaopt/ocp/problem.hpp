@@ -31,7 +31,13 @@ struct SolverSettings {
   /// that reaches it returns status `time_limit` with the best point found so far.
   double max_time = kDefaultMaxTime;
 
+#if defined(__SANITIZE_ADDRESS__)
+  /// A sanitizer build does the same work ~20 times slower (docs/reliability.md, "Budgets"):
+  /// its default budget is as much longer, so that what fits in 60 s in release fits there.
+  static constexpr double kDefaultMaxTime = 20 * 60.0;
+#else
   static constexpr double kDefaultMaxTime = 60.0;
+#endif
   /// The largest budget a file may ask for (11.6 days): a budget must be finite.
   static constexpr double kLongestMaxTime = 1e6;
 };

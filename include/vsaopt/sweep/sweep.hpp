@@ -5,6 +5,7 @@
 
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vsaopt/ocp/problem.hpp"
@@ -22,8 +23,14 @@ struct Axis {
 
 /// Parses "KEY=VALUES". VALUES is a list "3,6,9deg" or a range "20deg/s:140deg/s:5deg/s"
 /// (start:stop:step, stop included when it falls on the grid); a unit written only on the last
-/// list item applies to every item. Throws io::InputError naming "--set" for anything else.
+/// list item applies to every item. A list with a word in it ("auto,collocation") is kept as
+/// written, for the loader to check. Throws io::InputError naming "--set" for anything else.
 Axis parse_axis(const std::string& spec);
+
+/// The problem text with each (key path, value) set, parsed and validated by the loader: one
+/// sweep point, or `vsaopt solve --set`. Messages name `source` and the settings.
+ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
+                           const std::vector<std::pair<std::string, std::string>>& settings);
 
 struct Point {
   std::vector<std::string> values;  ///< one per axis
