@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "support/cli_run.hpp"
@@ -76,6 +77,8 @@ TEST(Budgets, TheGlobalPhaseReturnsItsBestCommandSoFar) {
   EXPECT_LT(seconds_since(t0), bound_for(0.06));
   if (s.status != ocp::Status::time_limit) GTEST_SKIP() << "this machine finished in 0.06 s";
   if (!std::isfinite(s.objective)) GTEST_SKIP() << "no start finished in 0.06 s: " << s.message;
+  if (s.message.find("not re-simulated") != std::string::npos)
+    GTEST_SKIP() << "the report ran out of time too: " << s.message;
   expect_a_real_command(p, s);
   EXPECT_LE(s.deflection_excess, 1e-8);
   EXPECT_NE(s.message.find("keeps the deflection limit"), std::string::npos) << s.message;
@@ -105,11 +108,11 @@ TEST(Budgets, CollocationStopsAtTheBudget) {
   EXPECT_GT(s.trajectory.size(), 0) << "IPOPT's iterate is returned";
 }
 
-// A simulation of a horizon within the limit but long (6000 periods of the QA-joint) stops at
-// its deadline instead of running its 2e5 steps.
+// A long simulation stops at its deadline instead of running its steps.
 TEST(Budgets, ASimulationStopsAtItsDeadline) {
   ocp::Problem p = example("qa_joint");
-  p.final_time = 6000 * 2.0 * 3.14159265358979 / model::stiffest_natural_frequency(p.joint);
+  // 1e5 periods (the loader would refuse it; here it only has to take long: ~6e6 steps).
+  p.final_time = 1e5 * 2.0 * 3.14159265358979 / model::stiffest_natural_frequency(p.joint);
   p.simulation.max_steps = 1'000'000'000;
   p.solver.max_time = 0.2;
   const auto command = sim::bang_bang({}, sim::Level::upper, p.motor_velocity.min,
@@ -144,7 +147,7 @@ TEST(Budgets, TheVelocityWindowStopsAtTheBudget) {
 TEST(Budgets, SweepsMarkThePointsThatRanOutAndGoOn) {
   const std::string qa =
       "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
-      "horizon: {final_time: 0.5}\nsolver: {switches: 1, max_time: 0.5}\n"
+      "horizon: {final_time: 0.5}\nsolver: {switches: 1, max_time: 3}\n"
       "simulation: {samples: 11}\n";
   const auto points = sweep::expand(qa, "qa.yaml", {sweep::parse_axis("solver.switches=1,1000")});
   const auto rows = sweep::run(points);
@@ -189,7 +192,13 @@ TEST(Budgets, HorizonsBeyondTenThousandPeriodsAreBadInputAndBelowAreNot) {
       "joint: {link_inertia: 1, motor: {model: velocity_source},\n"
       "        spring: {model: linear, stiffness: 1, adjustable: {min: 1, max: 100}}}\n"
       "control: {motor_velocity: 1}\nhorizon: {final_time: 10000}\n";  // 1.6e3 / 1.6e4 periods
-  EXPECT_THROW(io::parse_problem(adjustable, "adjustable.yaml"), io::InputError);
+  try {
+    io::parse_problem(adjustable, "adjustable.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const io::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("about 1.6e+04 natural periods"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(Budgets, TheDefaultBudgetIsSixtySecondsAndFilesCanSetIt) {
@@ -218,10 +227,9 @@ TEST(Budgets, TheCliHonorsMaxTimeAndReportsProgress) {
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j.at("status"), "time_limit");
-  // Progress at most every 2 s on stderr, when a search reports (after every evaluation, here
-  // ~2 s each): one line at least in 2.5 s.
-  EXPECT_NE(r.err.find(" s: switching-time global phase, 1000 switches: "), std::string::npos)
-      << r.err;
+  // Progress at most every 2 s on stderr, when a search reports (after every grid row and
+  // evaluation, here ~2 s each): one line at least in 2.5 s.
+  EXPECT_NE(r.err.find(" s: switching-time global phase"), std::string::npos) << r.err;
 
   const testing::CliRun bad = testing::run("solve " + file + " --max-time forever");
   EXPECT_EQ(bad.status, 2);

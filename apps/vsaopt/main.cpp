@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -231,19 +232,19 @@ int run_solve(const std::string& file, const OutputFlags& out, const std::string
 int run_sweep(const std::string& file, const std::vector<std::string>& sets,
               const std::string& out_dir, const std::string& max_time,
               const std::string& max_total_time) {
-  const ocp::Problem base = load_with_flags(file, max_time);  // the file itself must be valid
-  check_out(out_dir);
-  sim::Deadline sweep_deadline;
-  if (!max_total_time.empty())
-    sweep_deadline = sim::Deadline::after(cli::parse_max_time(max_total_time, "--max-total-time"));
-  std::vector<sweep::Axis> axes;
-  for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
-  const std::string text = file == "-" ? std::string() : io::read_problem_text(file);
   if (file == "-")
     throw io::InputError("-", 0, "", "a sweep reads its problem from a file, not standard input");
-  std::vector<sweep::Point> points = sweep::expand(text, file, axes);
+  const ocp::Problem base = load_with_flags(file, max_time);  // the file itself must be valid
+  const double total_budget = max_total_time.empty()
+                                  ? std::numeric_limits<double>::infinity()
+                                  : cli::parse_max_time(max_total_time, "--max-total-time");
+  check_out(out_dir);
+  std::vector<sweep::Axis> axes;
+  for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
+  std::vector<sweep::Point> points = sweep::expand(io::read_problem_text(file), file, axes);
   if (!max_time.empty())
     for (sweep::Point& p : points) p.problem.solver.max_time = base.solver.max_time;
+  const sim::Deadline sweep_deadline = sim::Deadline::after(total_budget);  // from the first solve
   std::cerr << "vsaopt sweep: " << points.size() << " points of " << base.source << '\n';
   const auto start = std::chrono::steady_clock::now();
   int next_report = 1;
@@ -327,7 +328,8 @@ int run_window(const std::string& file, const std::string& from, const std::stri
   } else {
     std::cout << "  no window: " << w.message << '\n';
   }
-  return w.ok ? 0 : kExitFailed;
+  // A window cut short by the budget is a partial answer (the bracket reached), as a solve's.
+  return w.ok || w.timed_out ? 0 : kExitFailed;
 }
 
 int run_figure(const std::string& name, const std::string& out_dir) {

@@ -192,10 +192,18 @@ ocp::Status map_status(Ipopt::ApplicationReturnStatus s) {
 NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSettings& settings) {
   // Debian's IPOPT uses the sequential MUMPS, whose fake-MPI layer keeps global state; running
   // two factorizations at once from parallel sweeps is not safe, so solves take turns.
-  static std::mutex one_at_a_time;
-  const std::lock_guard lock(one_at_a_time);
-
+  // The wait counts towards the deadline: a sweep point does not wait through other points'
+  // budgets past its own.
+  static std::timed_mutex one_at_a_time;
+  std::unique_lock lock(one_at_a_time, std::defer_lock);
   NlpResult out;
+  if (settings.run.deadline.never()) {
+    lock.lock();
+  } else if (!lock.try_lock_until(settings.run.deadline.instant())) {
+    out.status = ocp::Status::time_limit;
+    out.message = "IPOPT: not started, the deadline passed waiting for another solve";
+    return out;
+  }
   try {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
     auto& o = *app->Options();
@@ -220,11 +228,6 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
     // No options file: an ipopt.opt in the working directory must not change results silently.
     if (app->Initialize("") != Ipopt::Solve_Succeeded) {
       out.message = "IPOPT could not be initialized";
-      return out;
-    }
-    if (settings.run.deadline.passed()) {  // waited for the lock past it
-      out.status = ocp::Status::time_limit;
-      out.message = "IPOPT: not started, the deadline passed";
       return out;
     }
     Ipopt::SmartPtr<TnlpBridge> bridge = new TnlpBridge(nlp, start, settings);

@@ -23,12 +23,12 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   sol.final_time = control.final_time();
   const sim::SimResult run =
       sim::simulate(model, model::Vector::Zero(model.state_dim()), control, options);
-  sol.trajectory = run.trajectory;
-  if (!run.ok) {
+  if (!run.ok) {  // its trajectory is recorded only up to where it stopped: none is returned
     sol.status = run.timed_out ? Status::time_limit : Status::failed;
     sol.message = run.message;
     return sol;
   }
+  sol.trajectory = run.trajectory;
   sol.status = Status::converged;
   sol.objective = run.x_final[model.q_dot_index()];
 

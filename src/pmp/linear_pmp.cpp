@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/pmp/linear_costates.hpp"
 #include "vsaopt/sim/exact_propagator.hpp"
 
@@ -183,6 +184,9 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
     forward.switch_times = sol.switch_times;
     forward.first_level = sol.first_level;
     sol = std::move(forward);
+    if (sol.status == ocp::Status::time_limit)
+      ocp::mark_time_limit(sol, ocp::solve_deadline(problem, problem.simulation.deadline),
+                           "finding the switch times (they are exact; simulating them was cut)");
     if (sol.status != ocp::Status::converged) return sol;  // failed, or out of time
     const int samples = sol.trajectory.size();
     sol.costates = costates.sample_costates(samples - 1);
@@ -192,8 +196,8 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
   } else {
     sim::SimOptions o = problem.simulation;
     o.samples = 2;
-    sol.objective =
-        sim::simulate(m, Vector::Zero(m.state_dim()), control, o).x_final[m.q_dot_index()];
+    const sim::SimResult r = sim::simulate(m, Vector::Zero(m.state_dim()), control, o);
+    sol.objective = r.ok ? r.x_final[m.q_dot_index()] : std::nan("");
   }
 
   // Backward value: J* = Σ_arcs u_k ∫ s dt = ∫ max(u_max s, u_min s) dt.

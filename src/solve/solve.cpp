@@ -26,7 +26,9 @@ ocp::Solution by_collocation(const ocp::Problem& problem, const ocp::RunControl&
   ocp::Solution sol = collocation::solve_collocation(problem, c);
   if (ocp::answered(sol.status) && !sol.trajectory.t.empty()) {
     const model::JointModel m = problem.model();
-    pmp::certify(problem, m, collocation::command_of(sol.trajectory, problem), {}, sol);
+    ocp::Problem bounded = problem;  // the certificate's simulations share the budget
+    bounded.simulation.deadline = run.deadline;
+    pmp::certify(bounded, m, collocation::command_of(sol.trajectory, problem), {}, sol);
     if (sol.status == ocp::Status::converged &&
         sol.optimality.verdict == ocp::Verdict::inconsistent) {
       sol.status = ocp::Status::suboptimal;
@@ -55,8 +57,10 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
   ocp::Solution direct = by_collocation(problem, o.run);
   if (direct.status == ocp::Status::time_limit && !ocp::answered(bang.status)) {
     // The budget ran out in collocation: its point, unless the bang-bang one is closer to usable.
+    const bool direct_has_point = std::isfinite(direct.objective) && direct.trajectory.size() > 0;
     const bool bang_closer =
-        std::isfinite(bang.objective) && !(direct.deflection_excess < bang.deflection_excess);
+        !direct_has_point ||
+        (std::isfinite(bang.objective) && !(direct.deflection_excess < bang.deflection_excess));
     if (!bang_closer) {
       direct.message = "auto: switching-time answered " + std::string(ocp::to_string(bang.status)) +
                        "; " + direct.message;

@@ -99,6 +99,7 @@ struct Context {
       none.status = ocp::Status::time_limit;
       none.message = message;
       none.evaluations = evaluations;
+      none.excess = std::numeric_limits<double>::infinity();  // nothing to rank
       return none;
     }
     Candidate out = candidate_at(seen_x, ocp::Status::time_limit, message);
@@ -593,7 +594,10 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
                   std::max(p.simulation.rel_tol, o.search_rel_tol));
     sol.message = buf;
   }
-  sol.status = c.status == ocp::Status::failed ? ocp::Status::failed : c.status;
+  // Out of time for the report too: time_limit whatever the search said (and not certified).
+  sol.status = report_timed_out                  ? ocp::Status::time_limit
+               : c.status == ocp::Status::failed ? ocp::Status::failed
+                                                 : c.status;
   if (!c.message.empty())
     sol.message = report_timed_out ? sol.message + "; " + c.message : c.message;
   if (sol.status != ocp::Status::time_limit &&
@@ -608,7 +612,7 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
 bool usable_within(const Candidate& c, double tolerance) {
   return (c.status == ocp::Status::converged || c.status == ocp::Status::max_iterations ||
           c.status == ocp::Status::time_limit) &&
-         c.excess <= tolerance;
+         std::isfinite(c.value) && c.excess <= tolerance;
 }
 
 bool better(const Candidate& a, const Candidate& b, double tolerance) {

@@ -243,6 +243,14 @@ class GlobalPhase {
   /// The best point so far as a `time_limit` answer: simulated once more at the problem's
   /// tolerance within ocp::report_deadline, not certified.
   ocp::Solution finish_out_of_time() {
+    if (!have_best_ || !std::isfinite(best_.value)) {
+      ocp::Solution none;
+      none.method = o_.algorithm == Algorithm::slsqp ? "switching_time" : "nelder_mead";
+      none.final_time = p_.final_time;
+      none.iterations = evaluations_;
+      ocp::mark_time_limit(none, deadline_, done());
+      return none;
+    }
     ocp::Problem report = p_;
     report.simulation.deadline = ocp::report_deadline(deadline_);
     Candidate c = best_;

@@ -24,6 +24,8 @@ class Deadline {
   double remaining_s() const;
   /// The budget this deadline was made with [s] (+∞ for never): for messages.
   double budget_s() const { return budget_s_; }
+  /// When it passes (time_point::max() for never).
+  Clock::time_point instant() const { return at_; }
   /// Whichever of the two passes first.
   Deadline earlier(const Deadline& other) const { return other.at_ < at_ ? other : *this; }
 
