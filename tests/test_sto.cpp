@@ -169,6 +169,39 @@ TEST(Sto, AutoSwitchCountKeepsTheBestFeasible) {
   EXPECT_LE(sa.deflection_excess, 1e-8);
 }
 
+// Fast one-back-swing throws with a rest first (t_f = 0.5 s fixed): at 104 and 106°/s the
+// back-swing is shorter than one cell of the scan's grid, the grid commands near the optimum
+// sit just past the limit, and the global phase used to polish only the best one inside it into
+// an interior local optimum (3.7372 rad/s at 106°/s). A brute force over the rest's end and the
+// back-swing's length (2 ms by 1 ms) must not beat the answer.
+TEST(Sto, ShortBackSwingsAreFoundFromGridCommandsJustPastTheLimit) {
+  for (double v : {104.0, 106.0}) {
+    const ocp::Problem p = qa_throw(v, 0.5);
+    sto::StoOptions o;
+    o.switches = 1;
+    o.first_level = sim::Level::lower;
+    const ocp::Solution s = sto::solve_switching_time(p, o);
+    ASSERT_TRUE(ocp::answered(s.status)) << s.message;
+    ASSERT_LE(s.deflection_excess, 1e-8);
+    double brute = -1.0;
+    ocp::Problem coarse = p;
+    coarse.simulation.samples = 2;  // the peaks are located exactly whatever the grid
+    const model::JointModel m = p.model();
+    for (double rest = 0.22; rest <= 0.26 + 1e-9; rest += 0.002) {
+      for (double swing = 0.005; swing <= 0.020 + 1e-9; swing += 0.001) {
+        const ocp::Solution b =
+            ocp::evaluate(coarse, m,
+                          sim::bang_bang({rest + swing}, sim::Level::lower, p.motor_velocity.min,
+                                         p.motor_velocity.max, p.final_time, std::nullopt, rest));
+        if (b.status == ocp::Status::converged && b.deflection_excess <= 0.0)
+          brute = std::max(brute, b.objective);
+      }
+    }
+    EXPECT_GT(brute, 3.7) << v;  // 3.7525 at 106°/s
+    EXPECT_GE(s.objective, brute - 1e-9) << v << "°/s: the brute force finds " << brute;
+  }
+}
+
 // Sec. 6.1's velocity window for σ = 9° with t_f free: the 5°/s grid of the sweep puts the
 // limit first reached between 35 and 40°/s and last kept between 105 and 110°/s.
 TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {

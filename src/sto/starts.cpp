@@ -97,14 +97,25 @@ class GridScan {
 
 /// The best grid commands seen for one switch count and first level: up to kKept that keep the
 /// limit on the grid, ranked by value and at least two cells apart in some instant (neighbours
-/// of one grid point share its fate when the exact check follows), and the least violating one.
+/// of one grid point share its fate when the exact check follows), the least violating one, and
+/// the best one just past the limit.
 struct Best {
   static constexpr int kKept = 6;
+  /// "Just past": within this share of φ_max (1.6 mrad for σ = 9°). The grid places a short arc
+  /// only to a cell, so the best command a little past the limit on the grid is often the best
+  /// one just inside it after the search: the QA throw at 106°/s (one back-swing of 0.94 cells,
+  /// rest first) reaches 3.76159 rad/s from there and 3.73717 from the best grid command inside
+  /// the limit (Sto.ShortBackSwingsAreFoundFromGridCommandsJustPastTheLimit). With 5 % the best
+  /// such command had a back-swing of two cells, whose search lost the switch (3.7059).
+  static constexpr double kNearShare = 0.01;
   std::vector<Start> feasible;  ///< best first
   bool have_fallback = false;
   double fallback_excess = 0.0;
   Start fallback;
+  bool have_near = false;
+  Start near_limit;  ///< the highest value within kNearShare φ_max past the limit
   double cell = 0.0;
+  double near_excess = 0.0;  ///< kNearShare φ_max (0 without a limit)
 
   static bool near(const Start& a, const Start& b, double cell) {
     if (std::abs(a.end - b.end) >= 1.5 * cell) return false;
@@ -116,6 +127,10 @@ struct Best {
   void consider(sim::Level first, const std::vector<double>& tau, double end, double q_dot,
                 double prefix_excess) {
     if (prefix_excess > 0.0) {
+      if (prefix_excess <= near_excess && (!have_near || q_dot > near_limit.value)) {
+        have_near = true;
+        near_limit = Start{first, tau, end, "scan_near_limit", q_dot};
+      }
       if (feasible.empty() && (!have_fallback || prefix_excess < fallback_excess)) {
         have_fallback = true;
         fallback_excess = prefix_excess;
@@ -167,7 +182,10 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
   int arcs = 0;
   for (sim::Level first : levels) {
     Best best[3];
-    for (Best& b : best) b.cell = g.h();
+    for (Best& b : best) {
+      b.cell = g.h();
+      if (std::isfinite(g.phi_max())) b.near_excess = Best::kNearShare * g.phi_max();
+    }
     const Matrix a1 = g.arc(Vector::Zero(g.state_dim()), first, n);
     if (a1.size() == 0) continue;
     std::vector<double> run1(static_cast<std::size_t>(n) + 1);
@@ -229,6 +247,10 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       }
       if (kept == 0 && !b.feasible.empty()) found.push_back(b.feasible.front());
       if (kept == 0 && b.feasible.empty() && b.have_fallback) found.push_back(b.fallback);
+      // The best command just past the limit, if it is worth more than every one inside: the
+      // search moves it onto the limit.
+      if (b.have_near && (b.feasible.empty() || b.near_limit.value > b.feasible.front().value))
+        found.push_back(b.near_limit);
     }
   }
   return found;
