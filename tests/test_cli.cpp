@@ -14,12 +14,16 @@
 #include <sstream>
 
 #include "support/cli_run.hpp"
+#include "vsaopt/io/outputs.hpp"
+#include "vsaopt/io/problem_loader.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 using vsaopt::testing::CliRun;
 using vsaopt::testing::run;
+namespace io = vsaopt::io;
+namespace ocp = vsaopt::ocp;
 
 const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
 
@@ -212,6 +216,47 @@ TEST(Cli, SweepWritesOneRowPerPointAndRejectsBadKeys) {
             std::string::npos)
       << bad.err;
   EXPECT_FALSE(fs::exists(bad_dir));
+}
+
+// Issue 19, item 2: on case H (σ an input, φ ≤ σ) the limit moves; the report and the summary
+// said "limit 0.15708 rad", the 9° preset's, beside |φ| = 15°.
+TEST(Cli, AMovingLimitIsReportedAsOne) {
+  const ocp::Problem p = io::load_problem(kExamples + "case_h.yaml");
+  ocp::Solution s;
+  s.status = ocp::Status::converged;
+  s.objective = 2.0;
+  s.max_abs_deflection = 0.261803;  // 15°, at σ = 15°
+  s.deflection_excess = 1.2e-6;
+  const std::string report = io::solution_report(p, s);
+  EXPECT_EQ(report.find("limit 0.15708 rad"), std::string::npos) << report;
+  EXPECT_NE(
+      report.find("limit phi_max(s(t)) moves with the stiffness: max(|phi| - phi_max) 1.2e-06 rad"),
+      std::string::npos)
+      << report;
+  const auto j = nlohmann::json::parse(io::summary_json(p, s));
+  EXPECT_TRUE(j["deflection_limit"].is_null());
+  EXPECT_TRUE(j["deflection_limit_moves"].get<bool>());
+  const ocp::Problem fixed = io::load_problem(kExamples + "qa_joint.yaml");  // σ constant
+  const auto k = nlohmann::json::parse(io::summary_json(fixed, s));
+  EXPECT_NEAR(k["deflection_limit"].get<double>(), 0.15708, 1e-5);
+  EXPECT_FALSE(k["deflection_limit_moves"].get<bool>());
+}
+
+// Issue 19, item 1: the README's example has a window (it once printed 109.3 to 109.3 deg/s with
+// "ok": true); an empty window is an answer with "ok": false, exit 0.
+TEST(Cli, WindowOfTheReadmeExampleAndAnEmptyOne) {
+  const CliRun r = run("window " + kExamples + "qa_joint.yaml --json --resolution 2deg/s");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["ok"].get<bool>()) << j.dump();
+  EXPECT_NEAR(j["v_min_deg_s"].get<double>(), 37.3, 2.0);   // brute force: 37 to 38 deg/s
+  EXPECT_NEAR(j["v_max_deg_s"].get<double>(), 109.1, 2.0);  // brute force: 109 to 110 deg/s
+  const CliRun e =
+      run("window " + kExamples + "qa_joint.yaml --json --from 120deg/s --to 200deg/s");
+  ASSERT_EQ(e.status, 0) << e.err;
+  const auto k = nlohmann::json::parse(e.out);
+  EXPECT_FALSE(k["ok"].get<bool>());
+  EXPECT_FALSE(k["message"].get<std::string>().empty());
 }
 
 // Issue 19, item 3: a bad --out is found before the work (case H takes 8 s by collocation).

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -123,6 +124,32 @@ TEST(Plots, PlotCommandDrawsSolveAndSweepOutputs) {
   const auto e = run("plot " + empty.string());
   EXPECT_EQ(e.status, 2);
   EXPECT_NE(e.err.find("neither trajectory.csv nor sweep.csv"), std::string::npos) << e.err;
+}
+
+// Issue 19, item 7: points without an answer are left out and counted in the title, and the
+// curves of the second key come in numeric order (they came as text: 10, 2, 4).
+TEST(Plots, SweepPlotLeavesOutUnansweredPointsAndOrdersCurvesByValue) {
+  const std::string header =
+      "control.motor_velocity,solver.switches,status,method,objective,objective_deg_s,"
+      "speed_gain,final_time,switches,switch_times,max_abs_deflection,deflection_excess,"
+      "solve_time_s,iterations,message\n";
+  auto row = [](const char* v, const char* n, const char* status) {
+    return std::string(v) + "," + n + "," + status +
+           ",switching_time,1,57.3,1,0.5,1,0.1,0.1,-0.01,0.01,10,\"\"\n";
+  };
+  const std::string csv = header + row("1 rad/s", "10", "converged") +
+                          row("1 rad/s", "2", "suboptimal") + row("1 rad/s", "4", "infeasible") +
+                          row("2 rad/s", "4", "converged") + row("2 rad/s", "2", "time_limit");
+  const io::PlotJob job = io::output_plot("sweep.csv", csv);
+  EXPECT_NE(job.spec.title.find("2 of 5 points without an answer, left out"), std::string::npos)
+      << job.spec.title;
+  ASSERT_EQ(job.spec.panels.size(), 2u);
+  std::vector<std::string> labels;
+  for (const io::Series& series : job.spec.panels[0].series) labels.push_back(series.label);
+  EXPECT_EQ(labels, (std::vector<std::string>{"solver.switches = 2", "solver.switches = 4",
+                                              "solver.switches = 10"}));
+  // Three points drawn: one row each in the data (the header first).
+  EXPECT_EQ(std::count(job.csv.begin(), job.csv.end(), '\n'), 1 + 3);
 }
 
 TEST(Report, TablesCarryTheRunsNumbersAndTheErrata) {

@@ -202,6 +202,44 @@ TEST(Sto, ShortBackSwingsAreFoundFromGridCommandsJustPastTheLimit) {
   }
 }
 
+// Issue 19, item 1: `vsaopt window examples/qa_joint.yaml` (t_f = 0.5 s fixed) once gave a
+// window of zero width. The bisection against a brute force over whole degrees per second
+// around both ends, with the window's own tests (one back-swing, first level lower).
+TEST(Sto, VelocityWindowAtAFixedHorizonMatchesABruteForce) {
+  const ocp::Problem p = qa_throw(65.0, 0.5);
+  const sto::VelocityWindow w = sto::velocity_window(p, 30 * kDeg, 120 * kDeg, 0.25 * kDeg);
+  ASSERT_TRUE(w.ok) << w.message;
+  auto throw_at = [&](double v_deg_s) {
+    ocp::Problem q = qa_throw(v_deg_s, 0.5);
+    q.simulation.samples = 51;
+    sto::StoOptions o;
+    o.switches = 1;
+    o.first_level = sim::Level::lower;
+    return sto::solve_switching_time(q, o);
+  };
+  auto reaches = [](const ocp::Solution& s) {
+    return (ocp::answered(s.status) && s.deflection_excess > -1e-6) ||
+           s.status == ocp::Status::infeasible;
+  };
+  auto keeps = [](const ocp::Solution& s, double v) {
+    return ocp::answered(s.status) && s.objective >= v;
+  };
+  // v_min: the first whole degree per second that reaches the limit bounds it from above.
+  double first_reaching = 0.0;
+  for (double v = 34; v <= 42 && first_reaching == 0.0; v += 1)
+    if (reaches(throw_at(v))) first_reaching = v;
+  ASSERT_GT(first_reaching, 0.0);
+  EXPECT_LE(w.v_min, (first_reaching + 0.25) * kDeg);
+  EXPECT_GT(w.v_min, (first_reaching - 1.0 - 0.25) * kDeg);
+  double last_keeping = 0.0;
+  for (double v = 104; v <= 114; v += 1)
+    if (keeps(throw_at(v), v * kDeg)) last_keeping = v;
+  ASSERT_GT(last_keeping, 0.0);
+  EXPECT_GE(w.v_max, (last_keeping - 0.25) * kDeg);
+  EXPECT_LT(w.v_max, (last_keeping + 1.0 + 0.25) * kDeg);
+  EXPECT_GT(w.v_max - w.v_min, 60 * kDeg);  // 37.3 to 109.1°/s
+}
+
 // Sec. 6.1's velocity window for σ = 9° with t_f free: the 5°/s grid of the sweep puts the
 // limit first reached between 35 and 40°/s and last kept between 105 and 110°/s.
 TEST(Sto, VelocityWindowBracketsWhatTheGridShows) {

@@ -328,8 +328,8 @@ int run_window(const std::string& file, const std::string& from, const std::stri
   } else {
     std::cout << "  no window: " << w.message << '\n';
   }
-  // A window cut short by the budget is a partial answer (the bracket reached), as a solve's.
-  return w.ok || w.timed_out ? 0 : kExitFailed;
+  // An empty window, or one cut short by the budget, is an answer too (issue 19): exit 0.
+  return 0;
 }
 
 int run_figure(const std::string& name, const std::string& out_dir) {

@@ -28,6 +28,14 @@ std::string problem_name(const ocp::Problem& p) {
 
 std::string_view level_name(sim::Level l) { return l == sim::Level::upper ? "upper" : "lower"; }
 
+/// Whether φ_max changes during a motion: the stiffness is an input and the limit depends on it
+/// (φ ≤ σ, or a table over the stiffness). Then the preset's φ_max says nothing of the answer.
+bool limit_moves(const ocp::Problem& p) {
+  const auto kind = p.joint.deflection_limit.kind;
+  return p.joint.spring.adjustable && (kind == model::DeflectionLimit::Kind::equals_sigma ||
+                                       kind == model::DeflectionLimit::Kind::table);
+}
+
 /// φ_max at the preset stiffness, for reports; NaN without a limit.
 double preset_deflection_limit(const ocp::Problem& p) {
   const double lim = p.joint.deflection_limit.at(p.joint.spring.preset());
@@ -78,7 +86,8 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["first_level"] = std::string(level_name(s.first_level));
   j["motor_velocity"] = {problem.motor_velocity.min, problem.motor_velocity.max};
   j["max_abs_deflection"] = s.max_abs_deflection;
-  j["deflection_limit"] = preset_deflection_limit(problem);
+  j["deflection_limit"] = limit_moves(problem) ? std::nan("") : preset_deflection_limit(problem);
+  j["deflection_limit_moves"] = limit_moves(problem);
   j["deflection_excess"] = std::isfinite(s.deflection_excess) ? s.deflection_excess : std::nan("");
   j["solve_time_s"] = s.solve_time_s;
   j["iterations"] = s.iterations;
@@ -164,7 +173,12 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   std::string phi =
       fmt("%.6g rad", s.max_abs_deflection) + fmt("  (%.4g deg)", s.max_abs_deflection * kDeg);
   const double lim = preset_deflection_limit(p);
-  if (std::isfinite(lim)) phi += fmt(";  limit %.6g rad", lim);
+  if (limit_moves(p)) {
+    phi += ";  limit phi_max(s(t)) moves with the stiffness: max(|phi| - phi_max) " +
+           fmt("%.3g rad", s.deflection_excess);
+  } else if (std::isfinite(lim)) {
+    phi += fmt(";  limit %.6g rad", lim);
+  }
   row("max |phi|", phi);
   const ocp::Optimality& o = s.optimality;
   if (o.verdict != ocp::Verdict::not_checked) {

@@ -6,11 +6,12 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <numbers>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+
+#include "vsaopt/ocp/status.hpp"
 
 namespace vsaopt::io {
 namespace {
@@ -280,24 +281,47 @@ PlotJob output_plot(const std::string& kind, const std::string& csv) {
     };
     const std::size_t obj = col_of("objective_deg_s"), gain = col_of("speed_gain");
     // Swept values carry units ("65deg/s"): the number is plotted, the unit labels the axis.
+    // Points without an answer (infeasible, failed, out of time) are left out and counted in
+    // the title; the curves are ordered by the second key's value (2, 4, 10, not 10, 2, 4).
     std::string x_unit;
-    std::map<std::string, std::vector<std::vector<double>>> groups;
+    std::vector<std::pair<std::string, std::vector<std::vector<double>>>> groups;
+    int left_out = 0, total = 0;
     std::istringstream in(csv);
     std::string text;
     std::getline(in, text);
     while (std::getline(in, text)) {
       const std::vector<std::string> f = split_csv_line(text);
       if (f.size() < cols.size()) continue;
+      ++total;
+      const std::optional<ocp::Status> st = ocp::status_from_string(f[axes]);
+      if (!st || !ocp::answered(*st)) {
+        ++left_out;
+        continue;
+      }
       char* end = nullptr;
       const double x = std::strtod(f[0].c_str(), &end);
       if (x_unit.empty()) x_unit = end;
       const std::string group = axes > 1 ? f[1] : "";
-      groups[group].push_back(
+      auto it = std::find_if(groups.begin(), groups.end(),
+                             [&](const auto& g) { return g.first == group; });
+      if (it == groups.end()) it = groups.insert(groups.end(), {group, {}});
+      it->second.push_back(
           {x, std::strtod(f[obj].c_str(), nullptr), std::strtod(f[gain].c_str(), nullptr)});
     }
+    std::stable_sort(groups.begin(), groups.end(), [](const auto& a, const auto& b) {
+      char *ea = nullptr, *eb = nullptr;
+      const double va = std::strtod(a.first.c_str(), &ea), vb = std::strtod(b.first.c_str(), &eb);
+      const bool na = ea != a.first.c_str(), nb = eb != b.first.c_str();
+      if (na && nb) return va < vb;
+      return na && !nb;  // numbers first, words in the order they came
+    });
     std::ostringstream data;
     data << "x";
-    PlotSpec s{"vsaopt sweep", {}, false};
+    PlotSpec s{left_out == 0 ? "vsaopt sweep"
+                             : "vsaopt sweep (" + std::to_string(left_out) + " of " +
+                                   std::to_string(total) + " points without an answer, left out)",
+               {},
+               false};
     const std::string x_label = cols[0] + (x_unit.empty() ? "" : " [" + x_unit + "]");
     Panel po{x_label, "q̇(t_f) [°/s]", {}}, pg{x_label, "speed gain", {}};
     int g = 0;

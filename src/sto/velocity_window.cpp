@@ -95,6 +95,15 @@ VelocityWindow velocity_window(const ocp::Problem& problem, double v_low, double
     (keeps ? lo : hi) = mid;
   }
   w.v_max = lo;
+  if (!(w.v_max > w.v_min)) {  // every throw that reaches the limit fails to keep it usefully
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "no window: the limit is first reached at %.6g rad/s, and no faster throw keeps "
+                  "it with q_dot(t_f) >= v (to %.3g rad/s)",
+                  w.v_min, resolution);
+    w.message = buf;
+    return w;
+  }
   w.ok = true;
   return w;
 }

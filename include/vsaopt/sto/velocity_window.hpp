@@ -12,7 +12,7 @@
 namespace vsaopt::sto {
 
 struct VelocityWindow {
-  bool ok = false;
+  bool ok = false;  ///< a window of positive width was found (else the message says why not)
   std::string message;
   /// Lowest motor velocity at which the best one-back-swing throw reaches |φ| = φ_max [rad/s].
   double v_min = 0.0;
