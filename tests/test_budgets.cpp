@@ -149,12 +149,19 @@ TEST(Budgets, SweepsMarkThePointsThatRanOutAndGoOn) {
       "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
       "horizon: {final_time: 0.5}\nsolver: {switches: 1, max_time: 3}\n"
       "simulation: {samples: 11}\n";
-  const auto points = sweep::expand(qa, "qa.yaml", {sweep::parse_axis("solver.switches=1,1000")});
+  // One point with room to finish (35 ms in release, seconds under ASan beside the other), one
+  // that cannot (1000 switches, 0.5 s): the sweep records both and goes on.
+  std::vector<sweep::Point> points =
+      sweep::expand(qa, "qa.yaml", {sweep::parse_axis("solver.max_time=600")});
+  const auto hopeless = sweep::expand(
+      qa, "qa.yaml",
+      {sweep::parse_axis("solver.switches=1000"), sweep::parse_axis("solver.max_time=0.5")});
+  points.insert(points.end(), hopeless.begin(), hopeless.end());
   const auto rows = sweep::run(points);
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_TRUE(ocp::answered(rows[0].solution.status)) << rows[0].solution.message;
   EXPECT_EQ(rows[1].solution.status, ocp::Status::time_limit) << rows[1].solution.message;
-  EXPECT_NE(sweep::to_csv({sweep::parse_axis("solver.switches=1,1000")}, rows).find("time_limit"),
+  EXPECT_NE(sweep::to_csv({sweep::parse_axis("solver.max_time=600,0.5")}, rows).find("time_limit"),
             std::string::npos);
 
   const auto many = sweep::expand(qa, "qa.yaml", {sweep::parse_axis("solver.switches=990:997:1")});

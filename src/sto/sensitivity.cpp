@@ -159,10 +159,9 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   const int count = with_gradients ? static_cast<int>(tau.size()) : 0;
   const int switches = static_cast<int>(tau.size());
   // Arc k carries only the sensitivities of the switches before it (the others are still 0):
-  // the first arc is a plain simulation, the last one carries all.
-  std::vector<SensitivityDynamics> aug;
-  aug.reserve(static_cast<std::size_t>(switches) + 1);
-  for (int k = 0; k <= switches; ++k) aug.emplace_back(model, std::min(k, count));
+  // the first arc is a plain simulation, the last one carries all. Each arc's augmented system
+  // is made when the arc is simulated: their layouts cost O(switches²) names in all (3 s of a
+  // sanitizer build at 1000 switches), which the simulations' deadline checks then interleave.
   const int i_theta = model.theta_index(), i_q = model.q_index(), i_qd = model.q_dot_index();
 
   // Arc k runs from b[k] to b[k+1] on level k; switch j sits at b[j+1].
@@ -226,8 +225,8 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     if (b[k + 1] > start) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, b[k + 1] - start}, {u});
       const int carried = n * (std::min(k, count) + 1);
-      const sim::SimResult r =
-          sim::simulate(aug[static_cast<std::size_t>(k)], z.head(carried), control, o);
+      const SensitivityDynamics aug(model, std::min(k, count));
+      const sim::SimResult r = sim::simulate(aug, z.head(carried), control, o);
       if (!r.ok) {
         out.timed_out = r.timed_out;
         out.message = r.message;
