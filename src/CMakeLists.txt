@@ -37,6 +37,9 @@ add_library(vsaopt SHARED
   collocation/hermite_simpson.cpp
   collocation/ipopt_adapter.cpp
   collocation/collocation.cpp
+  nlp/kkt_system.cpp
+  nlp/slack_form.cpp
+  nlp/interior_point.cpp
   solve/solve.cpp
   sweep/sweep.cpp
   repro/paper_setups.cpp

@@ -34,6 +34,12 @@ vsaopt_test(test_sweep)
 vsaopt_test(test_stiffness_adjustment)
 vsaopt_test(test_figures)
 vsaopt_test(test_collocation)
+# The same tests with each NLP solver forced (the default picks one per NLP).
+foreach(nlp internal ipopt)
+  gtest_discover_tests(test_collocation DISCOVERY_TIMEOUT 60 TEST_PREFIX "${nlp}."
+                       PROPERTIES ENVIRONMENT "VSAOPT_TEST_NLP=${nlp}")
+endforeach()
+vsaopt_test(test_interior_point)
 # A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
 target_link_libraries(test_properties PRIVATE rapidcheck)

@@ -1,11 +1,14 @@
-// Direct collocation (Hermite–Simpson + IPOPT) against independent methods: the exact PMP
+// Direct collocation (Hermite–Simpson + an NLP solver) against independent methods: the exact PMP
 // optimum and costates on the linear cases, the closed-form bound v + ωφ_max, switching-time
 // optimization on the constrained and nonlinear cases, and central differences for the NLP's
-// own derivatives.
+// own derivatives. ctest runs every test three times: with the default NLP solver (auto), and
+// as "internal.*" and "ipopt.*" with VSAOPT_TEST_NLP set (issue 14: every collocation test
+// passes with each solver).
 
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 #include <random>
 
@@ -29,8 +32,17 @@ ocp::Problem example(const std::string& name) {
   return io::load_problem(std::string(VSAOPT_SOURCE_DIR) + "/examples/" + name + ".yaml");
 }
 
-CollocationOptions uniform(int intervals) {
+/// The options every test starts from: the NLP solver this run of the suite tests.
+CollocationOptions defaults() {
   CollocationOptions o;
+  const std::string nlp = std::getenv("VSAOPT_TEST_NLP") ? std::getenv("VSAOPT_TEST_NLP") : "";
+  if (nlp == "ipopt") o.nlp_solver = ocp::NlpSolver::ipopt;
+  if (nlp == "internal") o.nlp_solver = ocp::NlpSolver::internal;
+  return o;
+}
+
+CollocationOptions uniform(int intervals) {
+  CollocationOptions o = defaults();
   o.intervals = intervals;
   o.refinements = 0;
   return o;
@@ -48,7 +60,7 @@ TEST(Collocation, MatchesPmpOnCasesAToDAndConvergesWithTheMesh) {
     ASSERT_EQ(exact.status, ocp::Status::optimal) << name;
     const ocp::Solution coarse = solve_collocation(p, uniform(40));
     const ocp::Solution fine = solve_collocation(p, uniform(160));
-    CollocationOptions refined;
+    CollocationOptions refined = defaults();
     const ocp::Solution best = solve_collocation(p, refined);
     ASSERT_EQ(best.status, ocp::Status::converged) << name << ": " << best.message;
     const double e_coarse = relative(coarse.objective, exact.objective);
@@ -103,7 +115,7 @@ TEST(Collocation, VelocitySourceWithDeflectionLimitApproachesVPlusOmegaPhiMax) {
   p.joint.deflection_limit.value = 0.1;
   const double v = p.motor_velocity.max;
   const double bound = v + std::sqrt(p.joint.spring.stiffness / p.joint.link_inertia) * 0.1;
-  const ocp::Solution s = solve_collocation(p);
+  const ocp::Solution s = solve_collocation(p, defaults());
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
   // The NLP's own value may pass the bound by its discretization error (the limit holds at the
   // collocation points only; measured +1.5e-6 relative at the default mesh), the simulated
@@ -188,7 +200,7 @@ TEST(Collocation, TorqueClipIsExactAfterBranchUpdates) {
   ocp::Problem p = example("case_d");
   p.joint.motor.torque_limit = 40.0;
   p.final_time = 0.6;  // one switch: short enough for the sanitizer run
-  const ocp::Solution s = solve_collocation(p);
+  const ocp::Solution s = solve_collocation(p, defaults());
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
   EXPECT_EQ(s.message.find(" 0 branch update"), std::string::npos) << s.message;
   EXPECT_LT(relative(s.objective_simulated, s.objective), 1e-3) << s.message;
@@ -213,7 +225,7 @@ TEST(Collocation, QaThrowIsAtLeastTheSwitchingTimeOptimum) {
   one.switches = 1;
   const ocp::Solution sto = sto::solve_switching_time(p, one);
   ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
-  const ocp::Solution s = solve_collocation(p);
+  const ocp::Solution s = solve_collocation(p, defaults());
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
   EXPECT_GT(s.objective_simulated, sto.objective * (1 - 1e-3))
       << s.objective_simulated << " vs " << sto.objective;
@@ -227,7 +239,7 @@ TEST(Collocation, AgreesWithSwitchingTimeOnCasesEAndG) {
   // 2.49874 rad/s in 72 ms (4 switches: 2.50218 in 1.25 s, 170 s under ASan); case G's best is 3.
   for (const auto& [name, switches] : {std::pair{"case_e", 3}, std::pair{"case_g", 3}}) {
     ocp::Problem p = example(name);
-    const ocp::Solution s = solve_collocation(p);
+    const ocp::Solution s = solve_collocation(p, defaults());
     ASSERT_EQ(s.status, ocp::Status::converged) << name << ": " << s.message;
     if (p.joint.spring.adjustable) {  // at K_max for case G, eq. (35)
       p.joint.spring.stiffness = p.joint.spring.adjustable->max;
@@ -249,7 +261,7 @@ TEST(Collocation, AgreesWithSwitchingTimeOnCasesEAndG) {
 // bang-bang between its bounds (eq. 31) wherever its switching function is not negligible.
 TEST(Collocation, VariableStiffnessBeatsEveryConstantStiffness) {
   const ocp::Problem p = example("case_f");
-  CollocationOptions o;  // coarser than the default: the sanitizer run
+  CollocationOptions o = defaults();  // coarser than the default: the sanitizer run
   o.intervals = 60;
   const ocp::Solution s = solve_collocation(p, o);
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
@@ -280,7 +292,7 @@ TEST(Collocation, VariableStiffnessBeatsEveryConstantStiffness) {
 // [t_b, t_f] (docs/theory.md §9).
 TEST(Collocation, CaseGHoldsMaximalStiffnessWhileTheSpringReleases) {
   const ocp::Problem p = example("case_g");
-  const ocp::Solution s = solve_collocation(p);
+  const ocp::Solution s = solve_collocation(p, defaults());
   ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
   const model::JointModel m = p.model();
   const double phi_max = p.joint.deflection_limit.value;

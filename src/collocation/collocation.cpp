@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "vsaopt/collocation/hermite_simpson.hpp"
+#include "vsaopt/collocation/ipopt_adapter.hpp"
+#include "vsaopt/nlp/interior_point.hpp"
 
 namespace vsaopt::collocation {
 namespace {
@@ -103,6 +105,27 @@ std::vector<double> command_switches(const sim::Trajectory& tr, const model::Ran
 
 constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
+/// The NLP by the chosen solver; the internal one's failures are retried by IPOPT. Automatic:
+/// the internal solver on QPs, where it is exact and 3–5× faster; IPOPT on the rest, where the
+/// internal LDLᵀ without pivoting is not accurate enough on nearly singular Newton matrices
+/// (docs/performance.md, "The internal NLP solver").
+NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings,
+                    ocp::NlpSolver solver) {
+  if (solver == ocp::NlpSolver::automatic)
+    solver = nlp.is_quadratic() ? ocp::NlpSolver::internal : ocp::NlpSolver::ipopt;
+  if (solver == ocp::NlpSolver::ipopt) return solve_with_ipopt(nlp, start, settings);
+  NlpResult internal = nlp::solve_interior_point(nlp, start, settings);
+  if (internal.status == ocp::Status::converged || internal.status == ocp::Status::time_limit)
+    return internal;
+  NlpResult fallback = solve_with_ipopt(nlp, start, settings);
+  fallback.iterations += internal.iterations;
+  fallback.message = "the internal NLP solver stopped (" +
+                     std::string(ocp::to_string(internal.status)) + ": " + internal.message +
+                     "), IPOPT took over" +
+                     (fallback.message.empty() ? "" : "; " + fallback.message);
+  return fallback;
+}
+
 }  // namespace
 
 sim::ControlSchedule command_of(const sim::Trajectory& tr, const ocp::Problem& problem) {
@@ -181,7 +204,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     const sim::Deadline deadline = ocp::solve_deadline(problem, options.run.deadline);
     bool timed_out = false;
     for (;;) {
-      IpoptSettings settings = options.ipopt;
+      NlpSettings settings = options.nlp;
       settings.warm_start = warm;
       settings.run.deadline = deadline;
       if (options.run.progress) {
@@ -196,7 +219,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         };
       }
       warm = false;
-      result = solve_with_ipopt(*nlp, start, settings);
+      result = solve_nlp(*nlp, start, settings, options.nlp_solver);
       total_iterations += result.iterations;
       if (result.status == ocp::Status::time_limit) {
         timed_out = true;
@@ -289,8 +312,9 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     }
     sol.max_abs_deflection = max_phi;
     sol.deflection_excess = excess;
-    std::string message = "Hermite-Simpson, " + std::to_string(mesh.intervals()) +
-                          " intervals after " + std::to_string(refinements) + " refinement(s), " +
+    std::string message = "Hermite-Simpson (" + std::string(result.solver) + " NLP solver), " +
+                          std::to_string(mesh.intervals()) + " intervals after " +
+                          std::to_string(refinements) + " refinement(s), " +
                           std::to_string(mode_updates) + " branch update(s)" + notes;
     if (!result.message.empty()) message += "; " + result.message;
     if (options.resimulate) {

@@ -34,6 +34,7 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
       deflection_limited_(problem.joint.deflection_limit.kind !=
                           model::DeflectionLimit::Kind::none),
       linear_(model.is_linear()),
+      quadratic_(model.is_linear_per_mode() && !free_final_time_),
       smoothing_(smoothing) {
   if (static_cast<int>(modes_.size()) != points_)
     throw std::invalid_argument("HermiteSimpson: one mode per collocation point expected");

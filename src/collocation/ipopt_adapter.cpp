@@ -17,7 +17,7 @@ Eigen::Map<const Vector> view(const Number* p, Index n) { return {p, n}; }
 /// IPOPT's callback interface over an `Nlp`; copies the final iterate out.
 class TnlpBridge final : public Ipopt::TNLP {
  public:
-  TnlpBridge(const Nlp& nlp, const NlpPoint& start, const IpoptSettings& settings)
+  TnlpBridge(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings)
       : nlp_(nlp), start_(start), warm_(settings.warm_start), settings_(settings) {}
 
   NlpPoint result;
@@ -135,7 +135,7 @@ class TnlpBridge final : public Ipopt::TNLP {
   const Nlp& nlp_;
   const NlpPoint& start_;
   bool warm_;
-  const IpoptSettings& settings_;
+  const NlpSettings& settings_;
   Vector scratch_;
 };
 
@@ -189,7 +189,7 @@ ocp::Status map_status(Ipopt::ApplicationReturnStatus s) {
 
 }  // namespace
 
-NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSettings& settings) {
+NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings) {
   // Debian's IPOPT uses the sequential MUMPS, whose fake-MPI layer keeps global state; running
   // two factorizations at once from parallel sweeps is not safe, so solves take turns.
   // The wait counts towards the deadline: a sweep point does not wait through other points'
@@ -197,6 +197,7 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const IpoptSet
   static std::timed_mutex one_at_a_time;
   std::unique_lock lock(one_at_a_time, std::defer_lock);
   NlpResult out;
+  out.solver = "IPOPT";
   if (settings.run.deadline.never()) {
     lock.lock();
   } else if (!lock.try_lock_until(settings.run.deadline.instant())) {

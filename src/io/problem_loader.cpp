@@ -210,8 +210,8 @@ void read_simulation(MapReader s, sim::SimOptions& o, bool joint_is_linear) {
 }
 
 void read_solver(MapReader s, ocp::SolverSettings& settings) {
-  s.expect_keys(
-      {"method", "switches", "first_level", "intervals", "refinements", "verbose", "max_time"});
+  s.expect_keys({"method", "switches", "first_level", "intervals", "refinements", "nlp", "verbose",
+                 "max_time"});
   if (s.has("method")) {
     std::vector<std::string> names;
     for (auto m :
@@ -238,6 +238,12 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
   if (s.has("intervals")) settings.intervals = static_cast<int>(s.integer("intervals", 2, 20000));
   if (s.has("refinements"))
     settings.refinements = static_cast<int>(s.integer("refinements", 0, 10));
+  if (s.has("nlp")) {
+    const std::string nlp = s.word("nlp", {"auto", "internal", "ipopt"});
+    settings.nlp = nlp == "auto"       ? ocp::NlpSolver::automatic
+                   : nlp == "internal" ? ocp::NlpSolver::internal
+                                       : ocp::NlpSolver::ipopt;
+  }
   if (s.has("verbose")) settings.verbose = s.word("verbose", {"true", "false"}) == "true";
   if (s.has("max_time")) {
     settings.max_time = s.number("max_time", kTime);

@@ -79,6 +79,11 @@ bool JointModel::is_linear() const {
          !(pd_motor() && params_.motor.torque_limit) && params_.spring.friction.coulomb == 0.0;
 }
 
+bool JointModel::is_linear_per_mode() const {
+  // The clip saturates the PD torque to ±τ_max (38) and friction adds ±τ_c: constants per branch.
+  return params_.spring.kind == SpringKind::linear && !params_.spring.adjustable;
+}
+
 double JointModel::deflection_rate(const ConstVectorRef& x, const ConstVectorRef& u) const {
   const double theta_dot = pd_motor() ? x[i_theta_dot_] : u[0];
   return theta_dot - x[i_q_dot_];

@@ -22,7 +22,8 @@ ocp::Solution by_collocation(const ocp::Problem& problem, const ocp::RunControl&
   c.run = run;
   if (problem.solver.intervals) c.intervals = *problem.solver.intervals;
   if (problem.solver.refinements) c.refinements = *problem.solver.refinements;
-  if (problem.solver.verbose) c.ipopt.print_level = 5;
+  if (problem.solver.verbose) c.nlp.print_level = 5;
+  if (problem.solver.nlp) c.nlp_solver = *problem.solver.nlp;
   ocp::Solution sol = collocation::solve_collocation(problem, c);
   if (ocp::answered(sol.status) && !sol.trajectory.t.empty()) {
     const model::JointModel m = problem.model();

@@ -1,7 +1,8 @@
 #pragma once
 /// @file
-/// Direct collocation (Hermite–Simpson + IPOPT) for any link-velocity problem: one or two inputs,
-/// deflection limits, the torque clip, fixed or free t_f (paper Sec. 4–5; docs/theory.md §9).
+/// Direct collocation (Hermite–Simpson + an interior-point NLP solver) for any link-velocity
+/// problem: one or two inputs, deflection limits, the torque clip, fixed or free t_f (paper Sec.
+/// 4–5; docs/theory.md §9).
 
 #include <string>
 
@@ -22,7 +23,10 @@ struct CollocationOptions {
   /// ρ of the smoothing term ρ Σ |Δu/range|² (hermite_simpson.hpp): a full-range jump costs
   /// ρ/2, so a bang-bang optimum moves by ~ρ per switch, far below the discretization error.
   double smoothing = 1e-5;
-  IpoptSettings ipopt;
+  /// Which solver takes each NLP. The internal one hands an NLP it fails on to IPOPT (never
+  /// one it stopped at the deadline), and says so in the message.
+  ocp::NlpSolver nlp_solver = ocp::NlpSolver::automatic;
+  NlpSettings nlp;
   /// Also simulate the returned command with the accurate integrator (objective_simulated,
   /// exact max |φ| and deflection excess).
   bool resimulate = true;

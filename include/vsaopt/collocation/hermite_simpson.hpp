@@ -45,6 +45,9 @@ class HermiteSimpson final : public Nlp {
   /// Exact Hessian: zero for linear models at fixed t_f; otherwise ∇²f by central differences of
   /// the model's analytic Jacobians, point by point (docs/theory.md §9 says why not L-BFGS).
   bool has_hessian() const override { return true; }
+  /// A model affine on each (fixed) branch at fixed t_f, and a constant deflection limit:
+  /// linear defects, path and event rows, and the quadratic smoothing term.
+  bool is_quadratic() const override { return quadratic_; }
   const std::vector<SparseEntry>& hessian_structure() const override { return hessian_; }
   void hessian_values(const Vector& z, double objective_factor, const Vector& multipliers,
                       double* values) const override;
@@ -103,6 +106,7 @@ class HermiteSimpson final : public Nlp {
   model::Vector u_lo_, u_hi_;
   bool deflection_limited_;
   bool linear_;
+  bool quadratic_;
   double smoothing_;
   std::vector<EventRow> event_rows_;
   int rows_ = 0, path_row0_ = 0, event_row0_ = 0;

@@ -8,7 +8,11 @@
 /// σ ∇²F + Σ μ_i ∇²g_i. Nothing here knows about IPOPT (ipopt_adapter.hpp does).
 
 #include <Eigen/Core>
+#include <string>
 #include <vector>
+
+#include "vsaopt/ocp/run_control.hpp"
+#include "vsaopt/ocp/status.hpp"
 
 namespace vsaopt::collocation {
 
@@ -47,6 +51,8 @@ class Nlp {
   }
   virtual void hessian_values(const Vector& /*z*/, double /*objective_factor*/,
                               const Vector& /*multipliers*/, double* /*values*/) const {}
+  /// True if F is quadratic and g affine (the Hessian is constant): a QP.
+  virtual bool is_quadratic() const { return false; }
 };
 
 /// A primal–dual point: what a solve returns and what a warm start begins from.
@@ -55,6 +61,28 @@ struct NlpPoint {
   Vector multipliers;  ///< of the constraints g (IPOPT's sign: L = F + μᵀ g)
   Vector bound_lower;  ///< multipliers of z ≥ z_lo
   Vector bound_upper;  ///< multipliers of z ≤ z_hi
+};
+
+/// Settings shared by the NLP solvers (the project's interior-point solver, nlp/, and IPOPT).
+struct NlpSettings {
+  double tolerance = 1e-9;  ///< the scaled KKT error at which a solve has converged (IPOPT's `tol`)
+  int max_iterations = 3000;  ///< IPOPT's `max_iter`
+  double max_cpu_time_s = 120.0;
+  int print_level = 0;      ///< 0 = silent; 5 = an iteration log on stdout
+  bool warm_start = false;  ///< start from the multipliers in `start` too
+  /// Checked after every iteration: past the deadline the solver stops with its current
+  /// iterate; progress hears of every iteration (q̇ = −F, feasible when the primal
+  /// infeasibility is below `tolerance`).
+  ocp::RunControl run;
+};
+
+struct NlpResult {
+  ocp::Status status = ocp::Status::failed;
+  std::string message;  ///< the solver's return code in words, when it is not plain success
+  NlpPoint point;
+  double objective = 0.0;
+  int iterations = 0;
+  const char* solver = "";  ///< which solver produced the point: "internal" or "IPOPT"
 };
 
 }  // namespace vsaopt::collocation

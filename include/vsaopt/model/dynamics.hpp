@@ -39,6 +39,9 @@ class Dynamics {
   virtual int input_dim() const = 0;
   /// True if f(x, u) = A x + B u exactly (no kinks, no products of states and inputs).
   virtual bool is_linear() const = 0;
+  /// True if f is affine on each branch (the torque clip and Coulomb friction switch between
+  /// affine pieces): with the branch of every point fixed, a transcription is a QP.
+  virtual bool is_linear_per_mode() const { return is_linear(); }
 
   /// ẋ = f(x, u) on branch `mode`.
   virtual void f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,

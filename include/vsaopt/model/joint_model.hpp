@@ -44,6 +44,7 @@ class JointModel final : public Dynamics {
   const StateLayout& layout() const override { return layout_; }
   int input_dim() const override { return params_.spring.adjustable ? 2 : 1; }
   bool is_linear() const override;
+  bool is_linear_per_mode() const override;
 
   /// Table 2, row 3 (cases A–D), and eq. (37)–(38) (case H).
   void f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,

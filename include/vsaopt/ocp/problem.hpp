@@ -18,6 +18,11 @@ enum class SolverMethod { automatic, pmp, switching_time, nelder_mead, collocati
 std::string_view to_string(SolverMethod method);
 std::optional<SolverMethod> solver_method_from_string(std::string_view text);
 
+/// The solver of collocation's NLP: the project's interior-point solver (nlp/), IPOPT, or
+/// (automatic, the default) the internal one where the NLP is a QP and IPOPT elsewhere
+/// (docs/theory.md §11 says why).
+enum class NlpSolver { automatic, internal, ipopt };
+
 struct SolverSettings {
   SolverMethod method = SolverMethod::automatic;
   std::optional<int> switches;  ///< nullopt = auto
@@ -26,6 +31,7 @@ struct SolverSettings {
   // Collocation only (nullopt = the solver's default):
   std::optional<int> intervals;    ///< of the first, uniform mesh
   std::optional<int> refinements;  ///< rounds of mesh refinement near switches
+  std::optional<NlpSolver> nlp;    ///< `solver.nlp` (nullopt = collocation's default)
   bool verbose = false;            ///< let the NLP solver print its iteration log
   /// The wall-clock budget of one solve [s], every method and loop included (issue 20): a run
   /// that reaches it returns status `time_limit` with the best point found so far.
