@@ -45,7 +45,7 @@ std::vector<Case> random_cases(int count, unsigned seed) {
     // 1e-6 margin asserted).
     p.simulation.rel_tol = 1e-8;
     p.simulation.samples = 11;
-    char name[160];
+    char name[512];
     switch (i % 3) {
       case 0: {  // the QA-joint
         p.joint = model::qa_joint_preset();
@@ -208,8 +208,9 @@ TEST(CrossCheck, GlobalPhaseBeatsBruteForceAndCollocationOnRandomProblems) {
     ++winners[a.method == "collocation" ? "collocation" : a.optimality.winning_start];
     suboptimal += a.status == ocp::Status::suboptimal;
     // No answer called converged or optimal that its own certificate contradicts.
-    if (a.status == ocp::Status::converged || a.status == ocp::Status::optimal)
+    if (a.status == ocp::Status::converged || a.status == ocp::Status::optimal) {
       EXPECT_NE(a.optimality.verdict, ocp::Verdict::inconsistent) << a.optimality.note;
+    }
     const double t_auto = secs();
     double reference = std::max(brute1, brute2);
     // Collocation: the value auto found while doubting its bang-bang answer, or a run of its
@@ -231,10 +232,11 @@ TEST(CrossCheck, GlobalPhaseBeatsBruteForceAndCollocationOnRandomProblems) {
     sto_s += t_sto - t_brute;
     auto_s += t_auto - t_sto;
     collocation_s += secs() - t_auto;
-    if (std::isfinite(reference))
+    if (std::isfinite(reference)) {
       EXPECT_GE(a.objective, reference - margin(1e-4, reference))
           << "auto " << a.objective << " (" << a.method << ", " << a.message << ") vs brute force "
           << std::max(brute1, brute2) << ", collocation " << direct;
+    }
   }
   std::printf(
       "%d problems; collocation compared on %d; auto suboptimal on %d; max_iterations in %d "
