@@ -37,7 +37,10 @@ CollocationOptions defaults() {
   CollocationOptions o;
   const std::string nlp = std::getenv("VSAOPT_TEST_NLP") ? std::getenv("VSAOPT_TEST_NLP") : "";
   if (nlp == "ipopt") o.nlp_solver = ocp::NlpSolver::ipopt;
-  if (nlp == "internal") o.nlp_solver = ocp::NlpSolver::internal;
+  if (nlp == "internal") {
+    o.nlp_solver = ocp::NlpSolver::internal;
+    o.ipopt_fallback = false;  // what the internal solver does, with nothing behind it
+  }
   return o;
 }
 

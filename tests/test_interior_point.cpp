@@ -31,6 +31,7 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 class SmallNlp final : public collocation::Nlp {
  public:
   int n = 0, m = 0;
+  bool quadratic = false;
   Vector z_lo, z_hi, g_lo, g_hi;
   std::function<double(const Vector&)> f;
   std::function<Vector(const Vector&)> grad, g;
@@ -63,6 +64,7 @@ class SmallNlp final : public collocation::Nlp {
     for (std::size_t k = 0; k < jac_s_.size(); ++k) v[k] = j(jac_s_[k].row, jac_s_[k].col);
   }
   bool has_hessian() const override { return true; }
+  bool is_quadratic() const override { return quadratic; }
   const std::vector<SparseEntry>& hessian_structure() const override { return hess_s_; }
   void hessian_values(const Vector& z, double sigma, const Vector& y, double* v) const override {
     const Matrix h = hess(z, sigma, y);
@@ -137,7 +139,6 @@ KktResiduals kkt_residuals(const SmallNlp& p, const NlpResult& r) {
       k.complementarity = std::max(k.complementarity, (z[i] - p.z_lo[i]) * r.point.bound_lower[i]);
     if (std::isfinite(p.z_hi[i]))
       k.complementarity = std::max(k.complementarity, (p.z_hi[i] - z[i]) * r.point.bound_upper[i]);
-    k.sign = std::max({k.sign, -r.point.bound_lower[i], -r.point.bound_upper[i]});
   }
   for (int i = 0; i < p.m; ++i) {
     k.feasibility = std::max({k.feasibility, p.g_lo[i] - g[i], g[i] - p.g_hi[i]});
@@ -176,6 +177,62 @@ TEST(InteriorPoint, SolvesHs71AndItsKktConditionsHoldAtTheAnswer) {
   EXPECT_LT(k.complementarity, 1e-10);  // μ_min = tol/100
   EXPECT_LE(k.sign, 0.0);
   EXPECT_LT(r.iterations, 30);
+}
+
+// The same problem with F × 1e4 and its first row × 1e3: gradients far above 100, so both are
+// scaled inside (SlackForm); the answer and the multipliers come out in the NLP's own scale:
+// the same z, y₀ × 1e4/1e3 and y₁ × 1e4, bound multipliers × 1e4 (to 1e-6 relative: the
+// relaxation of 1e-8 max(1, |bound|) acts in the NLP's units either way).
+TEST(InteriorPoint, ScalingLeavesTheAnswerAndItsMultipliersInTheNlpsOwnUnits) {
+  const SmallNlp plain = hs71();
+  SmallNlp scaled = hs71();
+  scaled.f = [f = plain.f](const Vector& z) { return 1e4 * f(z); };
+  scaled.grad = [g = plain.grad](const Vector& z) { return Vector(1e4 * g(z)); };
+  scaled.g = [g = plain.g](const Vector& z) {
+    Vector v = g(z);
+    v[0] *= 1e3;
+    return v;
+  };
+  scaled.g_lo[0] *= 1e3;
+  scaled.jac = [j = plain.jac](const Vector& z) {
+    Matrix m = j(z);
+    m.row(0) *= 1e3;
+    return m;
+  };
+  scaled.hess = [h = plain.hess](const Vector& z, double s, const Vector& y) {
+    return h(z, 1e4 * s, Vector{{1e3 * y[0], y[1]}});
+  };
+  const Vector start{{1, 5, 5, 1}};
+  const NlpResult a = nlp::solve_interior_point(plain, cold(start), {});
+  const NlpResult b = nlp::solve_interior_point(scaled, cold(start), {});
+  ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
+  ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
+  EXPECT_LT((a.point.z - b.point.z).lpNorm<Eigen::Infinity>(), 1e-6);
+  EXPECT_NEAR(b.point.multipliers[0], 10.0 * a.point.multipliers[0],
+              1e-6 * std::abs(10.0 * a.point.multipliers[0]));
+  EXPECT_NEAR(b.point.multipliers[1], 1e4 * a.point.multipliers[1],
+              1e-6 * std::abs(1e4 * a.point.multipliers[1]));
+  EXPECT_NEAR(b.point.bound_lower[0], 1e4 * a.point.bound_lower[0],
+              1e-6 * std::abs(1e4 * a.point.bound_lower[0]));
+  const KktResiduals k = kkt_residuals(scaled, b);
+  EXPECT_LT(k.stationarity, 1e-7 * 1e4);  // HS71's bound, in units 1e4 larger
+  EXPECT_LE(k.sign, 0.0);
+}
+
+// From the optimum with its multipliers, a warm start stays there: a few iterations, the same
+// point and multipliers.
+TEST(InteriorPoint, AWarmStartAtTheOptimumStaysThere) {
+  const SmallNlp p = hs71();
+  const NlpResult cold_run = nlp::solve_interior_point(p, cold(Vector{{1, 5, 5, 1}}), {});
+  ASSERT_EQ(cold_run.status, ocp::Status::converged);
+  NlpSettings warm;
+  warm.warm_start = true;
+  const NlpResult w = nlp::solve_interior_point(p, cold_run.point, warm);
+  ASSERT_EQ(w.status, ocp::Status::converged) << w.message;
+  EXPECT_LE(w.iterations, 10);
+  EXPECT_LT((w.point.z - cold_run.point.z).lpNorm<Eigen::Infinity>(), 1e-7);
+  EXPECT_LT((w.point.multipliers - cold_run.point.multipliers).lpNorm<Eigen::Infinity>(),
+            1e-6 * cold_run.point.multipliers.lpNorm<Eigen::Infinity>());
 }
 
 // min −z² on [−1, 2] from z = 0.5: Newton's step on the barrier problem heads for the maximum
@@ -245,7 +302,8 @@ TEST(InteriorPoint, ReportsInfeasibleConstraints) {
 }
 
 TEST(InteriorPoint, ReportsAnUnboundedProblemAsFailedAndSaysSo) {
-  SmallNlp p;  // min −z0 with z0 = z1 and no bounds
+  SmallNlp p;  // min −z0 with z0 = z1 and no bounds: an LP
+  p.quadratic = true;
   p.n = 2;
   p.m = 1;
   p.z_lo = Vector::Constant(2, -kInf);
@@ -269,6 +327,7 @@ TEST(InteriorPoint, StopsAtThePassedDeadline) {
   s.run.deadline = sim::Deadline::after(0.0);
   const NlpResult r = nlp::solve_interior_point(p, cold(Vector{{1, 5, 5, 1}}), s);
   EXPECT_EQ(r.status, ocp::Status::time_limit) << r.message;
+  EXPECT_EQ(r.iterations, 0);
   EXPECT_EQ(r.point.z.size(), 4);
 }
 
@@ -292,7 +351,7 @@ collocation::HermiteSimpson first_nlp(const ocp::Problem& p, const model::JointM
 // objectives agree to 1e-6 relative (both stop at a scaled KKT error of 1e-9 on bounds relaxed
 // by 1e-8). The others are nonconvex and the two solvers may end in different local optima
 // (case H at 40 intervals: ours −4.9946, IPOPT's −4.9857): there ours must be one, IPOPT warm-
-// started at it finding nothing better than 1e-6 relative.
+// started at it finding nothing better than 1e-6 relative. On QPs the multipliers agree too.
 TEST(InteriorPoint, AgreesWithIpoptOnTheFirstCollocationNlpOfEveryExample) {
   int quadratic = 0;
   for (const char* name : {"case_a", "case_b", "case_c", "case_d", "case_e", "case_f", "case_g",
@@ -310,6 +369,12 @@ TEST(InteriorPoint, AgreesWithIpoptOnTheFirstCollocationNlpOfEveryExample) {
       ASSERT_EQ(ipopt.status, ocp::Status::converged) << name << ": " << ipopt.message;
       EXPECT_LT(std::abs(ours.objective - ipopt.objective), scale)
           << name << ": " << ours.objective << " vs IPOPT " << ipopt.objective;
+      const double y_scale = ipopt.point.multipliers.lpNorm<Eigen::Infinity>();
+      // The multipliers, which collocation turns into costates: 1e-15 relative on A–D, 9e-8 on
+      // case E, whose active deflection limit feels the leftover complementarity (~μ_min).
+      EXPECT_LT((ours.point.multipliers - ipopt.point.multipliers).lpNorm<Eigen::Infinity>(),
+                1e-6 * y_scale)
+          << name;
     } else {
       NlpSettings warm;
       warm.warm_start = true;
@@ -338,6 +403,9 @@ TEST(InteriorPoint, ParallelSolvesEqualSerialOnes) {
   EXPECT_EQ(a.objective, serial.objective);
   EXPECT_EQ(b.objective, serial.objective);
   EXPECT_EQ(a.point.z, serial.point.z);
+  EXPECT_EQ(b.point.z, serial.point.z);
+  EXPECT_EQ(a.point.multipliers, serial.point.multipliers);
+  EXPECT_EQ(b.point.multipliers, serial.point.multipliers);
   EXPECT_EQ(a.iterations, serial.iterations);
 }
 

@@ -110,14 +110,24 @@ constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 /// internal LDLᵀ without pivoting is not accurate enough on nearly singular Newton matrices
 /// (docs/performance.md, "The internal NLP solver").
 NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings,
-                    ocp::NlpSolver solver) {
+                    ocp::NlpSolver solver, bool fallback_to_ipopt) {
   if (solver == ocp::NlpSolver::automatic)
     solver = nlp.is_quadratic() ? ocp::NlpSolver::internal : ocp::NlpSolver::ipopt;
   if (solver == ocp::NlpSolver::ipopt) return solve_with_ipopt(nlp, start, settings);
+  const auto started = std::chrono::steady_clock::now();
   NlpResult internal = nlp::solve_interior_point(nlp, start, settings);
-  if (internal.status == ocp::Status::converged || internal.status == ocp::Status::time_limit)
+  if (internal.status == ocp::Status::converged || internal.status == ocp::Status::time_limit ||
+      !fallback_to_ipopt)
     return internal;
-  NlpResult fallback = solve_with_ipopt(nlp, start, settings);
+  NlpSettings rest = settings;  // IPOPT gets what is left of the CPU budget, not a fresh one
+  rest.max_cpu_time_s -=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (settings.run.deadline.passed() || rest.max_cpu_time_s <= 0.0) {
+    // No time left for IPOPT: the internal iterate is what there is.
+    internal.status = ocp::Status::time_limit;
+    return internal;
+  }
+  NlpResult fallback = solve_with_ipopt(nlp, start, rest);
   fallback.iterations += internal.iterations;
   fallback.message = "the internal NLP solver stopped (" +
                      std::string(ocp::to_string(internal.status)) + ": " + internal.message +
@@ -219,7 +229,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         };
       }
       warm = false;
-      result = solve_nlp(*nlp, start, settings, options.nlp_solver);
+      result = solve_nlp(*nlp, start, settings, options.nlp_solver, options.ipopt_fallback);
       total_iterations += result.iterations;
       if (result.status == ocp::Status::time_limit) {
         timed_out = true;

@@ -30,6 +30,7 @@ constexpr double kGammaTheta = 1e-5, kGammaPhi = 1e-8, kEta = 1e-8;
 constexpr double kSwitchDelta = 1.0, kSwitchSTheta = 1.1, kSwitchSPhi = 2.3;
 constexpr double kGammaAlpha = 0.05;
 constexpr int kMaxSoc = 4;
+constexpr int kMaxFilterResets = 5;  // IPOPT's max_filter_resets
 constexpr double kKappaSoc = 0.99;
 constexpr double kAcceptableTolerance = 1e-6;
 constexpr int kAcceptableIterations = 15;
@@ -108,6 +109,8 @@ double Solver::barrier(const Vector& x, double f) const {
   const Vector& l = form_.lower();
   const Vector& u = form_.upper();
   for (int p = 0; p < n_; ++p) {
+    // Rounding can put a point with a large bound on it: +∞ rejects such a trial point.
+    if ((lower_[p] && !(x[p] > l[p])) || (upper_[p] && !(x[p] < u[p]))) return kInf;
     if (lower_[p]) phi -= mu_ * std::log(x[p] - l[p]);
     if (upper_[p]) phi -= mu_ * std::log(u[p] - x[p]);
     if (lower_[p] && !upper_[p]) phi += kDamping * mu_ * (x[p] - l[p]);
@@ -326,7 +329,12 @@ bool Solver::line_search(double tau) {
       alpha_min = std::min(
           alpha_min, kSwitchDelta * std::pow(theta0, kSwitchSTheta) / std::pow(-dphi, kSwitchSPhi));
   }
-  alpha_min *= kGammaAlpha;
+  // Never 0 (θ₀ = 0 without rows, or pow under/overflow): a step shorter than rounding moves
+  // nothing, and halving towards it would not end.
+  const double null_step =
+      std::numeric_limits<double>::epsilon() * (1.0 + x_.lpNorm<Eigen::Infinity>());
+  alpha_min = std::max(kGammaAlpha * alpha_min,
+                       null_step / std::max(dx_.lpNorm<Eigen::Infinity>(), null_step));
   Vector x_trial(n_), c_trial(m_), dx_soc, c_soc;
   double f_trial = 0.0;
   // Is (θ, φ) at the trial point acceptable for a step of length alpha? f_type says whether the
@@ -341,6 +349,7 @@ bool Solver::line_search(double tau) {
   };
   auto accept = [&](double alpha, const Vector& x_new, double f_new, const Vector& c_new,
                     bool f_type) {
+    if (!(x_new - x_).allFinite()) return;
     if (!f_type) filter_.add((1 - kGammaTheta) * theta0, phi0 - kGammaPhi * theta0);
     // Multipliers move with the primal step (y) and their own step (z), W&B eq. (14).
     const double alpha_z = std::min(fraction_to_boundary(zl_, dzl_, tau, false),
@@ -355,7 +364,7 @@ bool Solver::line_search(double tau) {
     last_alpha_dual_ = alpha_z;
   };
   double alpha = alpha_max;
-  for (int trial = 0; alpha >= alpha_min; ++trial, alpha *= 0.5) {
+  for (int trial = 0; alpha >= alpha_min && !deadline_.passed(); ++trial, alpha *= 0.5) {
     x_trial = x_ + alpha * dx_;
     bool f_type = false;
     if (!evaluate_values(x_trial, f_trial, c_trial)) continue;
@@ -380,7 +389,11 @@ bool Solver::line_search(double tau) {
       theta_soc = theta(c_trial);
       const double phi_soc = barrier(x_trial, f_trial);
       if (acceptable(alpha, theta_soc, phi_soc, f_type)) {
-        accept(alpha, x_trial, f_trial, c_trial, f_type);
+        // The corrected direction is a whole primal–dual step: its dy and dz (IPOPT).
+        dx_ = dx_soc;
+        dy_ = d_.tail(m_);
+        bound_steps(mu_);
+        accept(alpha_soc, x_trial, f_trial, c_trial, f_type);
         last_step_kind_ = 's';
         return true;
       }
@@ -423,8 +436,9 @@ void Solver::bound_steps(double mu) {
 }
 
 /// The step is a ray of unboundedness: no bound blocks it, it keeps c (J v = 0) and the
-/// curvature (W v = 0) unchanged, and F falls along it. On a QP that proves F unbounded below;
-/// it is checked only where K is singular along the step (nothing else stops such a ray).
+/// curvature (W v = 0) unchanged, and F falls along it. On a QP that proves F unbounded below
+/// (elsewhere W v = 0 at one point proves nothing, so only QPs are checked); it is checked only
+/// where K is singular along the step (nothing else stops such a ray).
 bool Solver::unbounded_ray() const {
   const double size = dx_.lpNorm<Eigen::Infinity>();
   if (!(size > 0.0) || !std::isfinite(size)) return false;
@@ -505,7 +519,7 @@ NlpResult Solver::run(const NlpPoint& start) {
   dzu_.resize(n_);
   rhs_.resize(n_ + m_);
   const double mu_min = settings_.tolerance / 100;
-  int acceptable_count = 0;
+  int acceptable_count = 0, filter_resets = 0, tiny_at_floor = 0;
   const Vector& l = form_.lower();
   const Vector& u = form_.upper();
   last_step_kind_ = ' ';
@@ -515,8 +529,8 @@ NlpResult Solver::run(const NlpPoint& start) {
     if (settings_.run.progress) {
       ocp::Progress progress;
       progress.evaluations = iteration_;
-      progress.best = -f_;
-      progress.best_feasible = c_.lpNorm<Eigen::Infinity>() <= settings_.tolerance;
+      progress.best = -f_ / form_.objective_scale();
+      progress.best_feasible = form_.unscaled_violation(c_) <= settings_.tolerance;
       progress.remaining_s = settings_.run.deadline.remaining_s();
       settings_.run.progress(progress);
     }
@@ -524,10 +538,10 @@ NlpResult Solver::run(const NlpPoint& start) {
     acceptable_count = error <= kAcceptableTolerance ? acceptable_count + 1 : 0;
     if (acceptable_count >= kAcceptableIterations)
       return finish(ocp::Status::converged, "interior point: solved to acceptable level only");
-    if (iteration_ >= settings_.max_iterations)
-      return finish(ocp::Status::max_iterations, "interior point: iteration limit reached");
     if (deadline_.passed())
       return finish(ocp::Status::time_limit, "interior point: stopped at the deadline");
+    if (iteration_ >= settings_.max_iterations)
+      return finish(ocp::Status::max_iterations, "interior point: iteration limit reached");
     if (x_.lpNorm<Eigen::Infinity>() > kDivergence)
       return finish(ocp::Status::failed,
                     "interior point: diverging iterates (is the problem unbounded?)");
@@ -540,15 +554,24 @@ NlpResult Solver::run(const NlpPoint& start) {
       return finish(ocp::Status::failed,
                     "interior point: no regularization gave the Newton "
                     "matrix the right inertia or curvature");
-    if (kkt_.regularized() && unbounded_ray())
+    if (nlp_.is_quadratic() && kkt_.regularized() && unbounded_ray())
       return finish(ocp::Status::failed,
                     "interior point: unbounded, the objective falls without "
                     "limit along a feasible ray");
     const double tau = std::max(kTauMin, 1.0 - mu_);
+    // A step below rounding at a (nearly) feasible point: nothing left to gain at this μ.
     const bool tiny = (dx_.cwiseAbs().array() / (1.0 + x_.cwiseAbs().array())).maxCoeff() <
-                      10 * std::numeric_limits<double>::epsilon();
+                          10 * std::numeric_limits<double>::epsilon() &&
+                      c_.lpNorm<Eigen::Infinity>() <= settings_.tolerance;
+    if (tiny && mu_ <= mu_min && ++tiny_at_floor > 1) {
+      // Twice at the smallest μ: the search direction is too small to move (IPOPT stops too).
+      return optimality_error(0.0) <= kAcceptableTolerance
+                 ? finish(ocp::Status::converged,
+                          "interior point: solved to acceptable level only (steps below rounding)")
+                 : finish(ocp::Status::failed, "interior point: search direction too small");
+    }
     if (tiny) {
-      // Nothing left to gain at this μ (W&B §3.9): take the step and let μ fall.
+      // Take the step and let μ fall (W&B §3.9).
       const double alpha = fraction_to_boundary(x_, dx_, tau, true);
       x_ += alpha * dx_;
       y_ += alpha * dy_;
@@ -565,8 +588,9 @@ NlpResult Solver::run(const NlpPoint& start) {
       last_step_kind_ = 't';
     } else {
       bool moved = line_search(tau);
-      if (!moved && !filter_.empty()) {
-        filter_.reset(theta_max_);  // a stale filter may block every step (IPOPT's filter reset)
+      if (!moved && !filter_.empty() && filter_resets < kMaxFilterResets) {
+        ++filter_resets;  // a stale filter may block every step (IPOPT's max_filter_resets)
+        filter_.reset(theta_max_);
         moved = line_search(tau);
       }
       if (!moved && locally_infeasible())

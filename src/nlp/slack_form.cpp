@@ -73,7 +73,9 @@ constexpr double kBoundRelaxation = 1e-8;  // IPOPT's bound_relax_factor
 void SlackForm::scale_at(const Vector& z) {
   Vector grad;
   nlp_.objective_gradient(z, grad);
-  const double gmax = grad.size() ? grad.lpNorm<Eigen::Infinity>() : 0.0;
+  double gmax = 0.0;  // over the free variables: fixed ones leave the problem (IPOPT too)
+  for (int p = 0; p < free_; ++p)
+    gmax = std::max(gmax, std::abs(grad[z_of_primal_[static_cast<std::size_t>(p)]]));
   objective_scale_ =
       std::isfinite(gmax) && gmax > kMaxGradient ? std::max(kMinScale, kMaxGradient / gmax) : 1.0;
   std::vector<double> jac(nlp_.jacobian_structure().size());
@@ -81,20 +83,23 @@ void SlackForm::scale_at(const Vector& z) {
   Vector row_max = Vector::Zero(m_);
   const auto& s = nlp_.jacobian_structure();
   for (std::size_t k = 0; k < s.size(); ++k)
-    if (std::isfinite(jac[k])) row_max[s[k].row] = std::max(row_max[s[k].row], std::abs(jac[k]));
+    if (std::isfinite(jac[k]) && primal_of_z_[static_cast<std::size_t>(s[k].col)] >= 0)
+      row_max[s[k].row] = std::max(row_max[s[k].row], std::abs(jac[k]));
   for (int r = 0; r < m_; ++r)
     row_scale_[r] =
         row_max[r] > kMaxGradient ? std::max(kMinScale, kMaxGradient / row_max[r]) : 1.0;
+  // Relaxed in the NLP's own units, then scaled (IPOPT's order): a row keeps its bound to
+  // 1e-8 max(1, |bound|) whatever its scale.
   lo_ = raw_lo_;
   hi_ = raw_hi_;
+  for (int p = 0; p < n_; ++p) {
+    lo_[p] -= kBoundRelaxation * std::max(1.0, std::abs(lo_[p]));
+    hi_[p] += kBoundRelaxation * std::max(1.0, std::abs(hi_[p]));
+  }
   for (std::size_t i = 0; i < slack_row_.size(); ++i) {
     const int p = free_ + static_cast<int>(i);
     lo_[p] *= row_scale_[slack_row_[i]];
     hi_[p] *= row_scale_[slack_row_[i]];
-  }
-  for (int p = 0; p < n_; ++p) {
-    lo_[p] -= kBoundRelaxation * std::max(1.0, std::abs(lo_[p]));
-    hi_[p] += kBoundRelaxation * std::max(1.0, std::abs(hi_[p]));
   }
 }
 

@@ -26,6 +26,8 @@ struct CollocationOptions {
   /// Which solver takes each NLP. The internal one hands an NLP it fails on to IPOPT (never
   /// one it stopped at the deadline), and says so in the message.
   ocp::NlpSolver nlp_solver = ocp::NlpSolver::automatic;
+  /// Off: the internal solver's failures stand (tests of the internal solver use it).
+  bool ipopt_fallback = true;
   NlpSettings nlp;
   /// Also simulate the returned command with the accurate integrator (objective_simulated,
   /// exact max |φ| and deflection excess).

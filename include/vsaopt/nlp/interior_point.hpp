@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The project's own primal–dual interior-point solver for an `Nlp` (docs/theory.md §10): the
+/// The project's own primal–dual interior-point solver for an `Nlp` (docs/theory.md §11): the
 /// barrier method of Wächter & Biegler (IPOPT's algorithm, Math. Program. 106, 2006) — slacks
 /// for inequality rows, a monotone barrier parameter, fraction-to-the-boundary steps, a filter
 /// line search with second-order corrections, inertia correction by regularizing the Hessian —
@@ -18,10 +18,12 @@ using collocation::NlpSettings;
 
 /// Solves `nlp` from `start` (its z, pushed into the bounds; with `warm_start` its multipliers
 /// too). Statuses: converged (scaled KKT error ≤ tolerance, or ≤ 1e-6 for 15 iterations in a
-/// row: "acceptable", said in the message); infeasible (the constraint violation reached a
-/// stationary point of its own above the tolerance); max_iterations; time_limit (the
-/// deadline, with the iterate reached); failed (the line search or the inertia correction
-/// gave up, the iterates diverged — an unbounded problem —, or an evaluation was not finite).
+/// row: "acceptable", said in the message); infeasible (the line search failed where the
+/// violation, above max(1e-4, 1e3 tolerance), is at a stationary point of its own);
+/// max_iterations; time_limit (the deadline, or max_cpu_time_s of wall-clock time, with the
+/// iterate reached); failed (the line search or the inertia correction gave up, the iterates
+/// diverged or a ray of unboundedness was found — "unbounded" —, or an evaluation was not
+/// finite).
 /// Never throws.
 NlpResult solve_interior_point(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings);
 

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// The primal–dual Newton system of an interior-point iteration (docs/theory.md §10),
+/// The primal–dual Newton system of an interior-point iteration (docs/theory.md §11),
 ///
 ///   K = [ W + Σ + δ_w I      Jᵀ   ]
 ///       [      J          −δ_c I  ],

@@ -1,6 +1,6 @@
 #pragma once
 /// @file
-/// An `Nlp` in the form the interior-point iteration works on (docs/theory.md §10):
+/// An `Nlp` in the form the interior-point iteration works on (docs/theory.md §11):
 ///
 ///   minimize f(x)  subject to  c(x) = 0,  l ≤ x ≤ u,
 ///
@@ -44,6 +44,10 @@ class SlackForm {
   }
   Vector scaled_multipliers(const Vector& y) const {
     return objective_scale_ * y.cwiseQuotient(row_scale_);
+  }
+  /// max |c_r| in the NLP's own units.
+  double unscaled_violation(const Vector& c) const {
+    return c.size() ? c.cwiseQuotient(row_scale_).lpNorm<Eigen::Infinity>() : 0.0;
   }
 
   const Nlp& nlp() const { return nlp_; }
