@@ -338,12 +338,8 @@ ocp::Problem example(const std::string& name) {
 /// The first NLP collocation solves for a problem: a uniform mesh, every point on the branch of
 /// the state at rest.
 collocation::HermiteSimpson first_nlp(const ocp::Problem& p, const model::JointModel& m, int N) {
-  Vector x0 = Vector::Zero(m.state_dim()), u0(m.input_dim());
-  u0[0] = std::clamp(0.0, p.motor_velocity.min, p.motor_velocity.max);
-  if (m.input_dim() == 2) u0[1] = p.joint.spring.preset();
-  return collocation::HermiteSimpson(
-      p, m, collocation::uniform_mesh(N),
-      std::vector<model::Mode>(static_cast<std::size_t>(2 * N + 1), m.mode_at(x0, u0)), 1e-5);
+  return collocation::HermiteSimpson(p, m, collocation::uniform_mesh(N),
+                                     collocation::rest_modes(p, m, N), 1e-5);
 }
 
 // Issue 14: the same NLP, the same answer. Every example's first collocation NLP (40

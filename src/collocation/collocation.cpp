@@ -106,7 +106,7 @@ std::vector<double> command_switches(const sim::Trajectory& tr, const model::Ran
 constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
 /// The NLP by the chosen solver; the internal one's failures are retried by IPOPT. Automatic:
-/// the internal solver on QPs, where it is exact and 3–5× faster; IPOPT on the rest, where the
+/// the internal solver on QPs, where it is exact and 5–7× faster; IPOPT on the rest, where the
 /// internal LDLᵀ without pivoting is not accurate enough on nearly singular Newton matrices
 /// (docs/performance.md, "The internal NLP solver").
 NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings,
@@ -192,16 +192,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
   }
   try {
     const model::JointModel model = problem.model();
-    const int m = model.input_dim();
     Mesh mesh = uniform_mesh(options.intervals);
-    std::vector<model::Mode> modes;
-    {
-      const Vector x0 = Vector::Zero(model.state_dim());
-      Vector u0(m);
-      u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
-      if (m == 2) u0[1] = problem.joint.spring.preset();
-      modes.assign(static_cast<std::size_t>(2 * mesh.intervals() + 1), model.mode_at(x0, u0));
-    }
+    const std::vector<model::Mode> modes = rest_modes(problem, model, mesh.intervals());
     auto nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing);
     NlpPoint start{nlp->rest_guess(), {}, {}, {}};
     // The last converged NLP and its result, kept while a re-solve on new branches or a finer

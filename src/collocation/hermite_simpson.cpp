@@ -396,6 +396,16 @@ std::vector<model::Mode> HermiteSimpson::updated_modes(const Vector& z,
   return modes;
 }
 
+std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
+                                    int intervals) {
+  const Vector x0 = Vector::Zero(model.state_dim());
+  Vector u0(model.input_dim());
+  u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
+  if (model.input_dim() == 2) u0[1] = problem.joint.spring.preset();
+  return std::vector<model::Mode>(static_cast<std::size_t>(2 * intervals + 1),
+                                  model.mode_at(x0, u0));
+}
+
 Vector HermiteSimpson::rest_guess() const {
   Vector z = Vector::Zero(variable_count());
   for (int p = 0; p < points_; ++p) {

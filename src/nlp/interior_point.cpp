@@ -76,6 +76,7 @@ class Solver {
   bool locally_infeasible() const;
   bool unbounded_ray() const;
   void bound_steps(double mu);
+  void move_multipliers(double alpha, double tau);
   void log_iteration(double mu, double alpha_du, double alpha_pr, char kind) const;
   NlpResult finish(ocp::Status status, std::string message);
 
@@ -349,19 +350,11 @@ bool Solver::line_search(double tau) {
   };
   auto accept = [&](double alpha, const Vector& x_new, double f_new, const Vector& c_new,
                     bool f_type) {
-    if (!(x_new - x_).allFinite()) return;
     if (!f_type) filter_.add((1 - kGammaTheta) * theta0, phi0 - kGammaPhi * theta0);
-    // Multipliers move with the primal step (y) and their own step (z), W&B eq. (14).
-    const double alpha_z = std::min(fraction_to_boundary(zl_, dzl_, tau, false),
-                                    fraction_to_boundary(zu_, dzu_, tau, false));
-    y_ += alpha * dy_;
-    zl_ += alpha_z * dzl_;
-    zu_ += alpha_z * dzu_;
+    move_multipliers(alpha, tau);
     x_ = x_new;
     f_ = f_new;
     c_ = c_new;
-    last_alpha_primal_ = alpha;
-    last_alpha_dual_ = alpha_z;
   };
   double alpha = alpha_max;
   for (int trial = 0; alpha >= alpha_min && !deadline_.passed(); ++trial, alpha *= 0.5) {
@@ -423,6 +416,17 @@ bool Solver::locally_infeasible() const {
     projected = std::max(projected, std::abs(grad[p]));
   }
   return projected <= 1e-6 * violation * std::max(1.0, violation);
+}
+
+/// y along the primal step length, the bound multipliers along their own (W&B eq. 14).
+void Solver::move_multipliers(double alpha, double tau) {
+  const double alpha_z = std::min(fraction_to_boundary(zl_, dzl_, tau, false),
+                                  fraction_to_boundary(zu_, dzu_, tau, false));
+  y_ += alpha * dy_;
+  zl_ += alpha_z * dzl_;
+  zu_ += alpha_z * dzu_;
+  last_alpha_primal_ = alpha;
+  last_alpha_dual_ = alpha_z;
 }
 
 /// The bound multipliers' steps for the primal step dx_ at barrier parameter mu (W&B eq. 12).
@@ -574,11 +578,7 @@ NlpResult Solver::run(const NlpPoint& start) {
       // Take the step and let μ fall (W&B §3.9).
       const double alpha = fraction_to_boundary(x_, dx_, tau, true);
       x_ += alpha * dx_;
-      y_ += alpha * dy_;
-      const double alpha_z = std::min(fraction_to_boundary(zl_, dzl_, tau, false),
-                                      fraction_to_boundary(zu_, dzu_, tau, false));
-      zl_ += alpha_z * dzl_;
-      zu_ += alpha_z * dzu_;
+      move_multipliers(alpha, tau);
       if (!evaluate_values(x_, f_, c_))
         return finish(ocp::Status::failed, "interior point: a model evaluation returned NaN/Inf");
       if (mu_ > mu_min) {

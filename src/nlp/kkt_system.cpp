@@ -78,7 +78,10 @@ void KktSystem::multiply(const Vector& v, Vector& out) const {
 double KktSystem::refine(const Vector& rhs, Vector& d, double static_shift) const {
   const double norm = rhs.lpNorm<Eigen::Infinity>();
   const double scale = norm > 0.0 ? norm : 1.0;
-  Vector residual(rhs.size()), trial;
+  // Scratch kept between calls: the solve runs several times per iteration.
+  Vector& residual = residual_;
+  Vector& trial = trial_;
+  residual.resize(rhs.size());
   auto residual_of = [&](const Vector& x) {
     multiply(x, residual);
     if (static_shift != 0.0) {
@@ -91,7 +94,8 @@ double KktSystem::refine(const Vector& rhs, Vector& d, double static_shift) cons
   d = ldlt_.solve(rhs);
   double r = residual_of(d);
   for (int step = 0; step < kMaxRefinements && r > kRefined; ++step) {
-    trial = d + ldlt_.solve(residual);
+    correction_ = ldlt_.solve(residual);
+    trial = d + correction_;
     const double r_trial = residual_of(trial);
     if (!(r_trial < r)) break;  // no longer helping (rounding level, or K nearly singular)
     d.swap(trial);
@@ -109,10 +113,9 @@ double KktSystem::solve(const Vector& rhs, Vector& d) const {
   // regularized system K + diag(ε, −ε) instead, a proximal step of size ε.
   regularized_ = true;
   const double r_regularized = refine(rhs, d, kStaticRegularization);
-  Vector kd;
-  multiply(d, kd);
+  multiply(d, trial_);
   const double norm = rhs.lpNorm<Eigen::Infinity>();
-  unregularized_residual_ = (kd - rhs).lpNorm<Eigen::Infinity>() / (norm > 0.0 ? norm : 1.0);
+  unregularized_residual_ = (trial_ - rhs).lpNorm<Eigen::Infinity>() / (norm > 0.0 ? norm : 1.0);
   return r_regularized;
 }
 

@@ -27,6 +27,11 @@
 
 namespace vsaopt::collocation {
 
+/// The branch of every point of a mesh with N intervals (2N + 1 points) at rest: x = 0, the
+/// motor command 0 (or its nearest bound), the stiffness at its preset — collocation's first NLP.
+std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
+                                    int intervals);
+
 class HermiteSimpson final : public Nlp {
  public:
   /// `modes` holds the branch of every point (2N + 1 entries); `smoothing` is ρ.

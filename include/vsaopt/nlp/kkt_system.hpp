@@ -88,6 +88,7 @@ class KktSystem {
   double refine(const Vector& rhs, Vector& d, double static_shift) const;
   double delta_w_ = 0.0, delta_c_ = 0.0;
   mutable bool regularized_ = false;
+  mutable Vector residual_, trial_, correction_;  // solve()'s scratch
   mutable double unregularized_residual_ = 0.0;
   Inertia inertia_;
 };
