@@ -47,10 +47,12 @@ TEST(EnergyBalance, HoldsOnEveryVariant) {
       sim::SimOptions o;
       o.samples = 11;
       o.quadrature = sim::joint_work_quadrature(m);
-      const sim::SimResult r = sim::simulate(m, Vector::Zero(m.state_dim()), control, o);
+      const sim::SimResult r = sim::simulate(m, m.initial_state(), control, o);
       ASSERT_TRUE(r.ok) << variant.name << ": " << r.message;
+      // From the joint's rest state (not zero where it starts held against gravity).
       const double stored =
-          m.energy(r.x_final, m.stiffness_variable(control.at(control.final_time()))).total();
+          m.energy(r.x_final, m.stiffness_variable(control.at(control.final_time()))).total() -
+          m.energy(m.initial_state(), m.stiffness_variable(control.at(0.0))).total();
       const Vector& w = r.quadrature_final;
       const double balance = w[0] - w[1] + w[2];
       // rtol 1e-11 on states and quadratures; the balance is a difference of O(1) J terms, so

@@ -31,8 +31,8 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
       final_time_(problem.final_time),
       u_lo_(m_),
       u_hi_(m_),
-      deflection_limited_(problem.joint.deflection_limit.kind !=
-                          model::DeflectionLimit::Kind::none),
+      initial_(model.initial_state()),
+      deflection_limited_(model.params().deflection_limit.limited()),
       linear_(model.is_linear()),
       quadratic_(model.is_linear_per_mode() && !free_final_time_),
       smoothing_(smoothing) {
@@ -116,7 +116,7 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
       lo[u_index(p, j)] = u_lo_[j];
       hi[u_index(p, j)] = u_hi_[j];
     }
-  for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = 0.0;  // at rest
+  for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = initial_[i];  // at rest
   if (free_final_time_) {
     lo[final_time_index()] = final_time_range_.min;
     hi[final_time_index()] = final_time_range_.max;
@@ -398,7 +398,7 @@ std::vector<model::Mode> HermiteSimpson::updated_modes(const Vector& z,
 
 std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
                                     int intervals) {
-  const Vector x0 = Vector::Zero(model.state_dim());
+  const Vector x0 = model.initial_state();
   Vector u0(model.input_dim());
   u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
   if (model.input_dim() == 2) u0[1] = problem.joint.spring.preset();
@@ -409,6 +409,7 @@ std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::Jo
 Vector HermiteSimpson::rest_guess() const {
   Vector z = Vector::Zero(variable_count());
   for (int p = 0; p < points_; ++p) {
+    z.segment(x_index(p, 0), n_) = initial_;
     z[u_index(p, 0)] = std::clamp(0.0, u_lo_[0], u_hi_[0]);
     if (m_ == 2) z[u_index(p, 1)] = std::clamp(model_.params().spring.preset(), u_lo_[1], u_hi_[1]);
   }

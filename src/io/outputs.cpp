@@ -38,7 +38,7 @@ bool limit_moves(const ocp::Problem& p) {
 
 /// φ_max at the preset stiffness, for reports; NaN without a limit.
 double preset_deflection_limit(const ocp::Problem& p) {
-  const double lim = p.joint.deflection_limit.at(p.joint.spring.preset());
+  const double lim = p.model().params().deflection_limit.at(p.joint.spring.preset());
   return std::isfinite(lim) ? lim : std::nan("");
 }
 
@@ -221,18 +221,38 @@ std::string problem_report(const ocp::Problem& p) {
   }
   const model::SpringParams& s = j.spring;
   row("spring", std::string(model::to_string(s.kind)));
-  if (s.kind == model::SpringKind::linear) {
-    row("  K_J", fmt("%.6g N m/rad", s.stiffness));
-  } else {
-    row("  a", fmt("%.6g N m", s.a));
-    row("  c", fmt("%.6g 1/rad", s.c));
-    row("  sigma", fmt("%.6g rad", s.sigma) + fmt("  (%.4g deg)", s.sigma * kDeg));
+  switch (s.kind) {
+    case model::SpringKind::linear:
+      row("  K_J", fmt("%.6g N m/rad", s.stiffness));
+      break;
+    case model::SpringKind::qa_exponential:
+      row("  a", fmt("%.6g N m", s.a));
+      row("  c", fmt("%.6g 1/rad", s.c));
+      row("  sigma", fmt("%.6g rad", s.sigma) + fmt("  (%.4g deg)", s.sigma * kDeg));
+      break;
+    case model::SpringKind::table: {
+      const model::MonotoneCubic& c = s.table->curve;
+      row("  table", std::to_string(c.knots().size()) + fmt(" points, phi in [%.6g, ", c.first()) +
+                         fmt("%.6g] rad, monotone cubic", c.last()));
+      row("  beyond the table",
+          s.table->extrapolate ? "end tangents (linear)" : "an error: a deflection limit");
+      break;
+    }
+    case model::SpringKind::maccepa: {
+      const model::MaccepaParams& mc = s.maccepa;
+      row("  kappa, B, C, r", fmt("%.6g N/m, ", mc.spring_constant) + fmt("%.6g m, ", mc.lever) +
+                                  fmt("%.6g m, ", mc.pin_distance) + fmt("%.6g m", mc.drum_radius));
+      row("  pretension p",
+          fmt("%.6g rad", s.pretension) + fmt("  (%.4g deg)", s.pretension * kDeg));
+      break;
+    }
   }
   if (s.adjustable) {
     const bool lin = s.kind == model::SpringKind::linear;
+    const char* name = s.kind == model::SpringKind::maccepa ? "p" : "sigma";
     row("  adjustable", lin ? fmt("K_J in [%.6g, ", s.adjustable->min) +
                                   fmt("%.6g] N m/rad (second input)", s.adjustable->max)
-                            : fmt("sigma in [%.4g, ", s.adjustable->min * kDeg) +
+                            : std::string(name) + fmt(" in [%.4g, ", s.adjustable->min * kDeg) +
                                   fmt("%.4g] deg (second input)", s.adjustable->max * kDeg));
   }
   if (s.friction.active())
@@ -242,7 +262,13 @@ std::string problem_report(const ocp::Problem& p) {
   row("  omega (phi = 0)",
       fmt("%.6g rad/s", m.natural_frequency(s.preset())) +
           fmt("  (period %.6g s)", 2 * std::numbers::pi / m.natural_frequency(s.preset())));
-  const model::DeflectionLimit& d = j.deflection_limit;
+  if (j.link.active())
+    row("link load", fmt("gravity m g l = %.6g N m, ", j.link.gravity_torque) +
+                         fmt("damping %.6g N m s/rad", j.link.damping));
+  if (j.initial_position != 0.0)
+    row("initial state", fmt("at rest in equilibrium at q = %.6g rad", j.initial_position) +
+                             fmt("  (%.4g deg)", j.initial_position * kDeg));
+  const model::DeflectionLimit& d = m.params().deflection_limit;
   switch (d.kind) {
     case model::DeflectionLimit::Kind::none:
       row("deflection limit", "none");
@@ -259,6 +285,9 @@ std::string problem_report(const ocp::Problem& p) {
                                   " (stiffness, phi_max) rows, interpolated");
       break;
   }
+  if (std::isfinite(d.cap))
+    row("  spring table's range",
+        fmt("|phi| <= %.6g rad", d.cap) + fmt("  (%.4g deg)", d.cap * kDeg));
   row("motor velocity", fmt("u in [%.6g, ", p.motor_velocity.min) +
                             fmt("%.6g] rad/s", p.motor_velocity.max) +
                             fmt("  ([%.4g, ", p.motor_velocity.min * kDeg) +

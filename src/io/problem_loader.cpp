@@ -25,9 +25,83 @@ const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
 const Quantity kAngle{Dimension::angle, "rad", Sign::positive};
 const Quantity kAnyAngle{Dimension::angle, "rad", Sign::any};
 const Quantity kTime{Dimension::time, "s", Sign::positive};
+const Quantity kAngle0{Dimension::angle, "rad", Sign::non_negative};
+const Quantity kLength{Dimension::plain, "m", Sign::positive};
+const Quantity kTorque{Dimension::plain, "N m", Sign::any};
+
+/// The keys of each spring model; a key of another model is reported as belonging there.
+const std::vector<std::pair<SpringKind, std::vector<std::string>>> kSpringKeys = {
+    {SpringKind::linear, {"stiffness"}},
+    {SpringKind::qa_exponential, {"a", "c", "sigma"}},
+    {SpringKind::table, {"deflection", "torque", "extrapolation"}},
+    {SpringKind::maccepa,
+     {"spring_constant", "lever", "pin_distance", "drum_radius", "pretension"}},
+};
+
+/// A list of at least two numbers, strictly increasing.
+std::vector<double> read_increasing_list(MapReader& m, const std::string& key, const Quantity& q,
+                                         const std::string& what) {
+  const YAML::Node n = m.get(key);
+  if (!n.IsSequence() || n.size() < 2)
+    m.fail(n, key, "expected a list of at least two " + what + ", got " + detail::describe(n));
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string k = key + "[" + std::to_string(i) + "]";
+    if (!n[i].IsScalar()) m.fail(n[i], k, "expected a number, got " + detail::describe(n[i]));
+    const double v = m.number_at(n[i], k, q);
+    if (!out.empty() && !(v > out.back()))
+      m.fail(n[i], k, "expected " + what + " increasing strictly along the list");
+    out.push_back(v);
+  }
+  return out;
+}
+
+void read_table_spring(MapReader& s, JointParams& joint) {
+  if (s.has("settings") || s.has("setting"))
+    s.fail(s.node()[s.has("settings") ? "settings" : "setting"],
+           s.has("settings") ? "settings" : "setting",
+           "adjustable tables (one curve per setting) are not supported yet: give one curve");
+  std::vector<double> phi = read_increasing_list(s, "deflection", kAnyAngle, "deflections");
+  if (!(phi.front() < 0.0 && phi.back() > 0.0))
+    s.fail(s.node()["deflection"], "deflection",
+           "expected deflections on both sides of 0 (the joint rests near phi = 0)");
+  const YAML::Node tn = s.node()["torque"];
+  if (s.has("torque") && tn.IsSequence() && tn.size() != phi.size())
+    s.fail(tn, "torque",
+           "expected one torque per deflection (" + std::to_string(phi.size()) + "), got " +
+               std::to_string(tn.size()));
+  std::vector<double> tau = read_increasing_list(s, "torque", kTorque, "torques [N m]");
+  bool extrapolate = false;
+  if (s.has("extrapolation"))
+    extrapolate = s.word("extrapolation", {"error", "linear"}) == "linear";
+  if (!extrapolate && !(tau.front() <= 0.0 && tau.back() >= 0.0))
+    s.fail(tn, "torque",
+           "expected torques from <= 0 to >= 0: the spring must rest (tau_J = 0) inside the table");
+  auto table = std::make_shared<model::SpringTable>();
+  table->curve = model::MonotoneCubic(std::move(phi), std::move(tau));
+  table->extrapolate = extrapolate;
+  joint.spring.table = std::move(table);
+}
+
+void read_maccepa_spring(MapReader& s, JointParams& joint, bool from_preset) {
+  model::MaccepaParams& m = joint.spring.maccepa;
+  auto read = [&](const char* key, const Quantity& q, double& target) {
+    if (s.has(key) || !from_preset || !(target > 0.0)) target = s.number(key, q);
+  };
+  read("spring_constant", {Dimension::plain, "N/m", Sign::positive}, m.spring_constant);
+  read("lever", kLength, m.lever);
+  read("pin_distance", kLength, m.pin_distance);
+  read("drum_radius", kLength, m.drum_radius);
+  if (!(m.pin_distance > m.lever))
+    s.fail(s.node()["pin_distance"], "pin_distance",
+           "expected pin_distance C > lever B (the spring must stay between pin and lever)");
+  if (s.has("pretension") || !from_preset)
+    joint.spring.pretension = s.number("pretension", kAngle0);
+}
 
 void read_motor(MapReader m, JointParams& joint, bool from_preset) {
-  m.expect_keys({"model", "inertia", "kp", "kd", "torque_limit"});
+  m.expect_keys({"model", "inertia", "kp", "kd", "torque_limit", "velocity_limit"});
+  m.forbid("velocity_limit", "motor velocity limits are not supported yet (issue 15, next step)");
   if (m.has("model") || !from_preset) {
     const std::string kind = m.word("model", {"velocity_source", "pt1", "pt2", "pt2_jtf"});
     joint.motor.kind = kind == "velocity_source" ? MotorKind::velocity_source
@@ -61,8 +135,11 @@ void read_motor(MapReader m, JointParams& joint, bool from_preset) {
 
 void read_adjustable(MapReader a, JointParams& joint) {
   a.expect_keys({"min", "max"});
-  const bool linear = joint.spring.kind == SpringKind::linear;
-  const Quantity q = linear ? Quantity{Dimension::plain, "N m/rad", Sign::positive} : kAnyAngle;
+  const SpringKind kind = joint.spring.kind;
+  const Quantity q = kind == SpringKind::linear
+                         ? Quantity{Dimension::plain, "N m/rad", Sign::positive}
+                     : kind == SpringKind::maccepa ? kAngle0
+                                                   : kAnyAngle;
   model::Range r{a.number("min", q), a.number("max", q)};
   if (!(r.min < r.max)) a.fail(a.get("max"), "max", "expected max > min");
   joint.spring.adjustable = r;
@@ -79,19 +156,33 @@ void read_friction(MapReader f, JointParams& joint) {
 }
 
 void read_spring(MapReader s, JointParams& joint, bool from_preset) {
-  s.expect_keys({"model", "stiffness", "a", "c", "sigma", "adjustable", "friction"});
+  std::vector<std::string> known{"model", "adjustable", "friction", "settings", "setting"};
+  for (const auto& [kind, keys] : kSpringKeys) known.insert(known.end(), keys.begin(), keys.end());
+  s.expect_keys(known);
   if (s.has("model") || !from_preset) {
-    const std::string kind = s.word("model", {"linear", "qa_exponential"});
-    joint.spring.kind = kind == "linear" ? SpringKind::linear : SpringKind::qa_exponential;
+    const std::string kind = s.word("model", {"linear", "qa_exponential", "table", "maccepa"});
+    joint.spring.kind = kind == "linear"           ? SpringKind::linear
+                        : kind == "qa_exponential" ? SpringKind::qa_exponential
+                        : kind == "table"          ? SpringKind::table
+                                                   : SpringKind::maccepa;
   }
   auto& sp = joint.spring;
+  for (const auto& [kind, keys] : kSpringKeys)
+    if (kind != sp.kind)
+      for (const std::string& key : keys)
+        s.forbid(key, "belongs to spring model " + std::string(model::to_string(kind)) + ", not " +
+                          std::string(model::to_string(sp.kind)));
+  if (sp.kind != SpringKind::table)
+    for (const char* key : {"settings", "setting"}) s.forbid(key, "belongs to spring model table");
   if (sp.kind == SpringKind::linear) {
-    for (const char* key : {"a", "c", "sigma"})
-      s.forbid(key, "belongs to spring model qa_exponential, not linear");
     if (s.has("stiffness") || !from_preset || !(sp.stiffness > 0))
       sp.stiffness = s.number("stiffness", {Dimension::plain, "N m/rad", Sign::positive});
+  } else if (sp.kind == SpringKind::table) {
+    read_table_spring(s, joint);
+    s.forbid("adjustable", "a single measured curve has no stiffness variable to adjust");
+  } else if (sp.kind == SpringKind::maccepa) {
+    read_maccepa_spring(s, joint, from_preset);
   } else {
-    s.forbid("stiffness", "belongs to spring model linear; the QA spring is set by a, c and sigma");
     if (s.has("a") || !from_preset || !(sp.a > 0))
       sp.a = s.number("a", {Dimension::plain, "N m", Sign::positive});
     if (s.has("c") || !from_preset || !(sp.c > 0))
@@ -101,7 +192,9 @@ void read_spring(MapReader s, JointParams& joint, bool from_preset) {
   if (s.has("adjustable")) read_adjustable(s.map("adjustable"), joint);
   if (s.has("friction")) read_friction(s.map("friction"), joint);
   if (sp.adjustable && (sp.preset() < sp.adjustable->min || sp.preset() > sp.adjustable->max)) {
-    const char* key = sp.kind == SpringKind::linear ? "stiffness" : "sigma";
+    const char* key = sp.kind == SpringKind::linear    ? "stiffness"
+                      : sp.kind == SpringKind::maccepa ? "pretension"
+                                                       : "sigma";
     s.fail(s.has(key) ? s.get(key) : s.node(), key,
            "the preset must lie within adjustable [min, max]");
   }
@@ -149,8 +242,19 @@ void read_deflection_limit(MapReader& joint_map, JointParams& joint) {
   t.finish();
 }
 
+void read_link(MapReader l, JointParams& joint) {
+  l.expect_keys({"gravity_torque", "damping", "range"});
+  l.forbid("range", "joint range constraints are not supported yet (issue 15, next step)");
+  joint.link.gravity_torque =
+      l.optional_number("gravity_torque", {Dimension::plain, "N m", Sign::non_negative})
+          .value_or(0);
+  joint.link.damping =
+      l.optional_number("damping", {Dimension::plain, "N m s/rad", Sign::non_negative}).value_or(0);
+  l.finish();
+}
+
 JointParams read_joint(MapReader j) {
-  j.expect_keys({"preset", "link_inertia", "motor", "spring", "deflection_limit"});
+  j.expect_keys({"preset", "link_inertia", "motor", "spring", "deflection_limit", "link"});
   JointParams joint;
   bool from_preset = false;
   if (j.has("preset")) {
@@ -167,6 +271,7 @@ JointParams read_joint(MapReader j) {
       joint.spring.kind != SpringKind::qa_exponential && !j.has("deflection_limit"))
     joint.deflection_limit = DeflectionLimit{};  // a preset's φ ≤ σ means nothing for K_J
   if (j.has("deflection_limit")) read_deflection_limit(j, joint);
+  if (j.has("link")) read_link(j.map("link"), joint);
   j.finish();
   return joint;
 }
@@ -255,6 +360,25 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
   s.finish();
 }
 
+/// `initial_state: rest` (q = 0) or `{q: angle}`: at rest in static equilibrium there.
+void read_initial_state(MapReader& top, JointParams& joint) {
+  const YAML::Node n = top.get("initial_state");
+  if (n.IsScalar() && n.Scalar() == "rest") return;
+  if (!n.IsMap())
+    top.fail(n, "initial_state",
+             "expected rest or {q: angle} (at rest in static equilibrium at q), got " +
+                 detail::describe(n));
+  MapReader s(top.file(), n, top.key_path("initial_state"));
+  s.expect_keys({"q"});
+  joint.initial_position = s.number("q", kAnyAngle);
+  try {
+    model::JointModel check(joint);
+  } catch (const std::invalid_argument& e) {
+    s.fail(s.get("q"), "q", std::string("the joint cannot rest at this angle: ") + e.what());
+  }
+  s.finish();
+}
+
 /// Refuses horizons of more natural periods than model::kMaxNaturalPeriods, with the numbers.
 void check_time_scale(MapReader& h, const ocp::Problem& p) {
   const double periods = model::natural_periods(p.joint, p.final_time);
@@ -321,7 +445,8 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   if (!root.IsDefined() || root.IsNull())
     throw InputError(source, 0, "", "empty file; expected the keys joint, control, horizon");
   MapReader top(source, root, "");
-  top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation"});
+  top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation",
+                   "initial_state"});
   ocp::Problem p;
   p.source = source;
   if (top.has("name")) p.name = top.text("name");
@@ -358,6 +483,7 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     throw InputError(source, 0, "joint", e.what());  // the readers above should have caught it
   }
+  if (top.has("initial_state")) read_initial_state(top, p.joint);
   if (top.has("simulation")) read_simulation(top.map("simulation"), p.simulation, joint_is_linear);
   top.finish();
   return p;

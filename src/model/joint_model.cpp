@@ -35,6 +35,24 @@ void validate(const JointParams& p) {
   if (p.motor.torque_limit && !positive_finite(*p.motor.torque_limit))
     throw std::invalid_argument("motor torque limit must be > 0");
   const SpringParams& s = p.spring;
+  if (s.kind == SpringKind::table && !s.table)
+    throw std::invalid_argument("table spring needs its table");
+  if (s.kind == SpringKind::table && s.adjustable)
+    throw std::invalid_argument("a table spring has no stiffness variable to adjust");
+  if (s.kind == SpringKind::maccepa) {
+    const MaccepaParams& m = s.maccepa;
+    if (!(positive_finite(m.spring_constant) && positive_finite(m.lever) &&
+          positive_finite(m.pin_distance) && positive_finite(m.drum_radius)))
+      throw std::invalid_argument(
+          "MACCEPA needs spring_constant, lever, pin_distance, drum_radius > 0");
+    if (!(m.pin_distance > m.lever))
+      throw std::invalid_argument("MACCEPA needs pin_distance > lever");
+    if (!std::isfinite(s.pretension))
+      throw std::invalid_argument("MACCEPA pretension must be finite");
+  }
+  if (!(std::isfinite(p.link.gravity_torque) && p.link.gravity_torque >= 0.0 &&
+        std::isfinite(p.link.damping) && p.link.damping >= 0.0))
+    throw std::invalid_argument("link gravity torque and damping must be finite and >= 0");
   if (s.kind == SpringKind::qa_exponential && !(positive_finite(s.a) && positive_finite(s.c)))
     throw std::invalid_argument("QA spring needs a > 0 and c > 0");
   if (s.kind == SpringKind::linear && !positive_finite(s.stiffness))
@@ -55,6 +73,9 @@ int sign(double v) { return (v > 0.0) - (v < 0.0); }
 JointModel::JointModel(JointParams params)
     : params_(std::move(params)), layout_(layout_for(params_.motor.kind)) {
   validate(params_);
+  if (const auto& t = params_.spring.table;
+      params_.spring.kind == SpringKind::table && !t->extrapolate)
+    params_.deflection_limit.cap = std::min(-t->curve.first(), t->curve.last());
   i_theta_d_ = layout_.find("theta_d");
   i_theta_ = layout_.index("theta");
   i_theta_dot_ = layout_.find("theta_dot");
@@ -66,6 +87,9 @@ JointModel::JointModel(JointParams params)
   }
   if (params_.spring.friction.coulomb != 0.0) events_.push_back(EventKind::friction);
   spring_scale_ = spring_scale(params_.spring, params_.spring.preset());
+  if (!std::isfinite(params_.initial_position))
+    throw std::invalid_argument("initial position must be finite");
+  initial_state_ = rest_state(params_.initial_position, params_.spring.preset());
 }
 
 SpringTorque JointModel::spring_at(const ConstVectorRef& x, const ConstVectorRef& u) const {
@@ -76,12 +100,14 @@ SpringTorque JointModel::spring_at(const ConstVectorRef& x, const ConstVectorRef
 
 bool JointModel::is_linear() const {
   return params_.spring.kind == SpringKind::linear && !params_.spring.adjustable &&
-         !(pd_motor() && params_.motor.torque_limit) && params_.spring.friction.coulomb == 0.0;
+         params_.link.gravity_torque == 0.0 && !(pd_motor() && params_.motor.torque_limit) &&
+         params_.spring.friction.coulomb == 0.0;
 }
 
 bool JointModel::is_linear_per_mode() const {
   // The clip saturates the PD torque to ±τ_max (38) and friction adds ±τ_c: constants per branch.
-  return params_.spring.kind == SpringKind::linear && !params_.spring.adjustable;
+  return params_.spring.kind == SpringKind::linear && !params_.spring.adjustable &&
+         params_.link.gravity_torque == 0.0;
 }
 
 double JointModel::deflection_rate(const ConstVectorRef& x, const ConstVectorRef& u) const {
@@ -131,14 +157,14 @@ void JointModel::f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode&
 
 void JointModel::jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                            MatrixRef fx, MatrixRef fu) const {
-  jacobians_with(spring_at(x, u), mode, fx, fu);
+  jacobians_with(spring_at(x, u), gravity_stiffness(x), mode, fx, fu);
 }
 
 void JointModel::f_and_jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
                                  VectorRef xdot, MatrixRef fx, MatrixRef fu) const {
   const SpringTorque sp = spring_at(x, u);
   f_with(sp, x, u, mode, xdot);
-  jacobians_with(sp, mode, fx, fu);
+  jacobians_with(sp, gravity_stiffness(x), mode, fx, fu);
 }
 
 void JointModel::f_with(const SpringTorque& sp, const ConstVectorRef& x, const ConstVectorRef& u,
@@ -146,7 +172,7 @@ void JointModel::f_with(const SpringTorque& sp, const ConstVectorRef& x, const C
   const double M = params_.link_inertia;
   const double tau_j = joint_torque_with(sp.tau, x, u, mode);
   xdot[i_q_] = x[i_q_dot_];
-  xdot[i_q_dot_] = tau_j / M;
+  xdot[i_q_dot_] = (tau_j - link_load_torque(x)) / M;
   if (!pd_motor()) {
     xdot[i_theta_] = u[0];
     return;
@@ -164,27 +190,28 @@ void JointModel::f_and_state_derivatives(const ConstVectorRef& x, const ConstVec
   const SpringTorque sp = spring_at(x, u);
   f_with(sp, x, u, mode, xdot);
   for (Eigen::Index j = 0; j < directions.cols(); ++j)
-    derivative_with(sp, mode, directions.col(j), Vector(), rates.col(j));
+    derivative_with(sp, gravity_stiffness(x), mode, directions.col(j), Vector(), rates.col(j));
 }
 
-void JointModel::jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx,
-                                MatrixRef fu) const {
+void JointModel::jacobians_with(const SpringTorque& sp, double k_gravity, const Mode& mode,
+                                MatrixRef fx, MatrixRef fu) const {
   const Eigen::Index n = state_dim(), m = input_dim();
   Vector dx = Vector::Zero(n), du = Vector::Zero(m);
   for (Eigen::Index j = 0; j < n; ++j) {
     dx[j] = 1.0;
-    derivative_with(sp, mode, dx, du, fx.col(j));
+    derivative_with(sp, k_gravity, mode, dx, du, fx.col(j));
     dx[j] = 0.0;
   }
   for (Eigen::Index j = 0; j < m; ++j) {
     du[j] = 1.0;
-    derivative_with(sp, mode, dx, du, fu.col(j));
+    derivative_with(sp, k_gravity, mode, dx, du, fu.col(j));
     du[j] = 0.0;
   }
 }
 
-void JointModel::derivative_with(const SpringTorque& sp, const Mode& mode, const ConstVectorRef& dx,
-                                 const ConstVectorRef& du, VectorRef out) const {
+void JointModel::derivative_with(const SpringTorque& sp, double k_gravity, const Mode& mode,
+                                 const ConstVectorRef& dx, const ConstVectorRef& du,
+                                 VectorRef out) const {
   const MotorParams& m = params_.motor;
   const double du0 = du.size() > 0 ? du[0] : 0.0;
   // d τ_J: the spring through φ = θ − q (and s), viscous friction through φ̇ = θ̇ − q̇.
@@ -192,7 +219,9 @@ void JointModel::derivative_with(const SpringTorque& sp, const Mode& mode, const
   double d_tau = sp.d_phi * (dx[i_theta_] - dx[i_q_]) + params_.spring.friction.viscous * d_phi_dot;
   if (params_.spring.adjustable && du.size() > 1) d_tau += sp.d_s * du[1];
   out[i_q_] = dx[i_q_dot_];
-  out[i_q_dot_] = d_tau / params_.link_inertia;
+  const LinkLoad& load = params_.link;
+  const double d_load = k_gravity * dx[i_q_] + load.damping * dx[i_q_dot_];
+  out[i_q_dot_] = (d_tau - d_load) / params_.link_inertia;
   if (!pd_motor()) {
     out[i_theta_] = du0;
     return;
@@ -307,6 +336,8 @@ JointEnergy JointModel::energy(const ConstVectorRef& x, double s) const {
   e.link_kinetic = 0.5 * params_.link_inertia * x[i_q_dot_] * x[i_q_dot_];
   if (pd_motor()) e.motor_kinetic = 0.5 * params_.motor.inertia * x[i_theta_dot_] * x[i_theta_dot_];
   e.potential = spring_potential(params_.spring, deflection(x), s);
+  const double half = std::sin(0.5 * x[i_q_]);
+  e.gravity = 2.0 * params_.link.gravity_torque * half * half;  // m g l (1 − cos q)
   return e;
 }
 
@@ -316,7 +347,8 @@ JointPower JointModel::power(const ConstVectorRef& x, const ConstVectorRef& u,
   const double phi_dot = deflection_rate(x, u);
   const double tau_j = joint_torque(x, u, mode);
   JointPower p;
-  p.dissipated = (fr.viscous * phi_dot + fr.coulomb * mode.branch[1]) * phi_dot;
+  p.dissipated = (fr.viscous * phi_dot + fr.coulomb * mode.branch[1]) * phi_dot +
+                 params_.link.damping * x[i_q_dot_] * x[i_q_dot_];
   if (!pd_motor()) {
     p.input = tau_j * u[0];  // the source moves the spring's motor end at θ̇ = u
   } else {
@@ -329,16 +361,44 @@ JointPower JointModel::power(const ConstVectorRef& x, const ConstVectorRef& u,
   if (params_.spring.adjustable) {
     const double s = u[1];
     const double phi = deflection(x);
-    const double dV_ds = params_.spring.kind == SpringKind::linear
-                             ? 0.5 * phi * phi
-                             : -params_.spring.c * spring_potential(params_.spring, phi, s);
-    p.stiffness = dV_ds * u_rate[1];
+    p.stiffness = spring_potential_rate(params_.spring, phi, s) * u_rate[1];
   }
   return p;
 }
 
+double JointModel::link_load_torque(const ConstVectorRef& x) const {
+  return params_.link.gravity_torque * std::sin(x[i_q_]) + params_.link.damping * x[i_q_dot_];
+}
+
+double JointModel::gravity_stiffness(const ConstVectorRef& x) const {
+  return params_.link.gravity_torque == 0.0 ? 0.0 : params_.link.gravity_torque * std::cos(x[i_q_]);
+}
+
 double JointModel::natural_frequency(double s) const {
-  return std::sqrt(stiffness_at_rest(params_.spring, s) / params_.link_inertia);
+  return std::sqrt(
+      std::max(0.0, stiffness_at_rest(params_.spring, s) + params_.link.gravity_torque) /
+      params_.link_inertia);
+}
+
+Vector JointModel::rest_state(double q, double s) const {
+  const double hold = params_.link.gravity_torque * std::sin(q);  // τ_J(φ) = m g l sin q
+  const double phi = spring_deflection_for(params_.spring, hold, s);
+  if (phi != 0.0 && std::abs(phi) > params_.deflection_limit.at(s))
+    throw std::invalid_argument("holding the link there needs a deflection of " +
+                                std::to_string(phi) + " rad, beyond the deflection limit");
+  if (params_.motor.kind == MotorKind::pt2_jtf && params_.motor.torque_limit &&
+      std::abs(hold) > *params_.motor.torque_limit)
+    throw std::invalid_argument("holding the link there needs a motor torque of " +
+                                std::to_string(hold) + " N m, beyond the torque limit");
+  Vector x = Vector::Zero(state_dim());
+  x[i_q_] = q;
+  x[i_theta_] = q + phi;
+  // pt2_jtf: K_P (θ_d − θ) = τ_J holds the motor against the spring; pt2 neglects the spring's
+  // reaction (θ_d = θ); pt1 and the velocity source need no offset.
+  if (i_theta_d_ >= 0)
+    x[i_theta_d_] =
+        x[i_theta_] + (params_.motor.kind == MotorKind::pt2_jtf ? hold / params_.motor.kp : 0.0);
+  return x;
 }
 
 }  // namespace vsaopt::model

@@ -6,27 +6,36 @@
 namespace vsaopt::model {
 
 double DeflectionLimit::at(double s) const {
+  double base = std::numeric_limits<double>::infinity();
   switch (kind) {
     case Kind::none:
-      return std::numeric_limits<double>::infinity();
+      break;
     case Kind::constant:
-      return value;
+      base = value;
+      break;
     case Kind::equals_sigma:  // eq. (44): φ ≤ σ
-      return s;
+      base = s;
+      break;
     case Kind::table: {
-      if (s <= table.front().first) return table.front().second;
-      if (s >= table.back().first) return table.back().second;
-      const auto hi = std::upper_bound(table.begin(), table.end(), s,
-                                       [](double v, const auto& p) { return v < p.first; });
-      const auto lo = hi - 1;
-      const double w = (s - lo->first) / (hi->first - lo->first);
-      return lo->second + w * (hi->second - lo->second);
+      if (s <= table.front().first) {
+        base = table.front().second;
+      } else if (s >= table.back().first) {
+        base = table.back().second;
+      } else {
+        const auto hi = std::upper_bound(table.begin(), table.end(), s,
+                                         [](double v, const auto& p) { return v < p.first; });
+        const auto lo = hi - 1;
+        const double w = (s - lo->first) / (hi->first - lo->first);
+        base = lo->second + w * (hi->second - lo->second);
+      }
+      break;
     }
   }
-  return std::numeric_limits<double>::infinity();
+  return std::min(base, cap);
 }
 
 double DeflectionLimit::slope(double s) const {
+  if (at(s) == cap) return 0.0;  // the cap holds (or neither bounds: both +∞)
   switch (kind) {
     case Kind::none:
     case Kind::constant:
@@ -59,7 +68,17 @@ std::string_view to_string(MotorKind kind) {
 }
 
 std::string_view to_string(SpringKind kind) {
-  return kind == SpringKind::linear ? "linear" : "qa_exponential";
+  switch (kind) {
+    case SpringKind::linear:
+      return "linear";
+    case SpringKind::qa_exponential:
+      return "qa_exponential";
+    case SpringKind::table:
+      return "table";
+    case SpringKind::maccepa:
+      return "maccepa";
+  }
+  return "?";
 }
 
 }  // namespace vsaopt::model

@@ -14,7 +14,7 @@ double stiffest_natural_frequency(const JointParams& joint) {
     k = std::max({k, stiffness_at_rest(joint.spring, joint.spring.adjustable->min),
                   stiffness_at_rest(joint.spring, joint.spring.adjustable->max)});
   }
-  return std::sqrt(std::max(k, 0.0) / joint.link_inertia);
+  return std::sqrt(std::max(k + joint.link.gravity_torque, 0.0) / joint.link_inertia);
 }
 
 double natural_periods(const JointParams& joint, double t_f) {

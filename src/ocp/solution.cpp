@@ -21,8 +21,7 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   Solution sol;
   sol.method = "simulate";
   sol.final_time = control.final_time();
-  const sim::SimResult run =
-      sim::simulate(model, model::Vector::Zero(model.state_dim()), control, options);
+  const sim::SimResult run = sim::simulate(model, model.initial_state(), control, options);
   if (!run.ok) {  // its trajectory is recorded only up to where it stopped: none is returned
     sol.status = run.timed_out ? Status::time_limit : Status::failed;
     sol.message = run.message;

@@ -123,7 +123,7 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
     options.samples = samples;
     options.watch = nullptr;
     options.quadrature = {};
-    return sim::simulate(m, Vector::Zero(m.state_dim()), control, options);
+    return sim::simulate(m, m.initial_state(), control, options);
   };
   sim::SimResult run;
   const sim::Trajectory* tr = &solution.trajectory;

@@ -136,8 +136,9 @@ SwitchingStructure analyze_switching(const LinearCostates& costates, const PmpOp
 std::string pmp_unsupported_reason(const ocp::Problem& problem) {
   const model::JointModel m = problem.model();
   if (!m.is_linear())
-    return "the joint is nonlinear (QA spring, torque limit, Coulomb friction or adjustable "
-           "stiffness); PMP here covers the linear cases A-D";
+    return "the joint is nonlinear (QA, table or MACCEPA spring, torque limit, Coulomb "
+           "friction, adjustable stiffness or gravity on the link); PMP here covers the linear "
+           "cases A-D";
   if (m.input_dim() != 1) return "PMP here handles one bounded input";
   if (problem.final_time_range &&
       !(problem.motor_velocity.min <= 0.0 && problem.motor_velocity.max >= 0.0))
@@ -196,7 +197,7 @@ ocp::Solution solve_pmp(const ocp::Problem& problem, const PmpOptions& options) 
   } else {
     sim::SimOptions o = problem.simulation;
     o.samples = 2;
-    const sim::SimResult r = sim::simulate(m, Vector::Zero(m.state_dim()), control, o);
+    const sim::SimResult r = sim::simulate(m, m.initial_state(), control, o);
     sol.objective = r.ok ? r.x_final[m.q_dot_index()] : std::nan("");
   }
 

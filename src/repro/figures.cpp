@@ -73,7 +73,7 @@ FigureData figure_4() {
   std::vector<int> theta_dot;
   for (auto kind : {model::MotorKind::pt1, model::MotorKind::pt2, model::MotorKind::pt2_jtf}) {
     const model::JointModel m(model::linear_case_preset(kind));
-    runs.push_back(sim::simulate(m, model::Vector::Zero(m.state_dim()), step, o));
+    runs.push_back(sim::simulate(m, m.initial_state(), step, o));
     theta_dot.push_back(m.theta_dot_index());
     if (!runs.back().ok) throw std::runtime_error("fig. 4: " + runs.back().message);
   }

@@ -116,7 +116,7 @@ std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Lev
   a.spacing = horizon / kFirstArcCells;
   a.options = arc_options(model, options, horizon);
   a.grid.t = {0.0};
-  a.grid.x = model::Matrix::Zero(1, model.state_dim());
+  a.grid.x = model.initial_state().transpose();
   return a;
 }
 
@@ -281,7 +281,7 @@ Vector costate_gradient(const model::JointModel& model, const std::vector<double
   // appears twice, with the inputs before and after it; the zero-length step between is exact).
   sim::Trajectory all;
   std::vector<int> switch_row;
-  Vector x = Vector::Zero(n);
+  Vector x = model.initial_state();
   std::vector<sim::Trajectory> arcs;
   int rows = 0;
   for (std::size_t k = 0; k + 1 < b.size(); ++k) {

@@ -82,6 +82,7 @@ class GridScan {
   double phi_max() const { return phi_max_; }
   const sim::SimOptions& options() const { return options_; }
   int state_dim() const { return m_.state_dim(); }
+  Vector initial_state() const { return m_.initial_state(); }
 
  private:
   const ocp::Problem& p_;
@@ -186,7 +187,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       b.cell = g.h();
       if (std::isfinite(g.phi_max())) b.near_excess = Best::kNearShare * g.phi_max();
     }
-    const Matrix a1 = g.arc(Vector::Zero(g.state_dim()), first, n);
+    const Matrix a1 = g.arc(g.initial_state(), first, n);
     if (a1.size() == 0) continue;
     std::vector<double> run1(static_cast<std::size_t>(n) + 1);
     for (int k = 0; k <= n; ++k)
@@ -259,7 +260,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
 std::optional<Start> linearized_pmp_start(const ocp::Problem& problem,
                                           const model::JointModel& model, double end) {
   const Vector u0 = rest_input(problem, model);
-  const Vector x0 = Vector::Zero(model.state_dim());
+  const Vector x0 = model.initial_state();
   Matrix a(model.state_dim(), model.state_dim()), b(model.state_dim(), model.input_dim());
   model.jacobians(x0, u0, model.mode_at(x0, u0), a, b);
   Vector c = Vector::Zero(model.state_dim());

@@ -34,7 +34,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   sim::SimOptions o = problem.simulation;
   o.samples = samples;
   o.watch = [&m](const Vector& x, const Vector& u) { return m.deflection_rate(x, u); };
-  const sim::SimResult constant = sim::simulate(m, Vector::Zero(n), control, o);
+  const sim::SimResult constant = sim::simulate(m, m.initial_state(), control, o);
   if (!constant.ok) {
     out.message = constant.message;
     return out;
@@ -67,7 +67,7 @@ AdjustmentResult stiffness_adjustment(const ocp::Problem& problem,
   sim::SimOptions before = problem.simulation;
   const int head_samples = std::max(2, static_cast<int>(samples * out.t_b / t_f));
   before.samples = head_samples;
-  const sim::SimResult to_tb = sim::simulate(m, Vector::Zero(n), head, before);
+  const sim::SimResult to_tb = sim::simulate(m, m.initial_state(), head, before);
   if (!to_tb.ok) {
     out.message = to_tb.message;
     return out;

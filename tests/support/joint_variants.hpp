@@ -1,6 +1,7 @@
 #pragma once
 // Every variant of the joint model family that the "same check over every variant" tests run on.
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,24 @@ struct Variant {
 /// The illustrative cases A–D of the presets (and of examples/case_a.yaml … case_d.yaml).
 inline model::JointParams linear_joint(model::MotorKind motor) {
   return model::linear_case_preset(motor);
+}
+
+/// The measured progressive spring of examples/sea_measured_spring.yaml.
+inline std::shared_ptr<const model::SpringTable> measured_table(bool extrapolate) {
+  auto t = std::make_shared<model::SpringTable>();
+  t->curve = model::MonotoneCubic({-0.3, -0.2, -0.1, -0.05, 0, 0.05, 0.1, 0.2, 0.3},
+                                  {-14.0, -6.5, -2.3, -1.05, 0, 1.03, 2.28, 6.4, 14.2});
+  t->extrapolate = extrapolate;
+  return t;
+}
+
+/// MACCEPA with the geometry of examples/maccepa_throw.yaml (Van Ham et al.'s κ, B, C, r).
+inline model::SpringParams maccepa_spring(double pretension) {
+  model::SpringParams s;
+  s.kind = model::SpringKind::maccepa;
+  s.maccepa = {771.0, 0.03, 0.125, 0.01};
+  s.pretension = pretension;
+  return s;
 }
 
 inline std::vector<Variant> all_variants() {
@@ -49,6 +68,33 @@ inline std::vector<Variant> all_variants() {
   model::JointParams b_lim = linear_joint(MotorKind::pt1);
   b_lim.motor.torque_limit = 20.0;
   v.push_back({"B_torque_limit", b_lim});
+  // Issue 15: measured and MACCEPA springs, loads on the link, a start away from q = 0.
+  model::JointParams table = linear_joint(MotorKind::pt2_jtf);
+  table.link_inertia = 0.05;
+  table.spring = model::SpringParams{};
+  table.spring.kind = model::SpringKind::table;
+  table.spring.table = measured_table(true);
+  table.link = {1.0, 0.01};
+  table.initial_position = 0.4;
+  v.push_back({"D_table_spring_gravity", table});
+  model::JointParams mac = linear_joint(MotorKind::velocity_source);
+  mac.link_inertia = 2e-3;
+  mac.spring = maccepa_spring(0.5);
+  mac.spring.adjustable = model::Range{0.0, 1.5};
+  v.push_back({"A_maccepa_adjustable", mac});
+  model::JointParams mac_pt1 = linear_joint(MotorKind::pt1);
+  mac_pt1.link_inertia = 2e-3;
+  mac_pt1.spring = maccepa_spring(1.0);
+  mac_pt1.link = {0.05, 1e-3};
+  mac_pt1.initial_position = -0.3;
+  v.push_back({"B_maccepa_gravity", mac_pt1});
+  model::JointParams qa_load = model::qa_joint_preset();
+  qa_load.link = {3.0, 0.05};
+  qa_load.initial_position = 0.5;
+  v.push_back({"H_qa_gravity_damping", qa_load});
+  model::JointParams a_damp = linear_joint(MotorKind::velocity_source);
+  a_damp.link = {0.0, 0.4};
+  v.push_back({"A_link_damping", a_damp});
   return v;
 }
 

@@ -109,6 +109,7 @@ class HermiteSimpson final : public Nlp {
   double final_time_;
   model::Range final_time_range_{};
   model::Vector u_lo_, u_hi_;
+  model::Vector initial_;  ///< x(0): the joint at rest (JointModel::initial_state)
   bool deflection_limited_;
   bool linear_;
   bool quadratic_;

@@ -15,14 +15,15 @@ struct JointEnergy {
   double link_kinetic = 0.0;   ///< ½ M q̇²
   double motor_kinetic = 0.0;  ///< ½ B θ̇² (PD motors; 0 for the velocity source)
   double potential = 0.0;      ///< V(φ, s)
-  double total() const { return link_kinetic + motor_kinetic + potential; }
+  double gravity = 0.0;        ///< m g l (1 − cos q), zero hanging down
+  double total() const { return link_kinetic + motor_kinetic + potential + gravity; }
 };
 
 /// Power flows [W]; dE/dt = input − dissipated + stiffness (see docs/theory.md).
 struct JointPower {
   double input = 0.0;       ///< delivered by the motor (and, for cases B and C, by the neglected
                             ///< reaction of the spring on the position-controlled motor)
-  double dissipated = 0.0;  ///< τ_f φ̇ lost in friction
+  double dissipated = 0.0;  ///< τ_f φ̇ lost in friction, and d_l q̇² in the link's damping
   double stiffness = 0.0;   ///< ∂V/∂s · ṡ injected by the stiffness actuator
 };
 
@@ -46,7 +47,8 @@ class JointModel final : public Dynamics {
   bool is_linear() const override;
   bool is_linear_per_mode() const override;
 
-  /// Table 2, row 3 (cases A–D), and eq. (37)–(38) (case H).
+  /// Table 2, row 3 (cases A–D), and eq. (37)–(38) (case H); with a link load (issue 15) the
+  /// link's row is M q̈ = τ_J − m g l sin q − d_l q̇.
   void f(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode,
          VectorRef xdot) const override;
   void jacobians(const ConstVectorRef& x, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
@@ -92,8 +94,18 @@ class JointModel final : public Dynamics {
   /// `u_rate` is du/dt (non-zero only for ramped sampled controls).
   JointPower power(const ConstVectorRef& x, const ConstVectorRef& u, const ConstVectorRef& u_rate,
                    const Mode& mode) const;
-  /// ω = √(K/M) of the spring linearized at φ = 0 for stiffness variable s [rad/s].
+  /// ω = √((K + m g l)/M) of the joint linearized at φ = 0, q = 0 (the link hanging, the motor
+  /// held) for stiffness variable s [rad/s]; 0 where the spring has no stiffness at rest.
   double natural_frequency(double s) const;
+  /// m g l sin q + d_l q̇: the link load's torque against the spring.
+  double link_load_torque(const ConstVectorRef& x) const;
+  /// The state at rest in static equilibrium with the link at angle q: the spring deflected to
+  /// hold gravity, τ_J(φ, s) = m g l sin q, and the motor (and its set point) to hold the spring.
+  /// Throws std::invalid_argument if the spring cannot hold the link there.
+  Vector rest_state(double q, double s) const;
+  /// x(0): rest_state at the joint's initial position and the preset stiffness (zero for a link
+  /// hanging at q = 0 with an unloaded spring, the paper's x(0) = 0). Computed once.
+  const Vector& initial_state() const { return initial_state_; }
 
   int theta_index() const { return i_theta_; }
   int q_index() const { return i_q_; }
@@ -112,11 +124,14 @@ class JointModel final : public Dynamics {
   /// f, Jacobians and τ_J (spring plus friction) from one spring evaluation.
   void f_with(const SpringTorque& sp, const ConstVectorRef& x, const ConstVectorRef& u,
               const Mode& mode, VectorRef xdot) const;
-  void jacobians_with(const SpringTorque& sp, const Mode& mode, MatrixRef fx, MatrixRef fu) const;
+  /// ∂(m g l sin q)/∂q at x.
+  double gravity_stiffness(const ConstVectorRef& x) const;
+  void jacobians_with(const SpringTorque& sp, double k_gravity, const Mode& mode, MatrixRef fx,
+                      MatrixRef fu) const;
   /// (∂f/∂x)·dx + (∂f/∂u)·du on branch `mode`, `du` empty for none: the one place the
   /// derivative of f is written out; the Jacobians are its values on unit directions.
-  void derivative_with(const SpringTorque& sp, const Mode& mode, const ConstVectorRef& dx,
-                       const ConstVectorRef& du, VectorRef out) const;
+  void derivative_with(const SpringTorque& sp, double k_gravity, const Mode& mode,
+                       const ConstVectorRef& dx, const ConstVectorRef& du, VectorRef out) const;
   double joint_torque_with(double spring_tau, const ConstVectorRef& x, const ConstVectorRef& u,
                            const Mode& mode) const;
 
@@ -124,6 +139,7 @@ class JointModel final : public Dynamics {
   StateLayout layout_;
   std::vector<EventKind> events_;
   int i_theta_d_ = -1, i_theta_ = -1, i_theta_dot_ = -1, i_q_ = -1, i_q_dot_ = -1;
+  Vector initial_state_;
   double spring_scale_ = 0.0;  ///< spring_scale at the preset; used only without adjustment
 };
 

@@ -3,10 +3,14 @@
 /// Constant parameters of the 1-DoF elastic joint family of the paper's Table 1 (cases A–H).
 /// SI units throughout: rad, s, kg m², N m.
 
+#include <limits>
+#include <memory>
 #include <optional>
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include "vsaopt/model/monotone_cubic.hpp"
 
 namespace vsaopt::model {
 
@@ -22,6 +26,27 @@ enum class MotorKind {
 enum class SpringKind {
   linear,          ///< τ_J = K_J φ, s = K_J [N m/rad]
   qa_exponential,  ///< eq. (36): τ_J = a (e^{c(φ−σ)} − e^{c(−φ−σ)}), s = σ [rad]
+  table,           ///< a measured τ_J(φ), monotone cubic interpolation; no stiffness variable
+  maccepa,         ///< MACCEPA (Van Ham et al. 2007), s = the pretension angle p [rad]
+};
+
+/// MACCEPA geometry: a lever of length B on the link side, a spring of constant κ from its tip to
+/// a pin at distance C from the axis, pretensioned by a drum of radius r turned to angle p:
+/// τ_J = κ B C sin φ (1 + (r p − (C − B)) / L(φ)), L(φ) = √(B² + C² − 2 B C cos φ).
+struct MaccepaParams {
+  double spring_constant = 0.0;  ///< κ [N/m]
+  double lever = 0.0;            ///< B [m]
+  double pin_distance = 0.0;     ///< C [m], C > B
+  double drum_radius = 0.0;      ///< r [m]
+};
+
+/// A measured spring: torque over deflection, interpolated (SpringKind::table).
+struct SpringTable {
+  MonotoneCubic curve;  ///< τ_J(φ) [N m] over φ [rad]
+  /// Beyond the table's ends: false (`extrapolation: error`) makes the table's range a deflection
+  /// limit every method keeps (the larger symmetric one inside it, DeflectionLimit::cap); true
+  /// continues along the end tangents.
+  bool extrapolate = false;
 };
 
 struct Range {
@@ -52,13 +77,29 @@ struct SpringParams {
   double a = 0.0;          ///< [N m] (qa_exponential)
   double c = 0.0;          ///< [1/rad] (qa_exponential)
   double sigma = 0.0;      ///< σ [rad] (qa_exponential): preset, or the initial command
+  MaccepaParams maccepa;   ///< (maccepa)
+  double pretension = 0.0;  ///< p [rad] (maccepa): preset, or the initial command
+  /// (table) shared, immutable: copies of a problem do not copy the measured curve.
+  std::shared_ptr<const SpringTable> table;
   FrictionParams friction;
   /// If set, the stiffness variable (K_J or σ) is a second control input within these bounds
   /// (cases F, G, H with adjustment).
   std::optional<Range> adjustable;
 
   /// The preset value of the stiffness variable s (K_J or σ).
-  double preset() const { return kind == SpringKind::linear ? stiffness : sigma; }
+  double preset() const {
+    switch (kind) {
+      case SpringKind::linear:
+        return stiffness;
+      case SpringKind::qa_exponential:
+        return sigma;
+      case SpringKind::maccepa:
+        return pretension;
+      case SpringKind::table:
+        return 0.0;
+    }
+    return 0.0;
+  }
 };
 
 /// Bound on the elastic deflection |φ| ≤ φ_max (Sec. 4, eq. 14; eq. 44 for the QA-joint).
@@ -69,11 +110,26 @@ struct DeflectionLimit {
   /// (stiffness variable, φ_max) pairs, ascending in the first entry, linearly interpolated and
   /// held constant outside the table (Fig. 6, right).
   std::vector<std::pair<double, double>> table;
+  /// An upper bound on φ_max from the mechanism rather than the user: a measured spring's range
+  /// with `extrapolation: error` (set by JointModel). +∞ for none.
+  double cap = std::numeric_limits<double>::infinity();
 
-  /// φ_max for stiffness variable s; +∞ for Kind::none.
+  /// min(φ_max(s), cap) for stiffness variable s; +∞ for Kind::none without a cap.
   double at(double s) const;
-  /// dφ_max/ds: 0, 1 (= σ), or the table's slope (right-hand at a table point); 0 for none.
+  /// dφ_max/ds: 0, 1 (= σ), or the table's slope (right-hand at a table point); 0 for none and
+  /// where the cap holds.
   double slope(double s) const;
+  /// Whether |φ| is bounded at all.
+  bool limited() const {
+    return kind != Kind::none || cap < std::numeric_limits<double>::infinity();
+  }
+};
+
+/// Loads on the link besides the spring (issue 15): M q̈ = τ_J − m g l sin q − d_l q̇.
+struct LinkLoad {
+  double gravity_torque = 0.0;  ///< m g l [N m]; q = 0 hangs down
+  double damping = 0.0;         ///< d_l [N m s/rad], viscous, to the ground
+  bool active() const { return gravity_torque != 0.0 || damping != 0.0; }
 };
 
 struct JointParams {
@@ -81,6 +137,12 @@ struct JointParams {
   MotorParams motor;
   SpringParams spring;
   DeflectionLimit deflection_limit;
+  LinkLoad link;
+  /// q(0) [rad]: the motion starts at rest in static equilibrium there (`initial_state: {q: …}`;
+  /// 0 = hanging down, the paper's x(0) = 0). Part of the joint's parameters so that every
+  /// simulation of the joint starts from JointModel::initial_state without a vector threaded
+  /// through every solver.
+  double initial_position = 0.0;
 };
 
 std::string_view to_string(MotorKind kind);

@@ -1,0 +1,13 @@
+joint:
+  link_inertia: 0.05
+  motor:
+    model: velocity_source
+  spring:
+    model: linear
+    stiffness: 100
+  link:
+    gravity_torque: -2
+control:
+  motor_velocity: 1.0
+horizon:
+  final_time: 0.8

@@ -1,0 +1,249 @@
+// The user's own actuator and load (issue 15): measured (table) and MACCEPA springs, gravity
+// and damping on the link, a start held at rest away from q = 0. Each against something
+// independent: the closed form the table was sampled from, the MACCEPA formula as the issue
+// prints it, central differences, the linearized frequency, and a second method.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <random>
+
+#include "support/joint_variants.hpp"
+#include "vsaopt/collocation/collocation.hpp"
+#include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/model/monotone_cubic.hpp"
+#include "vsaopt/model/spring.hpp"
+#include "vsaopt/sim/simulate.hpp"
+#include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sto/switching_time.hpp"
+
+namespace vsaopt {
+namespace {
+
+using model::MonotoneCubic;
+using model::Vector;
+
+/// A table spring sampled from `spring` at `points` deflections over [−reach, reach].
+model::SpringParams sampled_table(const model::SpringParams& spring, int points, double reach,
+                                  bool extrapolate) {
+  std::vector<double> phi, tau;
+  for (int i = 0; i < points; ++i) {
+    phi.push_back(-reach + 2.0 * reach * i / (points - 1));
+    tau.push_back(model::spring_torque(spring, phi.back(), spring.preset()).tau);
+  }
+  auto table = std::make_shared<model::SpringTable>();
+  table->curve = MonotoneCubic(phi, tau);
+  table->extrapolate = extrapolate;
+  model::SpringParams s;
+  s.kind = model::SpringKind::table;
+  s.table = std::move(table);
+  return s;
+}
+
+TEST(MonotoneCubic, IsExactOnStraightLinesAndContinuesAlongTheEndTangents) {
+  const MonotoneCubic c({-1.0, -0.3, 0.0, 0.2, 1.1}, {-3.0, -0.9, 0.0, 0.6, 3.3});
+  for (double x : {-1.7, -1.0, -0.5, -0.3, 0.0, 0.05, 0.9, 1.1, 2.0}) {
+    EXPECT_NEAR(c.at(x).value, 3.0 * x, 1e-14);
+    EXPECT_NEAR(c.at(x).slope, 3.0, 1e-13);
+    EXPECT_NEAR(c.integral(0.0, x), 1.5 * x * x, 1e-14);
+  }
+}
+
+TEST(MonotoneCubic, StaysMonotoneAndItsSlopeAndIntegralMatchDifferencesAndQuadrature) {
+  std::mt19937 rng(15);
+  std::uniform_real_distribution<double> step(0.01, 1.0), rise(0.0, 2.0);
+  for (int trial = 0; trial < 50; ++trial) {
+    std::vector<double> x{-1.0}, y{-2.0};
+    for (int i = 0; i < 7; ++i) {
+      x.push_back(x.back() + step(rng));
+      y.push_back(y.back() + (trial % 5 == 0 && i == 3 ? 0.0 : rise(rng)));  // with flat parts
+    }
+    const MonotoneCubic c(x, y);
+    for (std::size_t k = 0; k < x.size(); ++k) EXPECT_DOUBLE_EQ(c.at(x[k]).value, y[k]);
+    double previous = -INFINITY;
+    const int n = 4000;
+    const double a = x.front() - 0.2, b = x.back() + 0.2, h = (b - a) / n;
+    for (int i = 0; i <= n; ++i) {
+      const double xi = a + i * h;
+      const model::CubicSample s = c.at(xi);
+      EXPECT_GE(s.value, previous - 1e-12) << "trial " << trial << " at " << xi;  // monotone
+      EXPECT_GE(s.slope, -1e-12);
+      previous = s.value;
+      // Central differences of one cubic: O(d² y''') ≈ 1e-12, plus rounding 1e-16/1e-7 · |y|.
+      // Not across a knot, where y'' jumps (the scheme is C¹, not C²).
+      const double d = 1e-7;
+      const bool near_knot =
+          std::any_of(x.begin(), x.end(), [&](double k) { return std::abs(k - xi) <= d; });
+      if (!near_knot)
+        EXPECT_NEAR(s.slope, (c.at(xi + d).value - c.at(xi - d).value) / (2 * d), 2e-6);
+    }
+    for (double k : x)  // C¹: the slope arriving at a knot is the slope leaving it
+      EXPECT_NEAR(c.at(std::nextafter(k, -INFINITY)).slope, c.at(k).slope,
+                  1e-9 * (1.0 + std::abs(c.at(k).slope)));
+    // Simpson's rule is exact for a cubic: one panel per piece (the two linear continuations
+    // and every knot interval) integrates the interpolant exactly from its values alone.
+    std::vector<double> ends{a};
+    ends.insert(ends.end(), x.begin(), x.end());
+    ends.push_back(b);
+    double integral = 0.0;
+    for (std::size_t k = 0; k + 1 < ends.size(); ++k) {
+      const double l = ends[k], r = ends[k + 1];
+      integral += (r - l) / 6.0 * (c.at(l).value + 4.0 * c.at(0.5 * (l + r)).value + c.at(r).value);
+    }
+    EXPECT_NEAR(c.integral(a, b), integral, 1e-13 * (1.0 + std::abs(integral)))
+        << "trial " << trial;
+    EXPECT_NEAR(c.integral(x[2], x[5]) + c.integral(x[5], x[2]), 0.0, 1e-15);
+  }
+}
+
+TEST(TableSpring, SampledFromALinearSpringGivesTheLinearJointsAnswer) {
+  for (auto kind : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
+    ocp::Problem linear;
+    linear.source = "test";
+    linear.joint = testing::linear_joint(kind);
+    linear.motor_velocity = {-1.0, 1.0};
+    linear.final_time = 1.2;
+    ocp::Problem table = linear;
+    table.joint.spring = sampled_table(linear.joint.spring, 11, 1.0, true);
+    // Switching-time optimization takes both; the linear joint propagates exactly, the table's
+    // by CVODES, so agreement is to the integrator's tolerance.
+    const ocp::Solution a = sto::solve_switching_time(linear);
+    const ocp::Solution b = sto::solve_switching_time(table);
+    ASSERT_TRUE(ocp::answered(a.status) && ocp::answered(b.status)) << a.message << b.message;
+    EXPECT_NEAR(b.objective, a.objective, 1e-9 * std::abs(a.objective)) << model::to_string(kind);
+    ASSERT_EQ(a.switch_times.size(), b.switch_times.size());
+    for (std::size_t k = 0; k < a.switch_times.size(); ++k)
+      EXPECT_NEAR(a.switch_times[k], b.switch_times[k], 1e-7);
+  }
+}
+
+TEST(TableSpring, OfTwoHundredOnePointsOfTheQaSpringGivesTheQaThrow) {
+  ocp::Problem qa;
+  qa.source = "test";
+  qa.joint = model::qa_joint_preset();
+  qa.motor_velocity = {-65.0 * std::numbers::pi / 180, 65.0 * std::numbers::pi / 180};
+  qa.final_time = 0.38;
+  ocp::Problem table = qa;
+  table.joint.spring = sampled_table(qa.joint.spring, 201, 0.3, false);
+  // The QA throw keeps φ ≤ σ = 9°: the table of the same spring needs that limit too.
+  table.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
+  table.joint.deflection_limit.value = qa.joint.spring.sigma;
+  sto::StoOptions o;
+  o.switches = 1;
+  const ocp::Solution a = sto::solve_switching_time(qa, o);
+  const ocp::Solution b = sto::solve_switching_time(table, o);
+  ASSERT_TRUE(ocp::answered(a.status) && ocp::answered(b.status)) << a.message << b.message;
+  // 1e-4 rad/s (the issue's bound): the cubic's error at h = 3 mrad is ~1e-7 of the torque.
+  EXPECT_NEAR(b.objective, a.objective, 1e-4);
+}
+
+TEST(TableSpring, ErrorExtrapolationMakesTheRangeADeflectionLimit) {
+  model::JointParams p = testing::linear_joint(model::MotorKind::velocity_source);
+  p.spring.kind = model::SpringKind::table;
+  p.spring.table = testing::measured_table(false);
+  const model::JointModel m(p);
+  Vector u(1);
+  u << 0.0;
+  EXPECT_DOUBLE_EQ(m.deflection_limit(u), 0.3);
+  p.spring.table = testing::measured_table(true);
+  EXPECT_TRUE(std::isinf(model::JointModel(p).deflection_limit(u)));
+}
+
+TEST(Maccepa, TorqueIsTheFormulaAndStiffnessItsDerivative) {
+  const model::SpringParams s = testing::maccepa_spring(0.7);
+  const double k = 771.0, B = 0.03, C = 0.125, r = 0.01;
+  for (double p : {0.0, 0.7, 1.5}) {
+    for (double phi : {-2.5, -1.0, -0.2, 0.0, 1e-4, 0.3, 1.2, 3.0}) {
+      const double L = std::sqrt(B * B + C * C - 2 * B * C * std::cos(phi));
+      const double formula = k * B * C * std::sin(phi) * (1 + (r * p - (C - B)) / L);
+      const model::SpringTorque t = model::spring_torque(s, phi, p);
+      EXPECT_NEAR(t.tau, formula, 1e-13 * (1 + std::abs(formula)));
+      const double h = 1e-6;
+      EXPECT_NEAR(
+          t.d_phi,
+          (model::spring_torque(s, phi + h, p).tau - model::spring_torque(s, phi - h, p).tau) /
+              (2 * h),
+          1e-7);
+      EXPECT_NEAR(
+          t.d_s,
+          (model::spring_torque(s, phi, p + h).tau - model::spring_torque(s, phi, p - h).tau) /
+              (2 * h),
+          1e-7);
+      EXPECT_NEAR(
+          model::spring_potential_rate(s, phi, p),
+          (model::spring_potential(s, phi, p + h) - model::spring_potential(s, phi, p - h)) /
+              (2 * h),
+          1e-8);
+    }
+    // κ B C r p / (C − B): zero without pretension, where starts that use ω fall back.
+    EXPECT_NEAR(model::stiffness_at_rest(s, p), k * B * C * r * p / (C - B), 1e-12);
+  }
+}
+
+TEST(LinkLoad, TheInitialStateIsAStaticEquilibrium) {
+  for (const auto& v : testing::all_variants()) {
+    const model::JointModel m(v.params);
+    const Vector x0 = m.initial_state();
+    EXPECT_DOUBLE_EQ(x0[m.q_index()], v.params.initial_position) << v.name;
+    Vector u = Vector::Zero(m.input_dim());  // the motor held still
+    if (m.input_dim() == 2) u[1] = v.params.spring.preset();
+    Vector xdot(m.state_dim());
+    m.f(x0, u, m.mode_at(x0, u), xdot);
+    // τ_J(φ0) = m g l sin q0 to the root finder's last bits of a ~1 N m torque.
+    EXPECT_LT(xdot.lpNorm<Eigen::Infinity>(), 1e-10) << v.name << ": " << xdot.transpose();
+  }
+}
+
+TEST(LinkLoad, SmallOscillationsUnderGravityHaveTheLinearizedFrequency) {
+  // Velocity source held at θ = 0 (u = 0): M q̈ = −K_J q − m g l sin q, ω² = (K_J + m g l)/M.
+  model::JointParams p = testing::linear_joint(model::MotorKind::velocity_source);
+  p.link.gravity_torque = 60.0;
+  const model::JointModel m(p);
+  const double omega = std::sqrt((p.spring.stiffness + 60.0) / p.link_inertia);
+  EXPECT_NEAR(m.natural_frequency(p.spring.stiffness), omega, 1e-14 * omega);
+  const double eps = 1e-4, period = 2 * std::numbers::pi / omega;
+  Vector x0 = Vector::Zero(3);
+  x0[m.q_index()] = eps;
+  sim::SimOptions o;
+  o.samples = 2;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-16;
+  Vector u(1);
+  u << 0.0;
+  const auto r =
+      sim::simulate(m, x0, sim::ControlSchedule::piecewise_constant({0.0, period}, {u}), o);
+  ASSERT_TRUE(r.ok) << r.message;
+  // After one linearized period q is back at ε up to the sin q nonlinearity: the period of
+  // sin's pendulum part lengthens by (m g l/(K + m g l)) ε²/16, a 1e-10 relative shift.
+  EXPECT_NEAR(r.x_final[m.q_index()], eps, 1e-9 * eps);
+  EXPECT_NEAR(r.x_final[m.q_dot_index()], 0.0, 1e-8 * eps * omega);
+}
+
+TEST(UserModels, AutoIsAtLeastCollocationAndStoAgreesWithCollocationOnAMaccepaThrow) {
+  // MACCEPA at a fixed pretension (one input), velocity source, lever travel ±60°.
+  ocp::Problem p;
+  p.source = "test";
+  p.joint = testing::linear_joint(model::MotorKind::velocity_source);
+  p.joint.link_inertia = 2e-3;
+  p.joint.spring = testing::maccepa_spring(1.5);
+  p.motor_velocity = {-5.0, 5.0};
+  p.final_time = 0.4;
+  const ocp::Solution best = solve::solve(p);
+  collocation::CollocationOptions co;
+  const ocp::Solution direct = collocation::solve_collocation(p, co);
+  ASSERT_TRUE(ocp::answered(best.status)) << best.message;
+  ASSERT_TRUE(ocp::answered(direct.status)) << direct.message;
+  EXPECT_GE(best.objective, direct.objective - 1e-3) << best.message;
+  // No state constraint is active: the optimum is bang-bang and both methods find it.
+  sto::StoOptions so;
+  so.switches = static_cast<int>(best.switch_times.size());
+  const ocp::Solution sto = sto::solve_switching_time(p, so);
+  ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
+  EXPECT_NEAR(sto.objective, direct.objective, 1e-4 * std::abs(direct.objective))
+      << "STO " << sto.objective << " vs collocation " << direct.objective;
+}
+
+}  // namespace
+}  // namespace vsaopt
