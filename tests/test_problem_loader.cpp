@@ -8,7 +8,9 @@
 #include <numbers>
 
 #include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/model/presets.hpp"
+#include "vsaopt/model/spring.hpp"
 
 namespace vsaopt::io {
 namespace {
@@ -220,6 +222,42 @@ TEST(ProblemLoader, MissingAndOversizedFilesAreInputErrors) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("larger than"), std::string::npos);
   }
+}
+
+TEST(ProblemLoader, ReadsTheUsersOwnSpringLoadRangeAndStart) {
+  const ocp::Problem t = parse_problem(
+      "joint:\n  link_inertia: 0.05\n  motor: {model: velocity_source, velocity_limit: 120 deg/s}\n"
+      "  spring: {model: table, deflection: [-10 deg, 0, 10 deg], torque: [-5, 0, 5],\n"
+      "           extrapolation: linear}\n"
+      "  link: {gravity_torque: 2, damping: 0.01, range: [-90 deg, 90 deg]}\n"
+      "control: {motor_velocity: 3}\nhorizon: {final_time: 0.5}\ninitial_state: {q: 30 deg}\n",
+      "t.yaml");
+  ASSERT_EQ(t.joint.spring.kind, model::SpringKind::table);
+  EXPECT_NEAR(t.joint.spring.table->curve.first(), -10 * kDeg, 1e-15);
+  EXPECT_TRUE(t.joint.spring.table->extrapolate);
+  EXPECT_DOUBLE_EQ(t.joint.link.gravity_torque, 2.0);
+  EXPECT_DOUBLE_EQ(t.joint.link.damping, 0.01);
+  EXPECT_NEAR(t.joint.link.range->max, 90 * kDeg, 1e-15);
+  EXPECT_NEAR(t.joint.initial_position, 30 * kDeg, 1e-15);
+  // The velocity source's θ̇ is its command: 120°/s narrows |u| <= 3 rad/s.
+  EXPECT_NEAR(t.motor_velocity.max, 120 * kDeg, 1e-15);
+  EXPECT_NEAR(t.motor_velocity.min, -120 * kDeg, 1e-15);
+  // At rest at 30°: the spring holds m g l sin q = 1 N m.
+  const model::JointModel m = t.model();
+  EXPECT_NEAR(model::spring_torque(t.joint.spring, m.deflection(m.initial_state()), 0.0).tau, 1.0,
+              1e-12);
+
+  const ocp::Problem mac = parse_problem(
+      "joint:\n  link_inertia: 2.0e-3\n  motor: {model: velocity_source}\n"
+      "  spring: {model: maccepa, spring_constant: 771, lever: 0.03, pin_distance: 0.125,\n"
+      "           drum_radius: 0.01, pretension: 30 deg, adjustable: {min: 0, max: 90 deg}}\n"
+      "control: {motor_velocity: 5}\nhorizon: {final_time: 0.5}\n",
+      "m.yaml");
+  ASSERT_EQ(mac.joint.spring.kind, model::SpringKind::maccepa);
+  EXPECT_DOUBLE_EQ(mac.joint.spring.maccepa.spring_constant, 771.0);
+  EXPECT_NEAR(mac.joint.spring.pretension, 30 * kDeg, 1e-15);
+  EXPECT_NEAR(mac.joint.spring.preset(), 30 * kDeg, 1e-15);
+  EXPECT_EQ(mac.input_bounds().size(), 2u);
 }
 
 }  // namespace

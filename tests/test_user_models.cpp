@@ -247,3 +247,97 @@ TEST(UserModels, AutoIsAtLeastCollocationAndStoAgreesWithCollocationOnAMaccepaTh
 
 }  // namespace
 }  // namespace vsaopt
+
+namespace vsaopt {
+namespace {
+
+/// Case A's joint and throw (examples/case_a.yaml).
+ocp::Problem case_a() {
+  ocp::Problem p;
+  p.source = "test";
+  p.joint = testing::linear_joint(model::MotorKind::velocity_source);
+  p.motor_velocity = {-1.0, 1.0};
+  p.final_time = 1.2;
+  return p;
+}
+
+/// The torque-limited SEA with the measured spring (examples/sea_measured_spring.yaml).
+ocp::Problem measured_sea() {
+  ocp::Problem p;
+  p.source = "test";
+  p.joint = testing::linear_joint(model::MotorKind::pt2_jtf);
+  p.joint.link_inertia = 0.05;
+  p.joint.motor = {model::MotorKind::pt2_jtf, 0.05, 2000.0, 40.0, 10.0, std::nullopt};
+  p.joint.spring = model::SpringParams{};
+  p.joint.spring.kind = model::SpringKind::table;
+  p.joint.spring.table = testing::measured_table(false);
+  p.joint.link = {1.0, 0.01, std::nullopt};
+  p.motor_velocity = {-6.0, 6.0};
+  p.final_time = 0.6;
+  return p;
+}
+
+/// The largest value of `column(x)` over the rows of a trajectory.
+template <class F>
+double max_over_rows(const sim::Trajectory& tr, F column) {
+  double m = -INFINITY;
+  for (int j = 0; j < tr.size(); ++j) m = std::max(m, column(Vector(tr.x.row(j).transpose())));
+  return m;
+}
+
+TEST(JointRange, AThrowThatLeavesTheRangeGetsADifferentFeasibleAnswer) {
+  const ocp::Problem free = case_a();
+  const ocp::Solution unconstrained = solve::solve(free);
+  ocp::Problem p = free;
+  p.joint.link.range = model::Range{-0.3, 0.3};
+  const model::JointModel m = p.model();
+  ASSERT_GT(
+      max_over_rows(unconstrained.trajectory, [&](const Vector& x) { return m.range_excess(x); }),
+      0.3);  // the free optimum swings q to −0.79 rad
+  std::string why;
+  EXPECT_EQ(solve::resolve_method(p, why), ocp::SolverMethod::collocation);
+  p.solver.method = ocp::SolverMethod::switching_time;
+  EXPECT_FALSE(solve::resolve_method(p, why).has_value());
+  EXPECT_NE(why.find("joint range"), std::string::npos) << why;
+  p.solver.method = ocp::SolverMethod::automatic;
+  const ocp::Solution s = solve::solve(p);
+  ASSERT_TRUE(ocp::answered(s.status)) << s.message;
+  EXPECT_LT(s.objective, unconstrained.objective - 1.0);
+  // Every returned row and the simulated command keep the range (1e-6 rad, the bound).
+  EXPECT_LE(max_over_rows(s.trajectory, [&](const Vector& x) { return m.range_excess(x); }), 1e-6);
+  const ocp::Solution simulated = ocp::evaluate(p, m, collocation::command_of(s.trajectory, p));
+  EXPECT_LE(simulated.range_excess, ocp::kRangeTolerance);
+  EXPECT_NEAR(simulated.objective, s.objective, 1e-3 * s.objective);
+  // A finer first mesh: the same optimum to the discretization error.
+  collocation::CollocationOptions fine;
+  fine.intervals = 300;
+  const ocp::Solution finer = collocation::solve_collocation(p, fine);
+  ASSERT_TRUE(ocp::answered(finer.status)) << finer.message;
+  EXPECT_NEAR(finer.objective, s.objective, 2e-3 * s.objective);
+  EXPECT_EQ(s.optimality.verdict, ocp::Verdict::local_only) << s.optimality.note;
+}
+
+TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
+  ocp::Problem p = measured_sea();
+  p.solver.max_time = 60;
+  const ocp::Solution free = solve::solve(p);
+  ASSERT_TRUE(ocp::answered(free.status)) << free.message;
+  const model::JointModel free_model = p.model();
+  const int i_theta_dot = free_model.theta_dot_index();
+  const double fastest =
+      max_over_rows(free.trajectory, [&](const Vector& x) { return std::abs(x[i_theta_dot]); });
+  ASSERT_GT(fastest, 12.0);  // twice the 6 rad/s command: the clip winds θ_d − θ up
+  p.joint.motor.velocity_limit = 8.0;
+  const model::JointModel m = p.model();
+  const ocp::Solution s = solve::solve(p);
+  ASSERT_TRUE(ocp::answered(s.status)) << s.message;
+  EXPECT_EQ(s.method, "collocation");
+  EXPECT_LT(s.objective, free.objective - 0.5);
+  EXPECT_LE(max_over_rows(s.trajectory, [&](const Vector& x) { return std::abs(x[i_theta_dot]); }),
+            8.0 * (1.0 + ocp::kMotorVelocityTolerance));
+  EXPECT_LE(s.motor_velocity_excess, 8.0 * ocp::kMotorVelocityTolerance) << s.message;
+  EXPECT_LE(s.deflection_excess, 1e-4) << s.message;  // the table's range holds too
+}
+
+}  // namespace
+}  // namespace vsaopt

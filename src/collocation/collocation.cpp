@@ -181,7 +181,10 @@ std::string collocation_unsupported_reason(const ocp::Problem& problem) {
   return "";
 }
 
-ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOptions& options) {
+namespace {
+
+ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOptions& options,
+                                const StateBoundMargin& margin) {
   const auto start_clock = std::chrono::steady_clock::now();
   ocp::Solution sol;
   sol.method = "collocation";
@@ -194,7 +197,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     const model::JointModel model = problem.model();
     Mesh mesh = uniform_mesh(options.intervals);
     const std::vector<model::Mode> modes = rest_modes(problem, model, mesh.intervals());
-    auto nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing);
+    auto nlp =
+        std::make_unique<HermiteSimpson>(problem, model, mesh, modes, options.smoothing, margin);
     NlpPoint start{nlp->rest_guess(), {}, {}, {}};
     // The last converged NLP and its result, kept while a re-solve on new branches or a finer
     // mesh runs, so a failed re-solve can fall back on them.
@@ -255,8 +259,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
       if (new_modes != nlp->modes()) {
         if (mode_updates++ < options.max_mode_updates) {
           accepted = std::move(nlp);
-          nlp =
-              std::make_unique<HermiteSimpson>(problem, model, mesh, new_modes, options.smoothing);
+          nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, new_modes, options.smoothing,
+                                                 margin);
           // Same mesh: the multipliers still fit, so IPOPT starts next to the last optimum.
           start = result.point;
           warm = start.multipliers.size() == nlp->constraint_count();
@@ -283,7 +287,7 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
       mesh = std::move(finer);
       accepted = std::move(nlp);
       nlp = std::make_unique<HermiteSimpson>(problem, model, mesh, std::move(resampled.modes),
-                                             options.smoothing);
+                                             options.smoothing, margin);
       start = NlpPoint{std::move(resampled.z), {}, {}, {}};
       ++refinements;
     }
@@ -328,7 +332,16 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
         sol.objective_simulated = check.objective;
         sol.max_abs_deflection = check.max_abs_deflection;
         sol.deflection_excess = check.deflection_excess;
+        sol.range_excess = check.range_excess;
+        sol.motor_velocity_excess = check.motor_velocity_excess;
         message += fmt("; the command simulated: q_dot(t_f) = %.8g rad/s", check.objective);
+        if (sol.range_excess > ocp::kRangeTolerance)
+          message += fmt(", q leaves the joint range by %.3g rad between collocation points",
+                         sol.range_excess);
+        if (const auto& v = problem.joint.motor.velocity_limit;
+            v && sol.motor_velocity_excess > ocp::kMotorVelocityTolerance * *v)
+          message += fmt(", |theta_dot| exceeds its limit by %.3g rad/s between points",
+                         sol.motor_velocity_excess);
         if (check.deflection_excess > ocp::kDeflectionTolerance)
           message += fmt(", |phi| exceeds the limit by %.3g rad between collocation points",
                          check.deflection_excess);
@@ -348,6 +361,45 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
   }
   sol.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start_clock).count();
+  return sol;
+}
+
+/// Rounds of back-off: where the simulated command leaves the joint range or the motor velocity
+/// limit between collocation points, the points' bounds move inward by 1.5 times that excess
+/// and the NLP is solved again. The excess is the discretization error, which shrinks little
+/// from one round to the next, so one or two rounds suffice (docs/theory.md §12).
+constexpr int kBackOffs = 4;
+
+}  // namespace
+
+ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOptions& options) {
+  CollocationOptions shared = options;  // one budget for every round
+  shared.run.deadline = ocp::solve_deadline(problem, options.run.deadline);
+  StateBoundMargin margin;
+  ocp::Solution sol = solve_with_margin(problem, shared, margin);
+  const std::optional<double>& velocity_limit = problem.joint.motor.velocity_limit;
+  double time = sol.solve_time_s;
+  int iterations = sol.iterations;
+  for (int round = 0; round < kBackOffs && options.resimulate && ocp::answered(sol.status);
+       ++round) {
+    const bool range_kept = !(sol.range_excess > ocp::kRangeTolerance);
+    const bool velocity_kept =
+        !(velocity_limit &&
+          sol.motor_velocity_excess > ocp::kMotorVelocityTolerance * *velocity_limit);
+    if (range_kept && velocity_kept) break;
+    if (!range_kept) margin.range += 1.5 * sol.range_excess;
+    if (!velocity_kept) margin.motor_velocity += 1.5 * sol.motor_velocity_excess;
+    ocp::Solution next = solve_with_margin(problem, shared, margin);
+    time += next.solve_time_s;
+    iterations += next.iterations;
+    if (!ocp::answered(next.status)) break;  // the previous answer stands, with its excess
+    sol = std::move(next);
+    sol.message +=
+        fmt("; bounds at the points narrowed by %.3g rad (q)", margin.range) +
+        fmt(" and %.3g rad/s (theta_dot) to keep them between points", margin.motor_velocity);
+  }
+  sol.solve_time_s = time;
+  sol.iterations = iterations;
   return sol;
 }
 

@@ -18,7 +18,8 @@ constexpr double kSignificantMultiplier = 1e-8;
 }  // namespace
 
 HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointModel& model,
-                               Mesh mesh, std::vector<model::Mode> modes, double smoothing)
+                               Mesh mesh, std::vector<model::Mode> modes, double smoothing,
+                               StateBoundMargin margin)
     : model_(model),
       mesh_(std::move(mesh)),
       modes_(std::move(modes)),
@@ -31,6 +32,7 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
       final_time_(problem.final_time),
       u_lo_(m_),
       u_hi_(m_),
+      state_bound_margin_(margin),
       initial_(model.initial_state()),
       deflection_limited_(model.params().deflection_limit.limited()),
       linear_(model.is_linear()),
@@ -116,6 +118,18 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
       lo[u_index(p, j)] = u_lo_[j];
       hi[u_index(p, j)] = u_hi_[j];
     }
+  // Joint range and motor velocity limit (issue 15): bounds on q and θ̇ at every point.
+  const model::JointParams& joint = model_.params();
+  for (int p = 1; p < points_; ++p) {
+    if (const auto& r = joint.link.range) {
+      lo[x_index(p, model_.q_index())] = r->min + state_bound_margin_.range;
+      hi[x_index(p, model_.q_index())] = r->max - state_bound_margin_.range;
+    }
+    if (const auto& v = joint.motor.velocity_limit; v && model_.theta_dot_index() >= 0) {
+      lo[x_index(p, model_.theta_dot_index())] = -(*v - state_bound_margin_.motor_velocity);
+      hi[x_index(p, model_.theta_dot_index())] = *v - state_bound_margin_.motor_velocity;
+    }
+  }
   for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = initial_[i];  // at rest
   if (free_final_time_) {
     lo[final_time_index()] = final_time_range_.min;

@@ -89,6 +89,14 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["deflection_limit"] = limit_moves(problem) ? std::nan("") : preset_deflection_limit(problem);
   j["deflection_limit_moves"] = limit_moves(problem);
   j["deflection_excess"] = std::isfinite(s.deflection_excess) ? s.deflection_excess : std::nan("");
+  if (problem.joint.link.range) {
+    j["range"] = {problem.joint.link.range->min, problem.joint.link.range->max};
+    j["range_excess"] = number_or_null(s.range_excess);
+  }
+  if (problem.joint.motor.velocity_limit) {
+    j["motor_velocity_limit"] = *problem.joint.motor.velocity_limit;
+    j["motor_velocity_excess"] = number_or_null(s.motor_velocity_excess);
+  }
   j["solve_time_s"] = s.solve_time_s;
   j["iterations"] = s.iterations;
   if (!std::isnan(s.objective_adjoint)) j["objective_adjoint"] = s.objective_adjoint;
@@ -102,6 +110,10 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
                 {"max_abs_deflection", "rad"},
                 {"deflection_limit", "rad"},
                 {"deflection_excess", "rad"},
+                {"range", "rad"},
+                {"range_excess", "rad"},
+                {"motor_velocity_limit", "rad/s"},
+                {"motor_velocity_excess", "rad/s"},
                 {"solve_time_s", "s"},
                 {"objective_adjoint", "rad/s"},
                 {"objective_simulated", "rad/s"},
@@ -180,6 +192,14 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
     phi += fmt(";  limit %.6g rad", lim);
   }
   row("max |phi|", phi);
+  if (const auto& r = p.joint.link.range)
+    row("joint range",
+        fmt("q in [%.6g, ", r->min) + fmt("%.6g] rad", r->max) +
+            (std::isfinite(s.range_excess) ? fmt(";  max excess %.3g rad", s.range_excess)
+                                           : std::string()));
+  if (const auto& v = p.joint.motor.velocity_limit; v && std::isfinite(s.motor_velocity_excess))
+    row("motor velocity", fmt("|theta_dot| <= %.6g rad/s", *v) +
+                              fmt(";  max excess %.3g rad/s", s.motor_velocity_excess));
   const ocp::Optimality& o = s.optimality;
   if (o.verdict != ocp::Verdict::not_checked) {
     std::string line = std::string(ocp::to_string(o.verdict));
@@ -265,6 +285,16 @@ std::string problem_report(const ocp::Problem& p) {
   if (j.link.active())
     row("link load", fmt("gravity m g l = %.6g N m, ", j.link.gravity_torque) +
                          fmt("damping %.6g N m s/rad", j.link.damping));
+  if (j.link.range)
+    row("joint range", fmt("q in [%.6g, ", j.link.range->min) +
+                           fmt("%.6g] rad", j.link.range->max) +
+                           fmt("  ([%.4g, ", j.link.range->min * kDeg) +
+                           fmt("%.4g] deg)", j.link.range->max * kDeg));
+  if (j.motor.velocity_limit)
+    row("motor velocity limit",
+        fmt("|theta_dot| <= %.6g rad/s", *j.motor.velocity_limit) +
+            (j.motor.kind == model::MotorKind::velocity_source ? " (narrows the command bounds)"
+                                                               : " (a path constraint)"));
   if (j.initial_position != 0.0)
     row("initial state", fmt("at rest in equilibrium at q = %.6g rad", j.initial_position) +
                              fmt("  (%.4g deg)", j.initial_position * kDeg));

@@ -101,7 +101,6 @@ void read_maccepa_spring(MapReader& s, JointParams& joint, bool from_preset) {
 
 void read_motor(MapReader m, JointParams& joint, bool from_preset) {
   m.expect_keys({"model", "inertia", "kp", "kd", "torque_limit", "velocity_limit"});
-  m.forbid("velocity_limit", "motor velocity limits are not supported yet (issue 15, next step)");
   if (m.has("model") || !from_preset) {
     const std::string kind = m.word("model", {"velocity_source", "pt1", "pt2", "pt2_jtf"});
     joint.motor.kind = kind == "velocity_source" ? MotorKind::velocity_source
@@ -110,6 +109,9 @@ void read_motor(MapReader m, JointParams& joint, bool from_preset) {
                                                  : MotorKind::pt2_jtf;
   }
   const MotorKind kind = joint.motor.kind;
+  if (m.has("velocity_limit"))
+    joint.motor.velocity_limit =
+        m.number("velocity_limit", {Dimension::angular_velocity, "rad/s", Sign::positive});
   if (kind == MotorKind::velocity_source) {
     for (const char* key : {"inertia", "kp", "kd", "torque_limit"})
       m.forbid(key,
@@ -244,12 +246,20 @@ void read_deflection_limit(MapReader& joint_map, JointParams& joint) {
 
 void read_link(MapReader l, JointParams& joint) {
   l.expect_keys({"gravity_torque", "damping", "range"});
-  l.forbid("range", "joint range constraints are not supported yet (issue 15, next step)");
   joint.link.gravity_torque =
       l.optional_number("gravity_torque", {Dimension::plain, "N m", Sign::non_negative})
           .value_or(0);
   joint.link.damping =
       l.optional_number("damping", {Dimension::plain, "N m s/rad", Sign::non_negative}).value_or(0);
+  if (l.has("range")) {
+    const YAML::Node n = l.get("range");
+    if (!n.IsSequence() || n.size() != 2)
+      l.fail(n, "range", "expected [min, max] of the link angle q, got " + detail::describe(n));
+    const model::Range r{l.number_at(n[0], "range[0]", kAnyAngle),
+                         l.number_at(n[1], "range[1]", kAnyAngle)};
+    if (!(r.min < r.max)) l.fail(n, "range", "expected min < max");
+    joint.link.range = r;
+  }
   l.finish();
 }
 
@@ -451,10 +461,27 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   p.source = source;
   if (top.has("name")) p.name = top.text("name");
   p.joint = read_joint(top.map("joint"));
+  if (top.has("initial_state")) {
+    read_initial_state(top, p.joint);
+  } else if (const auto& r = p.joint.link.range; r && !(r->min < 0.0 && r->max > 0.0)) {
+    MapReader link(source, root["joint"]["link"], "joint.link");
+    link.fail(root["joint"]["link"]["range"], "range",
+              "the motion starts at rest at q = 0 (initial_state: rest), outside this range");
+  }
   {
     MapReader c = top.map("control");
     c.expect_keys({"motor_velocity"});
     p.motor_velocity = read_motor_velocity(c);
+    if (const auto& lim = p.joint.motor.velocity_limit;
+        lim && p.joint.motor.kind == MotorKind::velocity_source) {
+      // θ̇ = u: the limit narrows the command's bounds.
+      p.motor_velocity.min = std::max(p.motor_velocity.min, -*lim);
+      p.motor_velocity.max = std::min(p.motor_velocity.max, *lim);
+      if (!(p.motor_velocity.min < p.motor_velocity.max))
+        c.fail(c.node()["motor_velocity"], "motor_velocity",
+               "no command within joint.motor.velocity_limit (the velocity source's theta_dot "
+               "is its command)");
+    }
     c.finish();
   }
   {
@@ -483,7 +510,6 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   } catch (const std::invalid_argument& e) {
     throw InputError(source, 0, "joint", e.what());  // the readers above should have caught it
   }
-  if (top.has("initial_state")) read_initial_state(top, p.joint);
   if (top.has("simulation")) read_simulation(top.map("simulation"), p.simulation, joint_is_linear);
   top.finish();
   return p;

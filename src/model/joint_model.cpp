@@ -1,6 +1,8 @@
 #include "vsaopt/model/joint_model.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "vsaopt/model/spring.hpp"
@@ -50,6 +52,10 @@ void validate(const JointParams& p) {
     if (!std::isfinite(s.pretension))
       throw std::invalid_argument("MACCEPA pretension must be finite");
   }
+  if (p.link.range && !(p.link.range->min < p.link.range->max))
+    throw std::invalid_argument("joint range must have min < max");
+  if (p.motor.velocity_limit && !positive_finite(*p.motor.velocity_limit))
+    throw std::invalid_argument("motor velocity limit must be > 0");
   if (!(std::isfinite(p.link.gravity_torque) && p.link.gravity_torque >= 0.0 &&
         std::isfinite(p.link.damping) && p.link.damping >= 0.0))
     throw std::invalid_argument("link gravity torque and damping must be finite and >= 0");
@@ -89,6 +95,9 @@ JointModel::JointModel(JointParams params)
   spring_scale_ = spring_scale(params_.spring, params_.spring.preset());
   if (!std::isfinite(params_.initial_position))
     throw std::invalid_argument("initial position must be finite");
+  if (const auto& r = params_.link.range;
+      r && !(params_.initial_position > r->min && params_.initial_position < r->max))
+    throw std::invalid_argument("the initial position must lie inside the joint range");
   initial_state_ = rest_state(params_.initial_position, params_.spring.preset());
 }
 
@@ -364,6 +373,17 @@ JointPower JointModel::power(const ConstVectorRef& x, const ConstVectorRef& u,
     p.stiffness = spring_potential_rate(params_.spring, phi, s) * u_rate[1];
   }
   return p;
+}
+
+double JointModel::range_excess(const ConstVectorRef& x) const {
+  const auto& r = params_.link.range;
+  if (!r) return -std::numeric_limits<double>::infinity();
+  return std::max(x[i_q_] - r->max, r->min - x[i_q_]);
+}
+
+double JointModel::motor_velocity_excess(const ConstVectorRef& x) const {
+  if (!pd_motor() || !params_.motor.velocity_limit) return -std::numeric_limits<double>::infinity();
+  return std::abs(x[i_theta_dot_]) - *params_.motor.velocity_limit;
 }
 
 double JointModel::link_load_torque(const ConstVectorRef& x) const {

@@ -38,6 +38,8 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     const double phi = std::abs(model.deflection(x));
     max_phi = std::max(max_phi, phi);
     excess = std::max(excess, phi - model.deflection_limit(u));
+    sol.range_excess = std::max(sol.range_excess, model.range_excess(x));
+    sol.motor_velocity_excess = std::max(sol.motor_velocity_excess, model.motor_velocity_excess(x));
   };
   for (const sim::Crossing& c : run.watch_crossings) visit(c.t, c.x);
   for (std::size_t k = 0; k < run.breakpoint_states.size(); ++k)
@@ -46,9 +48,17 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     visit(run.trajectory.t[static_cast<std::size_t>(j)], run.trajectory.x.row(j).transpose());
   sol.max_abs_deflection = max_phi;
   sol.deflection_excess = excess;
-  if (excess > kDeflectionTolerance) {
-    sol.message = "the deflection limit is exceeded by " + std::to_string(excess) + " rad";
-  }
+  auto note = [&](const std::string& what) {
+    sol.message += (sol.message.empty() ? "" : "; ") + what;
+  };
+  if (excess > kDeflectionTolerance)
+    note("the deflection limit is exceeded by " + std::to_string(excess) + " rad");
+  if (sol.range_excess > kRangeTolerance)
+    note("q leaves the joint range by " + std::to_string(sol.range_excess) + " rad");
+  if (const auto& lim = model.params().motor.velocity_limit;
+      lim && sol.motor_velocity_excess > kMotorVelocityTolerance * *lim)
+    note("|theta_dot| exceeds the motor velocity limit by " +
+         std::to_string(sol.motor_velocity_excess) + " rad/s");
   return sol;
 }
 

@@ -21,6 +21,10 @@ constexpr int kMinSamplesWithKinks = 20001;
 constexpr double kCostateRelTol = 1e-8;
 /// |φ| within this share of φ_max counts as on the limit; the costates are not checked there.
 constexpr double kNearLimit = 1e-3;
+/// Near a joint range or motor velocity limit: within 2 % of the range's width or the limit.
+/// Wider than kNearLimit because collocation keeps its points inside these bounds by the
+/// back-off that makes the simulated motion keep them (a percent of the limit at most).
+constexpr double kNearStateBound = 2e-2;
 /// On the limit over more than this share of t_f is a boundary arc, not a touch.
 constexpr double kBoundaryArcShare = 0.02;
 
@@ -102,7 +106,7 @@ sim::Trajectory fine_near_branch_changes(const model::JointModel& m, const sim::
 }
 
 std::string fmt(const char* format, double a, double b = 0.0) {
-  char buf[160];
+  char buf[320];
   std::snprintf(buf, sizeof buf, format, a, b);
   return buf;
 }
@@ -182,6 +186,22 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
     const double limit = m.deflection_limit(u);
     near[k] = std::isfinite(limit) && std::abs(m.deflection(x)) >= (1.0 - kNearLimit) * limit;
   }
+  // A joint range or motor velocity limit (issue 15) the motion reaches: the costates, integrated
+  // back from t_f without that constraint's multipliers, hold only after its last contact.
+  int state_contact = -1;
+  if (m.has_state_bounds()) {
+    const model::JointParams& jp = m.params();
+    for (int k = 0; k < samples; ++k) {
+      const Vector x = tr->x.row(k).transpose();
+      const double range_margin =
+          jp.link.range ? kNearStateBound * (jp.link.range->max - jp.link.range->min) : 0.0;
+      const double velocity_margin =
+          jp.motor.velocity_limit ? kNearStateBound * *jp.motor.velocity_limit : 0.0;
+      if (m.range_excess(x) >= -range_margin || m.motor_velocity_excess(x) >= -velocity_margin)
+        state_contact = k;
+    }
+    for (int k = 0; k <= state_contact; ++k) near[k] = 1.0;
+  }
   Vector gain = Vector::Zero(samples);
   double worst = 0.0;
   // A switch between two samples: some input moves by more than a hundredth of its range (a
@@ -234,7 +254,14 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
       std::abs(solution.objective),
       std::max(std::abs(problem.motor_velocity.min), std::abs(problem.motor_velocity.max)));
   const bool boundary_arc = near_time > kBoundaryArcShare * t_f && touches.empty();
-  if (boundary_arc) {
+  if (state_contact >= 0 && !(gain_integral > kCertificateGainTolerance * scale)) {
+    o.verdict = ocp::Verdict::local_only;
+    o.note =
+        fmt("the motion reaches the joint range or the motor velocity limit until t = %.3g "
+            "s; the costates before need that constraint's multipliers, which are not "
+            "checked (%.0f %% of t_f checked after it)",
+            tr->t[static_cast<std::size_t>(state_contact)], 100.0 * o.checked_share);
+  } else if (boundary_arc) {
     o.verdict = ocp::Verdict::local_only;
     o.note =
         fmt("the command rides the deflection limit for %.3g s; the costates before it need "

@@ -118,10 +118,14 @@ std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std
       return std::nullopt;
     case SolverMethod::switching_time:
     case SolverMethod::nelder_mead:
-      return asked;  // with an adjustable spring, the stiffness is held at its preset
+      why = sto::sto_unsupported_reason(problem);
+      if (why.empty())
+        return asked;  // with an adjustable spring, the stiffness is held at its preset
+      return std::nullopt;
     case SolverMethod::automatic:
       if (pmp_why.empty()) return SolverMethod::pmp;
-      if (problem.model().input_dim() == 1) return SolverMethod::switching_time;
+      if (problem.model().input_dim() == 1 && sto::sto_unsupported_reason(problem).empty())
+        return SolverMethod::switching_time;
       return SolverMethod::collocation;  // two inputs: no specialized solver covers them
     case SolverMethod::collocation:
       why = collocation::collocation_unsupported_reason(problem);

@@ -302,8 +302,23 @@ class GlobalPhase {
 
 }  // namespace
 
+std::string sto_unsupported_reason(const ocp::Problem& problem) {
+  if (problem.model().has_state_bounds())
+    return "a joint range or a PD motor's velocity limit bounds the state along the motion; the "
+           "switching-time methods keep only the deflection limit (use collocation)";
+  return {};
+}
+
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options) {
   const auto start = std::chrono::steady_clock::now();
+  if (const std::string why = sto_unsupported_reason(problem); !why.empty()) {
+    ocp::Solution refused;
+    refused.method = options.algorithm == Algorithm::nelder_mead ? "nelder_mead" : "switching_time";
+    refused.final_time = problem.final_time;
+    refused.status = ocp::Status::failed;
+    refused.message = why;
+    return refused;
+  }
   const model::JointModel m = problem.model();
   GlobalPhase phase(problem, m, options, ocp::solve_deadline(problem, options.run.deadline));
   if (options.switches) {

@@ -32,11 +32,19 @@ namespace vsaopt::collocation {
 std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
                                     int intervals);
 
+/// How far inside the joint range and the motor velocity limit the NLP keeps its points: the
+/// back-off that makes the simulated command keep them between points too (collocation.cpp).
+struct StateBoundMargin {
+  double range = 0.0;           ///< [rad]
+  double motor_velocity = 0.0;  ///< [rad/s]
+};
+
 class HermiteSimpson final : public Nlp {
  public:
   /// `modes` holds the branch of every point (2N + 1 entries); `smoothing` is ρ.
   HermiteSimpson(const ocp::Problem& problem, const model::JointModel& model, Mesh mesh,
-                 std::vector<model::Mode> modes, double smoothing = 0.0);
+                 std::vector<model::Mode> modes, double smoothing = 0.0,
+                 StateBoundMargin margin = {});
 
   int variable_count() const override;
   int constraint_count() const override { return rows_; }
@@ -109,6 +117,7 @@ class HermiteSimpson final : public Nlp {
   double final_time_;
   model::Range final_time_range_{};
   model::Vector u_lo_, u_hi_;
+  StateBoundMargin state_bound_margin_;
   model::Vector initial_;  ///< x(0): the joint at rest (JointModel::initial_state)
   bool deflection_limited_;
   bool linear_;

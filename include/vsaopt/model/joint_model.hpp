@@ -97,6 +97,16 @@ class JointModel final : public Dynamics {
   /// ω = √((K + m g l)/M) of the joint linearized at φ = 0, q = 0 (the link hanging, the motor
   /// held) for stiffness variable s [rad/s]; 0 where the spring has no stiffness at rest.
   double natural_frequency(double s) const;
+  /// How far q lies outside the joint range [rad] (≤ 0 inside; −∞ without a range).
+  double range_excess(const ConstVectorRef& x) const;
+  /// |θ̇| − the motor velocity limit [rad/s] (≤ 0 within; −∞ without a limit or where θ̇ is the
+  /// command itself, the velocity source, whose bounds the loader narrowed instead).
+  double motor_velocity_excess(const ConstVectorRef& x) const;
+  /// Whether q or θ̇ is bounded along the motion (link.range, a PD motor's velocity_limit):
+  /// state constraints only collocation keeps.
+  bool has_state_bounds() const {
+    return params_.link.range || (pd_motor() && params_.motor.velocity_limit);
+  }
   /// m g l sin q + d_l q̇: the link load's torque against the spring.
   double link_load_torque(const ConstVectorRef& x) const;
   /// The state at rest in static equilibrium with the link at angle q: the spring deflected to

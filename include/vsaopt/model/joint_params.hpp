@@ -60,6 +60,9 @@ struct MotorParams {
   double kp = 0.0;                     ///< K_P [N m/rad] (pt2, pt2_jtf); [N m s/rad] for pt1
   double kd = 0.0;                     ///< K_D [N m s/rad] (pt2, pt2_jtf)
   std::optional<double> torque_limit;  ///< τ_m,max [N m], symmetric clip of eq. (38)
+  /// |θ̇| ≤ value [rad/s]: a path constraint on the real motor velocity (issue 15). For the
+  /// velocity source θ̇ = u, so the loader folds it into the command bounds.
+  std::optional<double> velocity_limit;
 };
 
 /// Friction inside the elastic mechanism, added to τ_J (the paper's footnote 9):
@@ -129,6 +132,8 @@ struct DeflectionLimit {
 struct LinkLoad {
   double gravity_torque = 0.0;  ///< m g l [N m]; q = 0 hangs down
   double damping = 0.0;         ///< d_l [N m s/rad], viscous, to the ground
+  /// The joint range q ∈ [min, max] [rad]: a path constraint (issue 15).
+  std::optional<Range> range;
   bool active() const { return gravity_torque != 0.0 || damping != 0.0; }
 };
 

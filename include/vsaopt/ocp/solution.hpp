@@ -28,6 +28,11 @@ struct Solution {
   double max_abs_deflection = std::numeric_limits<double>::quiet_NaN();  ///< max |φ| [rad]
   /// The largest |φ| − φ_max(s) over the motion [rad]; ≤ 0 means the limit holds.
   double deflection_excess = -std::numeric_limits<double>::infinity();
+  /// The largest distance of q outside the joint range at the simulated rows [rad]; −∞ without
+  /// a range.
+  double range_excess = -std::numeric_limits<double>::infinity();
+  /// The largest |θ̇| − velocity_limit at the simulated rows [rad/s]; −∞ without a limit.
+  double motor_velocity_excess = -std::numeric_limits<double>::infinity();
   double solve_time_s = 0.0;
   int iterations = 0;
   sim::Trajectory trajectory;
@@ -52,6 +57,12 @@ struct Solution {
 /// Deflection tolerance [rad] below which |φ| − φ_max counts as within the limit: far below any
 /// physical meaning, far above the simulation's error.
 inline constexpr double kDeflectionTolerance = 1e-9;
+/// How far a returned motion may leave the joint range [rad]: 1e-6 rad (issue 15's bound),
+/// three orders below an encoder count of a typical joint.
+inline constexpr double kRangeTolerance = 1e-6;
+/// How far a returned motion may exceed the motor velocity limit, relative to the limit:
+/// 1e-4 (issue 15's bound), below a motor driver's velocity resolution.
+inline constexpr double kMotorVelocityTolerance = 1e-4;
 
 /// Simulates `control` on the problem and summarises it: q̇(t_f), max |φ| (located exactly at
 /// the zeros of φ̇ and at every breakpoint, not only on the output grid) and the deflection
