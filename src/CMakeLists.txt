@@ -18,6 +18,7 @@ add_library(vsaopt SHARED
   sim/joint_work.cpp
   ocp/status.cpp
   ocp/optimality.cpp
+  ocp/objective.cpp
   ocp/problem.cpp
   ocp/run_control.cpp
   ocp/solution.cpp

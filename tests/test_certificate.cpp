@@ -79,7 +79,7 @@ ocp::Problem torque_limited_joint(double stiffness, double v) {
   p.source = "issue 13";
   p.joint.link_inertia = 0.05;
   p.joint.spring.stiffness = stiffness;
-  p.joint.motor = {model::MotorKind::pt2_jtf, 0.01, 2000.0, 40.0, 8.0};
+  p.joint.motor = {model::MotorKind::pt2_jtf, 0.01, 2000.0, 40.0, 8.0, std::nullopt};
   p.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
   p.joint.deflection_limit.value = 0.3;
   p.motor_velocity = {-v, v};

@@ -76,8 +76,9 @@ TEST(MonotoneCubic, StaysMonotoneAndItsSlopeAndIntegralMatchDifferencesAndQuadra
       const double d = 1e-7;
       const bool near_knot =
           std::any_of(x.begin(), x.end(), [&](double k) { return std::abs(k - xi) <= d; });
-      if (!near_knot)
+      if (!near_knot) {
         EXPECT_NEAR(s.slope, (c.at(xi + d).value - c.at(xi - d).value) / (2 * d), 2e-6);
+      }
     }
     for (double k : x)  // C¹: the slope arriving at a knot is the slope leaving it
       EXPECT_NEAR(c.at(std::nextafter(k, -INFINITY)).slope, c.at(k).slope,
@@ -144,8 +145,7 @@ TEST(TableSpring, ErrorExtrapolationMakesTheRangeADeflectionLimit) {
   p.spring.kind = model::SpringKind::table;
   p.spring.table = testing::measured_table(false);
   const model::JointModel m(p);
-  Vector u(1);
-  u << 0.0;
+  const Vector u = Vector::Zero(2);  // the motor command (a second entry GCC cannot see unread)
   EXPECT_DOUBLE_EQ(m.deflection_limit(u), 0.3);
   p.spring.table = testing::measured_table(true);
   EXPECT_TRUE(std::isinf(model::JointModel(p).deflection_limit(u)));
@@ -337,6 +337,133 @@ TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
             8.0 * (1.0 + ocp::kMotorVelocityTolerance));
   EXPECT_LE(s.motor_velocity_excess, 8.0 * ocp::kMotorVelocityTolerance) << s.message;
   EXPECT_LE(s.deflection_excess, 1e-4) << s.message;  // the table's range holds too
+}
+
+}  // namespace
+}  // namespace vsaopt
+
+namespace vsaopt {
+namespace {
+
+ocp::Objective ball_throw(double radius, double height) {
+  ocp::Objective o;
+  o.kind = ocp::ObjectiveKind::throw_distance;
+  o.ball = {radius, height, 9.81};
+  return o;
+}
+
+TEST(ThrowDistance, LandingPointAndGradientMatchTheFlightAndDifferences) {
+  const model::JointModel m(testing::linear_joint(model::MotorKind::velocity_source));
+  const ocp::Objective o = ball_throw(0.3, 1.0);
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(-1.5, 1.5), speed(-10.0, 10.0);
+  for (int trial = 0; trial < 100; ++trial) {
+    Vector x = Vector::Zero(3);
+    x[m.q_index()] = angle(rng);
+    x[m.q_dot_index()] = speed(rng);
+    Vector g;
+    const double d = ocp::terminal_value(o, m, x, &g);
+    // The flight integrated step by step (semi-implicit Euler, h = 1e-6 s) from the release.
+    const double q = x[m.q_index()], w = x[m.q_dot_index()];
+    double px = 0.3 * std::sin(q), py = 1.0 - 0.3 * std::cos(q);
+    const double vx = 0.3 * w * std::cos(q);
+    double vy = 0.3 * w * std::sin(q);
+    const double h = 1e-6;
+    while (py > 0.0) {
+      vy -= 9.81 * h;
+      px += vx * h;
+      py += vy * h;
+    }
+    EXPECT_NEAR(d, px, 1e-4 * (1.0 + std::abs(vx))) << "trial " << trial;  // O(h·|v|)
+    for (int i : {m.q_index(), m.q_dot_index()}) {
+      const double e = 1e-6;
+      Vector xp = x, xm = x;
+      xp[i] += e;
+      xm[i] -= e;
+      EXPECT_NEAR(g[i], (ocp::terminal_value(o, m, xp) - ocp::terminal_value(o, m, xm)) / (2 * e),
+                  1e-7 * (1.0 + std::abs(g[i])));
+    }
+    EXPECT_EQ(g[m.theta_index()], 0.0);
+  }
+}
+
+TEST(ThrowDistance, StoAndCollocationAgreeOnALinearJointAndBothPassTheCertificate) {
+  ocp::Problem p = case_a();
+  p.objective = ball_throw(0.3, 1.0);
+  const ocp::Solution sto = sto::solve_switching_time(p);
+  ocp::Problem by_collocation = p;  // through solve(), which certifies every answer
+  by_collocation.solver.method = ocp::SolverMethod::collocation;
+  const ocp::Solution direct = solve::solve(by_collocation);
+  ASSERT_TRUE(ocp::answered(sto.status) && ocp::answered(direct.status))
+      << sto.message << " | " << direct.message;
+  // Two methods, one optimum (1.0932 m): collocation's discretization error is ~1e-6 m here.
+  EXPECT_NEAR(sto.objective, direct.objective, 1e-5 * sto.objective);
+  EXPECT_EQ(sto.optimality.verdict, ocp::Verdict::pmp_consistent) << sto.optimality.note;
+  EXPECT_EQ(direct.optimality.verdict, ocp::Verdict::pmp_consistent) << direct.optimality.note;
+  ASSERT_TRUE(sto.release.has_value());
+  EXPECT_NEAR(sto.release->distance, sto.objective, 1e-12);
+}
+
+TEST(ThrowDistance, AFreeReleaseIsStationary) {
+  // Case A's joint throwing a ball, the release instant free in [0.3, 2] s. Its deflection limit
+  // caps the link's speed (q̇ ≤ v + ω φ_max = 2 rad/s, Sec. 4): more time buys no more speed,
+  // only a choice of the release angle, so the release is a true free variable.
+  ocp::Problem p = case_a();
+  p.objective = ball_throw(0.3, 1.0);
+  p.joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
+  p.joint.deflection_limit.value = 0.1;
+  p.final_time_range = model::Range{0.3, 2.0};
+  p.final_time = 2.0;
+  const ocp::Solution sto = sto::solve_switching_time(p);
+  ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
+  ASSERT_GT(sto.final_time, 0.3 + 1e-3);  // released inside the range
+  ASSERT_LT(sto.final_time, 2.0 - 1e-3);
+  // d(distance)/dt_f = 0 there: hold the last level a little longer or stop a little earlier
+  // and the ball lands no farther (to second order).
+  const model::JointModel m = p.model();
+  auto landing = [&](double t_f) {
+    ocp::Problem q = p;
+    q.final_time_range.reset();
+    q.final_time = t_f;
+    std::vector<double> switches;
+    for (double t : sto.switch_times) switches.push_back(std::min(t, t_f));
+    return ocp::evaluate(q, m,
+                         sim::bang_bang(switches, sto.first_level, p.motor_velocity.min,
+                                        p.motor_velocity.max, t_f, std::nullopt, sto.rest_until))
+        .objective;
+  };
+  const double dt = 1e-4;
+  const double slope = (landing(sto.final_time + dt) - landing(sto.final_time - dt)) / (2 * dt);
+  const double curvature =
+      (landing(sto.final_time + dt) - 2 * landing(sto.final_time) + landing(sto.final_time - dt)) /
+      (dt * dt);
+  // The search stops within ~1e-6 s of the stationary instant: slope ≈ |curvature|·1e-6, and
+  // the distance moves by ~2 m/s of ball speed per second of release elsewhere.
+  EXPECT_LT(std::abs(slope), 1e-4 * std::max(1.0, std::abs(curvature))) << slope;
+  EXPECT_LT(curvature, 0.0);  // a maximum
+}
+
+TEST(Hitting, CollocationReachesThePositionExactlyAtTfAndNotBefore) {
+  ocp::Problem p = case_a();
+  p.objective.kind = ocp::ObjectiveKind::link_velocity_at;
+  p.objective.position = 0.5;
+  p.final_time_range = model::Range{0.1, 1.2};
+  std::string why;
+  EXPECT_EQ(solve::resolve_method(p, why), ocp::SolverMethod::collocation);
+  const ocp::Solution s = solve::solve(p);
+  ASSERT_TRUE(ocp::answered(s.status)) << s.message;
+  const model::JointModel m = p.model();
+  // The simulated command reaches 0.5 rad first at t_f (to 1e-3 of t_f) and not before.
+  EXPECT_NEAR(s.hit_time, s.final_time, 1e-3 * s.final_time) << s.message;
+  const sim::Trajectory& tr = s.trajectory;
+  for (int j = 0; j + 1 < tr.size(); ++j) ASSERT_LT(tr.x(j, m.q_index()), 0.5) << "row " << j;
+  EXPECT_NEAR(tr.x(tr.size() - 1, m.q_index()), 0.5, 1e-8);
+  // Against the link-velocity optimum through the same position: the hit cannot be faster than
+  // the fastest q̇(t_f) over every t_f in the range with q(t_f) free.
+  ocp::Problem free = case_a();
+  const double bound = solve::solve(free).objective;
+  EXPECT_GT(s.objective, 0.5 * bound);
+  EXPECT_LE(s.objective, bound + 1e-6);
 }
 
 }  // namespace

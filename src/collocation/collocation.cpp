@@ -183,6 +183,10 @@ std::string collocation_unsupported_reason(const ocp::Problem& problem) {
 
 namespace {
 
+/// How close to t_f the simulated command must reach a hitting position: the discretization
+/// moves the instant by ~1e-5 of t_f on the default meshes; an earlier touch is a different hit.
+constexpr double kHitTimeTolerance = 1e-3;
+
 ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOptions& options,
                                 const StateBoundMargin& margin) {
   const auto start_clock = std::chrono::steady_clock::now();
@@ -300,7 +304,7 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
     }
     const Vector& z = result.point.z;
     sol.final_time = nlp->final_time(z);
-    sol.objective = nlp->final_link_velocity(z);
+    sol.objective = nlp->final_objective(z);
     sol.trajectory = nlp->trajectory(z);
     sol.costates = nlp->costates(result.point.multipliers);
     sol.switching_function = nlp->switching_functions(z, sol.costates).col(0);
@@ -334,7 +338,14 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
         sol.deflection_excess = check.deflection_excess;
         sol.range_excess = check.range_excess;
         sol.motor_velocity_excess = check.motor_velocity_excess;
-        message += fmt("; the command simulated: q_dot(t_f) = %.8g rad/s", check.objective);
+        sol.hit_time = check.hit_time;
+        message += problem.objective.kind == ocp::ObjectiveKind::link_velocity
+                       ? fmt("; the command simulated: q_dot(t_f) = %.8g rad/s", check.objective)
+                       : fmt("; the command simulated: objective %.8g ", check.objective) +
+                             std::string(ocp::objective_unit(problem.objective.kind));
+        if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at &&
+            !(std::abs(check.hit_time - sol.final_time) <= kHitTimeTolerance * sol.final_time))
+          message += fmt(", reaching the position at %.6g s", check.hit_time);
         if (sol.range_excess > ocp::kRangeTolerance)
           message += fmt(", q leaves the joint range by %.3g rad between collocation points",
                          sol.range_excess);
@@ -370,6 +381,11 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
 /// from one round to the next, so one or two rounds suffice (docs/theory.md §12).
 constexpr int kBackOffs = 4;
 
+/// Whether a simulated hit comes where the NLP put it, at t_f (relative to t_f).
+bool hits_at_final_time(const ocp::Solution& s) {
+  return std::abs(s.hit_time - s.final_time) <= kHitTimeTolerance * s.final_time;
+}
+
 }  // namespace
 
 ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOptions& options) {
@@ -383,10 +399,17 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
   for (int round = 0; round < kBackOffs && options.resimulate && ocp::answered(sol.status);
        ++round) {
     const bool range_kept = !(sol.range_excess > ocp::kRangeTolerance);
+    const bool hit_kept =
+        problem.objective.kind != ocp::ObjectiveKind::link_velocity_at || hits_at_final_time(sol);
     const bool velocity_kept =
         !(velocity_limit &&
           sol.motor_velocity_excess > ocp::kMotorVelocityTolerance * *velocity_limit);
-    if (range_kept && velocity_kept) break;
+    if (range_kept && velocity_kept && hit_kept) break;
+    if (!hit_kept) {
+      // It touches the position earlier: keep the points before t_f further short of it.
+      const double reach = std::abs(problem.objective.position - problem.joint.initial_position);
+      margin.hit = margin.hit > 0.0 ? 4.0 * margin.hit : 1e-4 * reach;
+    }
     if (!range_kept) margin.range += 1.5 * sol.range_excess;
     if (!velocity_kept) margin.motor_velocity += 1.5 * sol.motor_velocity_excess;
     ocp::Solution next = solve_with_margin(problem, shared, margin);
@@ -395,7 +418,8 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
     if (!ocp::answered(next.status)) break;  // the previous answer stands, with its excess
     sol = std::move(next);
     sol.message +=
-        fmt("; bounds at the points narrowed by %.3g rad (q)", margin.range) +
+        fmt("; bounds at the points narrowed by %.3g rad (q", margin.range) +
+        fmt(", %.3g rad short of the hit before t_f)", margin.hit) +
         fmt(" and %.3g rad/s (theta_dot) to keep them between points", margin.motor_velocity);
   }
   sol.solve_time_s = time;

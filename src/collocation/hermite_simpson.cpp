@@ -34,9 +34,11 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
       u_hi_(m_),
       state_bound_margin_(margin),
       initial_(model.initial_state()),
+      objective_(problem.objective),
       deflection_limited_(model.params().deflection_limit.limited()),
       linear_(model.is_linear()),
-      quadratic_(model.is_linear_per_mode() && !free_final_time_),
+      quadratic_(model.is_linear_per_mode() && !free_final_time_ &&
+                 problem.objective.kind != ocp::ObjectiveKind::throw_distance),
       smoothing_(smoothing) {
   if (static_cast<int>(modes_.size()) != points_)
     throw std::invalid_argument("HermiteSimpson: one mode per collocation point expected");
@@ -65,6 +67,14 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
         for (int j = 0; j <= i; ++j) hessian_.push_back({base + i, base + j});
     if (free_final_time_)
       for (int j = 0; j < stride_; ++j) hessian_.push_back({final_time_index(), base + j});
+  }
+  // A nonlinear objective (the throw's distance) at the last point's (q, q̇).
+  if (objective_.kind == ocp::ObjectiveKind::throw_distance) {
+    const int iq = x_index(points_ - 1, model_.q_index());
+    const int iv = x_index(points_ - 1, model_.q_dot_index());
+    hessian_.push_back({iq, iq});
+    hessian_.push_back({std::max(iq, iv), std::min(iq, iv)});
+    hessian_.push_back({iv, iv});
   }
   // The smoothing term: IPOPT adds entries that repeat a position.
   for (int p = 0; p < points_; ++p)
@@ -130,6 +140,18 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
       hi[x_index(p, model_.theta_dot_index())] = *v - state_bound_margin_.motor_velocity;
     }
   }
+  if (objective_.kind == ocp::ObjectiveKind::link_velocity_at) {
+    // Hitting: q stays short of the position until t_f, where it reaches it.
+    const double target = objective_.position;
+    const bool up = ocp::approach_sign(objective_, model_) > 0.0;
+    const double before = up ? target - state_bound_margin_.hit : target + state_bound_margin_.hit;
+    for (int p = 1; p + 1 < points_; ++p) {
+      double& bound = up ? hi[x_index(p, model_.q_index())] : lo[x_index(p, model_.q_index())];
+      bound = up ? std::min(bound, before) : std::max(bound, before);
+    }
+    lo[x_index(points_ - 1, model_.q_index())] = hi[x_index(points_ - 1, model_.q_index())] =
+        target;
+  }
   for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = initial_[i];  // at rest
   if (free_final_time_) {
     lo[final_time_index()] = final_time_range_.min;
@@ -149,8 +171,8 @@ void HermiteSimpson::constraint_bounds(Vector& lo, Vector& hi) const {
     hi[event_row0_ + static_cast<int>(r)] = kInfinity;  // sign · g ≥ 0
 }
 
-double HermiteSimpson::final_link_velocity(const Vector& z) const {
-  return z[x_index(points_ - 1, model_.q_dot_index())];
+double HermiteSimpson::final_objective(const Vector& z) const {
+  return ocp::terminal_value(objective_, model_, z.segment(x_index(points_ - 1, 0), n_));
 }
 
 double HermiteSimpson::objective(const Vector& z) const {
@@ -160,12 +182,14 @@ double HermiteSimpson::objective(const Vector& z) const {
       const double d = (z[u_index(p + 1, j)] - z[u_index(p, j)]) / (u_hi_[j] - u_lo_[j]);
       smoothing += d * d;
     }
-  return -final_link_velocity(z) + smoothing_ * smoothing;
+  return -final_objective(z) + smoothing_ * smoothing;
 }
 
 void HermiteSimpson::objective_gradient(const Vector& z, Vector& gradient) const {
   gradient.setZero(variable_count());
-  gradient[x_index(points_ - 1, model_.q_dot_index())] = -1.0;
+  model::Vector terminal(n_);
+  ocp::terminal_value(objective_, model_, z.segment(x_index(points_ - 1, 0), n_), &terminal);
+  gradient.segment(x_index(points_ - 1, 0), n_) = -terminal;
   for (int p = 0; p + 1 < points_; ++p)
     for (int j = 0; j < m_; ++j) {
       const double r = u_hi_[j] - u_lo_[j];
@@ -339,6 +363,28 @@ void HermiteSimpson::hessian_values(const Vector& z, double objective_factor,
       const model::Vector g = gradient_of_weighted_f(z, p);
       for (int j = 0; j < stride_; ++j) values[k++] = -g[j];
     }
+  }
+  if (objective_.kind == ocp::ObjectiveKind::throw_distance) {
+    // −∇²J of the landing distance in (q, q̇), by central differences of its exact gradient.
+    const model::Vector x = z.segment(x_index(points_ - 1, 0), n_);
+    const int iq = model_.q_index(), iv = model_.q_dot_index();
+    Eigen::Matrix2d H2;
+    model::Vector gp(n_), gm(n_), xp = x;
+    for (int c = 0; c < 2; ++c) {
+      const int i = c == 0 ? iq : iv;
+      const double step = 1e-6 * std::max(1.0, std::abs(x[i]));
+      xp[i] = x[i] + step;
+      ocp::terminal_value(objective_, model_, xp, &gp);
+      xp[i] = x[i] - step;
+      ocp::terminal_value(objective_, model_, xp, &gm);
+      xp[i] = x[i];
+      H2(0, c) = (gp[iq] - gm[iq]) / (2.0 * step);
+      H2(1, c) = (gp[iv] - gm[iv]) / (2.0 * step);
+    }
+    const double cross = 0.5 * (H2(0, 1) + H2(1, 0));
+    values[k++] = -objective_factor * H2(0, 0);
+    values[k++] = -objective_factor * cross;
+    values[k++] = -objective_factor * H2(1, 1);
   }
   for (int p = 0; p < points_; ++p)
     for (int j = 0; j < m_; ++j) {

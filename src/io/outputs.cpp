@@ -78,9 +78,22 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["status"] = std::string(ocp::to_string(s.status));
   j["method"] = s.method;
   j["message"] = s.message;
+  const ocp::ObjectiveKind kind = problem.objective.kind;
   j["objective"] = s.objective;
-  j["objective_deg_s"] = s.objective * kDeg;
-  j["speed_gain"] = s.speed_gain(problem);
+  j["objective_kind"] = std::string(ocp::to_string(kind));
+  j["objective_unit"] = std::string(ocp::objective_unit(kind));
+  if (kind != ocp::ObjectiveKind::throw_distance) {
+    j["objective_deg_s"] = s.objective * kDeg;
+    j["speed_gain"] = s.speed_gain(problem);
+  }
+  if (s.release)
+    j["release"] = {{"angle", s.release->angle},
+                    {"speed", s.release->speed},
+                    {"distance", s.release->distance}};
+  if (kind == ocp::ObjectiveKind::link_velocity_at) {
+    j["target_position"] = problem.objective.position;
+    j["hit_time"] = number_or_null(s.hit_time);
+  }
   j["final_time"] = s.final_time;
   j["switch_times"] = s.switch_times;
   j["first_level"] = std::string(level_name(s.first_level));
@@ -103,7 +116,10 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   if (!std::isnan(s.objective_simulated)) j["objective_simulated"] = s.objective_simulated;
   j["rest_until"] = s.rest_until;
   j["optimality"] = optimality_json(s.optimality);
-  j["units"] = {{"objective", "rad/s"},
+  j["units"] = {{"objective", std::string(ocp::objective_unit(kind))},
+                {"release", "angle rad, speed m/s, distance m"},
+                {"target_position", "rad"},
+                {"hit_time", "s"},
                 {"final_time", "s"},
                 {"switch_times", "s"},
                 {"motor_velocity", "rad/s"},
@@ -171,8 +187,26 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   row("method", s.method);
   row("status",
       std::string(ocp::to_string(s.status)) + (s.message.empty() ? "" : " — " + s.message));
-  row("q_dot(t_f)", fmt("%.6g rad/s", s.objective) + fmt("  (%.6g deg/s)", s.objective * kDeg));
-  row("speed gain", fmt("%.4g", s.speed_gain(p)) + "  (q_dot(t_f) / max|u|)");
+  switch (p.objective.kind) {
+    case ocp::ObjectiveKind::link_velocity:
+      row("q_dot(t_f)", fmt("%.6g rad/s", s.objective) + fmt("  (%.6g deg/s)", s.objective * kDeg));
+      row("speed gain", fmt("%.4g", s.speed_gain(p)) + "  (q_dot(t_f) / max|u|)");
+      break;
+    case ocp::ObjectiveKind::link_velocity_at:
+      row("q_dot at hit", fmt("%.6g rad/s", s.objective) +
+                              fmt("  (%.6g deg/s)", s.objective * kDeg) +
+                              fmt(" toward q = %.6g rad", p.objective.position));
+      row("hit at", fmt("%.6g s", s.hit_time));
+      row("speed gain", fmt("%.4g", s.speed_gain(p)) + "  (speed at the hit / max|u|)");
+      break;
+    case ocp::ObjectiveKind::throw_distance:
+      row("distance", fmt("%.6g m", s.objective));
+      if (s.release)
+        row("release", fmt("q = %.6g rad", s.release->angle) +
+                           fmt(" (%.4g deg), ", s.release->angle * kDeg) +
+                           fmt("ball speed %.6g m/s", s.release->speed));
+      break;
+  }
   row("t_f", fmt("%.6g s", s.final_time));
   if (s.rest_until > 0.0)
     row("rest until", fmt("%.6g s", s.rest_until) + "  (u = 0 before the first arc)");
@@ -207,7 +241,8 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
       line += " — " + o.note;
     } else {
       line += fmt(" — PMP checked on %.0f %% of t_f", 100.0 * o.checked_share) +
-              fmt(", first-order gain %.2g rad/s", o.sign_gain);
+              fmt(", first-order gain %.2g ", o.sign_gain) +
+              std::string(ocp::objective_unit(p.objective.kind));
     }
     if (o.starts > 1) {
       line += fmt("; %.0f starts", o.starts) + ", best from " + o.winning_start;
@@ -327,7 +362,21 @@ std::string problem_report(const ocp::Problem& p) {
                                                  : fmt("%.6g s", p.final_time);
   row("final time t_f", horizon + fmt("  (%.3g natural periods at the stiffest setting)",
                                       model::natural_periods(p.joint, p.final_time)));
-  row("objective", "maximize q_dot(t_f) (eq. 4)");
+  switch (p.objective.kind) {
+    case ocp::ObjectiveKind::link_velocity:
+      row("objective", "maximize q_dot(t_f) (eq. 4)");
+      break;
+    case ocp::ObjectiveKind::link_velocity_at:
+      row("objective",
+          fmt("maximize the link speed where q first reaches %.6g rad", p.objective.position) +
+              fmt("  (%.4g deg)", p.objective.position * kDeg));
+      break;
+    case ocp::ObjectiveKind::throw_distance:
+      row("objective", fmt("maximize the throw: ball at r = %.6g m, ", p.objective.ball.radius) +
+                           fmt("axis %.6g m above the floor, ", p.objective.ball.height) +
+                           fmt("g = %.6g m/s^2", p.objective.ball.gravity));
+      break;
+  }
   row("solver", std::string(ocp::to_string(p.solver.method)) + ", switches " +
                     (p.solver.switches ? std::to_string(*p.solver.switches) : "auto") +
                     fmt(", budget %.6g s", p.solver.max_time));

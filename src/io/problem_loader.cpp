@@ -370,6 +370,44 @@ void read_solver(MapReader s, ocp::SolverSettings& settings) {
   s.finish();
 }
 
+/// `objective: link_velocity` (eq. 4), `{link_velocity_at: {position: angle}}` (hitting) or
+/// `{throw_distance: {radius, height, gravity}}` (throwing).
+void read_objective(MapReader& top, ocp::Objective& objective) {
+  const YAML::Node n = top.node()["objective"];
+  if (n.IsScalar()) {
+    top.word("objective", {"link_velocity"});
+    return;
+  }
+  top.get("objective");
+  if (!n.IsMap() || n.size() != 1)
+    top.fail(n, "objective",
+             "expected link_velocity, {link_velocity_at: {position: ...}} or {throw_distance: "
+             "{radius: ..., height: ...}}, got " +
+                 detail::describe(n));
+  MapReader o(top.file(), n, top.key_path("objective"));
+  o.expect_keys({"link_velocity_at", "throw_distance"});
+  if (o.has("link_velocity_at")) {
+    MapReader h = o.map("link_velocity_at");
+    h.expect_keys({"position"});
+    objective.kind = ocp::ObjectiveKind::link_velocity_at;
+    objective.position = h.number("position", kAnyAngle);
+    h.finish();
+  } else {
+    MapReader t = o.map("throw_distance");
+    t.expect_keys({"radius", "height", "gravity"});
+    objective.kind = ocp::ObjectiveKind::throw_distance;
+    objective.ball.radius = t.number("radius", kLength);
+    objective.ball.height = t.number("height", kLength);
+    if (t.has("gravity"))
+      objective.ball.gravity = t.number("gravity", {Dimension::plain, "m/s^2", Sign::positive});
+    if (!(objective.ball.height > objective.ball.radius))
+      t.fail(t.node()["height"], "height",
+             "expected height > radius (the ball must start above the floor at every angle)");
+    t.finish();
+  }
+  o.finish();
+}
+
 /// `initial_state: rest` (q = 0) or `{q: angle}`: at rest in static equilibrium there.
 void read_initial_state(MapReader& top, JointParams& joint) {
   const YAML::Node n = top.get("initial_state");
@@ -502,8 +540,18 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
     check_time_scale(h, p);
     h.finish();
   }
-  if (top.has("objective")) top.word("objective", {"link_velocity"});
+  if (top.has("objective")) read_objective(top, p.objective);
   if (top.has("solver")) read_solver(top.map("solver"), p.solver);
+  if (p.objective.kind == ocp::ObjectiveKind::link_velocity_at) {
+    const double start = p.joint.initial_position, target = p.objective.position;
+    const auto& range = p.joint.link.range;
+    const YAML::Node at = root["objective"]["link_velocity_at"]["position"];
+    MapReader h(source, root["objective"]["link_velocity_at"], "objective.link_velocity_at");
+    if (std::abs(target - start) < 1e-9)
+      h.fail(at, "position", "the link starts there: expected a position away from q(0)");
+    if (range && !(target >= range->min && target <= range->max))
+      h.fail(at, "position", "expected a position inside joint.link.range");
+  }
   bool joint_is_linear = false;
   try {
     joint_is_linear = p.model().is_linear();

@@ -21,6 +21,38 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   Solution sol;
   sol.method = "simulate";
   sol.final_time = control.final_time();
+  const bool hitting = problem.objective.kind == ObjectiveKind::link_velocity_at;
+  std::optional<sim::Crossing> hit;
+  if (hitting) {
+    // The first instant q reaches the position: the hit, where the motion's value is taken.
+    sim::SimOptions find = options;
+    const double target = problem.objective.position;
+    const int iq = model.q_index();
+    find.watch = [target, iq](const model::Vector& x, const model::Vector&) {
+      return x[iq] - target;
+    };
+    find.samples = 2;
+    const sim::SimResult probe = sim::simulate(model, model.initial_state(), control, find);
+    if (!probe.ok) {
+      sol.status = probe.timed_out ? Status::time_limit : Status::failed;
+      sol.message = probe.message;
+      return sol;
+    }
+    if (!probe.watch_crossings.empty()) hit = probe.watch_crossings.front();
+    if (!hit) {
+      // Reached a hair after t_f (a direct method's discretization): the last input held on
+      // for up to a hundredth of the horizon finds it.
+      const model::Vector u_end = control.at(control.final_time());
+      const double extra = 1e-2 * control.final_time();
+      const sim::SimResult on =
+          sim::simulate(model, probe.x_final,
+                        sim::ControlSchedule::piecewise_constant({0.0, extra}, {u_end}), find);
+      if (on.ok && !on.watch_crossings.empty()) {
+        hit = on.watch_crossings.front();
+        hit->t += control.final_time();
+      }
+    }
+  }
   const sim::SimResult run = sim::simulate(model, model.initial_state(), control, options);
   if (!run.ok) {  // its trajectory is recorded only up to where it stopped: none is returned
     sol.status = run.timed_out ? Status::time_limit : Status::failed;
@@ -29,7 +61,34 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   }
   sol.trajectory = run.trajectory;
   sol.status = Status::converged;
-  sol.objective = run.x_final[model.q_dot_index()];
+  if (hitting) {
+    // A touch of the position between the watch's grid points (q up to it and back) is a hit
+    // too: the first sampled row at or past the position, if earlier.
+    const double s = approach_sign(problem.objective, model);
+    for (int j = 0; j < run.trajectory.size(); ++j) {
+      const double t = run.trajectory.t[static_cast<std::size_t>(j)];
+      if (hit && t >= hit->t) break;
+      if (s * (run.trajectory.x(j, model.q_index()) - problem.objective.position) >= 0.0) {
+        hit = sim::Crossing{};
+        hit->t = t;
+        hit->x = run.trajectory.x.row(j).transpose();
+        break;
+      }
+    }
+    if (hit) {
+      sol.objective = terminal_value(problem.objective, model, hit->x);
+      sol.hit_time = hit->t;
+    } else {
+      sol.status = Status::infeasible;
+      sol.message = "the link never reaches the position " +
+                    std::to_string(problem.objective.position) + " rad by t_f";
+      sol.objective = terminal_value(problem.objective, model, run.x_final);
+    }
+  } else {
+    sol.objective = terminal_value(problem.objective, model, run.x_final);
+  }
+  if (problem.objective.kind == ObjectiveKind::throw_distance)
+    sol.release = release_of(problem.objective.ball, model, run.x_final);
 
   double max_phi = 0.0;
   double excess = -std::numeric_limits<double>::infinity();

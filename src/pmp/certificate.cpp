@@ -30,8 +30,8 @@ constexpr double kBoundaryArcShare = 0.02;
 
 /// Costates on the samples of `tr`, backwards from e_q̇, with a jump at every touch (placed on
 /// the sample nearest to it: an error of one sample in where the jump happens).
-Matrix costates_with_jumps(const model::JointModel& m, const sim::Trajectory& tr,
-                           const std::vector<LimitTouch>& touches) {
+Matrix costates_with_jumps(const model::JointModel& m, const ocp::Objective& objective,
+                           const sim::Trajectory& tr, const std::vector<LimitTouch>& touches) {
   const int n = m.state_dim(), last = tr.size() - 1;
   std::vector<std::pair<int, double>> jumps;  // (sample, μ)
   for (const LimitTouch& touch : touches) {
@@ -43,8 +43,8 @@ Matrix costates_with_jumps(const model::JointModel& m, const sim::Trajectory& tr
   }
   std::sort(jumps.begin(), jumps.end());
   Matrix lambda(tr.size(), n);
-  Vector terminal = Vector::Zero(n);
-  terminal[m.q_dot_index()] = 1.0;
+  Vector terminal = Vector::Zero(n);  // λ(t_f) = ∂J/∂x(t_f)
+  ocp::terminal_value(objective, m, tr.x.bottomRows(1).transpose(), &terminal);
   int upper = last;
   Vector dphi = Vector::Zero(n);  // ∂φ/∂x = e_θ − e_q
   dphi[m.theta_index()] = 1.0;
@@ -117,6 +117,15 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
              const sim::ControlSchedule& control, const std::vector<LimitTouch>& touches,
              ocp::Solution& solution, double kkt_tolerance) {
   ocp::Optimality& o = solution.optimality;
+  if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at) {
+    // λ(t_f) = s e_q̇ + ν e_q with ν the multiplier of q(t_f) = position; only a free t_f inside
+    // its range pins ν down (H(t_f) = 0), and before t_f the link rides close to the position.
+    o.verdict = ocp::Verdict::local_only;
+    o.note =
+        "a hit ends at the position (a terminal constraint whose multiplier the costates lack) "
+        "and keeps short of it before: the maximum principle is not checked";
+    return;
+  }
   // The answer's own grid if it is fine enough and the model has no kinks; otherwise the
   // command simulated again, finer where a kink was crossed on the way.
   auto simulate_on = [&](int samples) {
@@ -144,7 +153,7 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
     }
     tr = &run.trajectory;
   }
-  const Matrix lambda = costates_with_jumps(m, *tr, touches);
+  const Matrix lambda = costates_with_jumps(m, problem.objective, *tr, touches);
   const std::vector<model::Range> bounds = problem.input_bounds();
   const int inputs = m.input_dim(), samples = tr->size();
   const double t_f = tr->t.back();
@@ -250,9 +259,12 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
                                            hamiltonian(k, x, control.value(seg), f_there)));
   }
   if (any_switch) o.switch_residual = residual;
-  const double scale = std::max(
-      std::abs(solution.objective),
-      std::max(std::abs(problem.motor_velocity.min), std::abs(problem.motor_velocity.max)));
+  // The gain is in the objective's unit: against the answer (and, for a velocity, the command).
+  const double scale =
+      problem.objective.kind == ocp::ObjectiveKind::throw_distance
+          ? std::max(std::abs(solution.objective), 1e-3)
+          : std::max(std::abs(solution.objective), std::max(std::abs(problem.motor_velocity.min),
+                                                            std::abs(problem.motor_velocity.max)));
   const bool boundary_arc = near_time > kBoundaryArcShare * t_f && touches.empty();
   if (state_contact >= 0 && !(gain_integral > kCertificateGainTolerance * scale)) {
     o.verdict = ocp::Verdict::local_only;
@@ -271,7 +283,7 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
     o.verdict = ocp::Verdict::inconsistent;
     o.note =
         fmt("on arcs where the limit is inactive u points away from the sign of dH/du: "
-            "%.3g rad/s to gain at first order (%.2g of the answer)",
+            "%.3g (the objective's unit) to gain at first order (%.2g of the answer)",
             gain_integral, gain_integral / scale);
   } else if (!std::isnan(o.kkt_residual) && o.kkt_residual > kkt_tolerance * scale / t_f) {
     o.verdict = ocp::Verdict::local_only;

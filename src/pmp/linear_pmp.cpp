@@ -144,6 +144,9 @@ std::string pmp_unsupported_reason(const ocp::Problem& problem) {
       !(problem.motor_velocity.min <= 0.0 && problem.motor_velocity.max >= 0.0))
     return "a free final time is only covered when the command bounds contain 0 (then J* grows "
            "with t_f and the upper end is optimal)";
+  if (problem.objective.kind != ocp::ObjectiveKind::link_velocity)
+    return "PMP here maximizes q_dot(t_f) (eq. 4); hitting and throwing objectives end at an "
+           "event or weigh the final angle";
   if (m.has_state_bounds())
     return "a joint range or motor velocity limit is a state constraint, which this PMP solver "
            "does not handle";

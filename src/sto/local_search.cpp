@@ -234,7 +234,8 @@ struct Context {
       const SwitchingEvaluation before = std::move(last);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
                                 problem->motor_velocity.max, t_f, search, gradients,
-                                first_arc ? &*first_arc : nullptr);  // extended as needed
+                                first_arc ? &*first_arc : nullptr,  // extended as needed
+                                problem->objective);
       ++evaluations;
       if (!last.ok) failure = last.message;
       timed_out = timed_out || last.timed_out;
@@ -489,9 +490,9 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
     return c.seen_candidate(message);
   Candidate out = c.candidate_at(x, status, message);
   // Ranked by the search's own evaluation of the final point (at the search tolerance).
-  const SwitchingEvaluation& e =
-      evaluate_switching(m, out.switch_times, out.first, p.motor_velocity.min, p.motor_velocity.max,
-                         out.end, c.search, false, c.first_arc ? &*c.first_arc : nullptr);
+  const SwitchingEvaluation& e = evaluate_switching(
+      m, out.switch_times, out.first, p.motor_velocity.min, p.motor_velocity.max, out.end, c.search,
+      false, c.first_arc ? &*c.first_arc : nullptr, p.objective);
   ++c.evaluations;
   out.evaluations = c.evaluations;
   if (!e.ok && e.timed_out) return c.seen_candidate(message);
@@ -548,7 +549,7 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
       search.method = sim::fastest_adaptive_method(m, horizon_of(p));
     const SwitchingEvaluation e =
         evaluate_switching(m, c.switch_times, c.first, p.motor_velocity.min, p.motor_velocity.max,
-                           end, search, true, nullptr);
+                           end, search, true, nullptr, p.objective);
     if (e.ok) {
       const double phi_max = m.deflection_limit([&] {
         Vector u0 = Vector::Zero(m.input_dim());

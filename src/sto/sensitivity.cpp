@@ -149,7 +149,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
                                        const sim::SimOptions& options, bool with_gradients,
-                                       FirstArc* first_arc) {
+                                       FirstArc* first_arc, const ocp::Objective& objective) {
   SwitchingEvaluation out;
   if (model.params().spring.friction.coulomb != 0.0) {
     out.message = "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
@@ -162,7 +162,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   // the first arc is a plain simulation, the last one carries all. Each arc's augmented system
   // is made when the arc is simulated: their layouts cost O(switches²) names in all (3 s of a
   // sanitizer build at 1000 switches), which the simulations' deadline checks then interleave.
-  const int i_theta = model.theta_index(), i_q = model.q_index(), i_qd = model.q_dot_index();
+  const int i_theta = model.theta_index(), i_q = model.q_index();
 
   // Arc k runs from b[k] to b[k+1] on level k; switch j sits at b[j+1].
   std::vector<double> b{0.0};
@@ -180,7 +180,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
        (extend_first_arc(model, *first_arc, b[1]) && b[1] <= first_arc->grid.t.back()));
 
   Vector z = Vector::Zero(n * (count + 1));
-  Vector xdot_before(n), xdot_after(n);
+  Vector xdot_before(n), xdot_after(n), final_rate = Vector::Zero(n);
   // ∂φ/∂τ_j at a point: (e_θ − e_q)ᵀ S_j, plus, where the point is the switch τ_own itself, the
   // derivative of φ along the arc that the later switch extends (phi_rate).
   auto phi_gradient = [&](const Vector& zz, int switches_before, int own, double phi_rate) {
@@ -252,15 +252,18 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     } else {
       // t_f itself: a later release extends the last arc.
       model.f(x, u, model.mode_at(x, u), xdot_before);
-      out.d_final_time = xdot_before[i_qd];
+      final_rate = xdot_before;
       consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0),
                xdot_before[i_theta] - xdot_before[i_q]);
     }
     out.peaks.push_back(std::move(peak));
   }
-  out.q_dot = z[i_qd];
+  // J(x(t_f)) and its gradients through ∂J/∂x: ∂J/∂τ_j = ∇Jᵀ S_j, ∂J/∂t_f = ∇Jᵀ f(t_f).
+  Vector grad_j(n);
+  out.q_dot = ocp::terminal_value(objective, model, z.head(n), &grad_j);
+  out.d_final_time = grad_j.dot(final_rate);
   out.gradient.resize(count);
-  for (int j = 0; j < count; ++j) out.gradient[j] = z[n * (j + 1) + i_qd];
+  for (int j = 0; j < count; ++j) out.gradient[j] = grad_j.dot(z.segment(n * (j + 1), n));
   out.ok = std::isfinite(out.q_dot) && out.gradient.allFinite();
   if (!out.ok) out.message = "non-finite value or gradient";
   return out;

@@ -64,7 +64,11 @@ class GridScan {
     return run.trajectory.x;
   }
 
-  double q_dot(const Matrix& x, int k) const { return x(k, m_.q_dot_index()); }
+  /// The objective J at sample k: q̇ for the paper's objective, the throw's distance (issue 15).
+  double q_dot(const Matrix& x, int k) const {
+    if (p_.objective.kind == ocp::ObjectiveKind::link_velocity) return x(k, m_.q_dot_index());
+    return ocp::terminal_value(p_.objective, m_, x.row(k).transpose());
+  }
   /// |φ| − φ_max at sample k (−∞ without a limit); at a local maximum of |φ| on the samples,
   /// the vertex of the parabola through it and its neighbours: a peak between samples (12 ms
   /// apart on a 0.6 s horizon) can exceed both by more than the limit's width of interest.
@@ -235,9 +239,9 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       int kept = 0;
       for (const Start& s : b.feasible) {
         if (kept == kVerifiedKept || deadline.passed()) break;
-        const SwitchingEvaluation e =
-            evaluate_switching(model, s.switch_times, s.first, problem.motor_velocity.min,
-                               problem.motor_velocity.max, s.end, g.options(), false);
+        const SwitchingEvaluation e = evaluate_switching(
+            model, s.switch_times, s.first, problem.motor_velocity.min, problem.motor_velocity.max,
+            s.end, g.options(), false, nullptr, problem.objective);
         if (!e.ok) continue;
         double worst = -std::numeric_limits<double>::infinity();
         for (const ArcPeak& pk : e.peaks) worst = std::max(worst, pk.abs_phi - g.phi_max());

@@ -303,6 +303,9 @@ class GlobalPhase {
 }  // namespace
 
 std::string sto_unsupported_reason(const ocp::Problem& problem) {
+  if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at)
+    return "the hitting objective ends the motion where q reaches the position, a terminal "
+           "constraint the switching-time methods do not keep (use collocation)";
   if (problem.model().has_state_bounds())
     return "a joint range or a PD motor's velocity limit bounds the state along the motion; the "
            "switching-time methods keep only the deflection limit (use collocation)";
@@ -331,7 +334,8 @@ ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions
   ocp::Solution best = phase.finish();
   const double v =
       std::max(std::abs(problem.motor_velocity.min), std::abs(problem.motor_velocity.max));
-  if (ocp::answered(best.status) && best.objective < v && best.message.empty())
+  if (problem.objective.kind == ocp::ObjectiveKind::link_velocity && ocp::answered(best.status) &&
+      best.objective < v && best.message.empty())
     best.message =
         "the best command does not even reach the motor velocity within the "
         "deflection limit (outside the joint's velocity window?)";

@@ -74,7 +74,8 @@ inline std::vector<Variant> all_variants() {
   table.spring = model::SpringParams{};
   table.spring.kind = model::SpringKind::table;
   table.spring.table = measured_table(true);
-  table.link = {1.0, 0.01};
+  table.link.gravity_torque = 1.0;
+  table.link.damping = 0.01;
   table.initial_position = 0.4;
   v.push_back({"D_table_spring_gravity", table});
   model::JointParams mac = linear_joint(MotorKind::velocity_source);
@@ -85,15 +86,17 @@ inline std::vector<Variant> all_variants() {
   model::JointParams mac_pt1 = linear_joint(MotorKind::pt1);
   mac_pt1.link_inertia = 2e-3;
   mac_pt1.spring = maccepa_spring(1.0);
-  mac_pt1.link = {0.05, 1e-3};
+  mac_pt1.link.gravity_torque = 0.05;
+  mac_pt1.link.damping = 1e-3;
   mac_pt1.initial_position = -0.3;
   v.push_back({"B_maccepa_gravity", mac_pt1});
   model::JointParams qa_load = model::qa_joint_preset();
-  qa_load.link = {3.0, 0.05};
+  qa_load.link.gravity_torque = 3.0;
+  qa_load.link.damping = 0.05;
   qa_load.initial_position = 0.5;
   v.push_back({"H_qa_gravity_damping", qa_load});
   model::JointParams a_damp = linear_joint(MotorKind::velocity_source);
-  a_damp.link = {0.0, 0.4};
+  a_damp.link.damping = 0.4;
   v.push_back({"A_link_damping", a_damp});
   return v;
 }

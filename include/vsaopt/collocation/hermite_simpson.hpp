@@ -37,6 +37,7 @@ std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::Jo
 struct StateBoundMargin {
   double range = 0.0;           ///< [rad]
   double motor_velocity = 0.0;  ///< [rad/s]
+  double hit = 0.0;             ///< short of a hitting position before t_f [rad]
 };
 
 class HermiteSimpson final : public Nlp {
@@ -75,7 +76,8 @@ class HermiteSimpson final : public Nlp {
   int final_time_index() const { return free_final_time_ ? points_ * stride_ : -1; }
   double final_time(const Vector& z) const;
   /// q̇(t_f), the value being maximized (without the smoothing term).
-  double final_link_velocity(const Vector& z) const;
+  /// The objective J at the last point (q̇(t_f) unless the problem says otherwise).
+  double final_objective(const Vector& z) const;
 
   /// x, u on the points, at their times.
   sim::Trajectory trajectory(const Vector& z) const;
@@ -119,6 +121,7 @@ class HermiteSimpson final : public Nlp {
   model::Vector u_lo_, u_hi_;
   StateBoundMargin state_bound_margin_;
   model::Vector initial_;  ///< x(0): the joint at rest (JointModel::initial_state)
+  ocp::Objective objective_;
   bool deflection_limited_;
   bool linear_;
   bool quadratic_;

@@ -7,11 +7,10 @@
 #include <vector>
 
 #include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/ocp/objective.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::ocp {
-
-enum class Objective { link_velocity };
 
 enum class SolverMethod { automatic, pmp, switching_time, nelder_mead, collocation };
 
@@ -57,7 +56,7 @@ struct Problem {
   /// If set, t_f is free within this range (the best release instant); methods that cannot
   /// optimize it use `final_time` (= the upper end).
   std::optional<model::Range> final_time_range;
-  Objective objective = Objective::link_velocity;
+  Objective objective;  ///< what the motion maximizes (default q̇(t_f), eq. 4)
   SolverSettings solver;
   sim::SimOptions simulation;  ///< tolerances, output grid
 

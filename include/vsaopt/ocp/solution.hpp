@@ -3,6 +3,7 @@
 /// What a solve (or the evaluation of a given command) returns.
 
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,9 +19,15 @@ struct Solution {
   Status status = Status::failed;
   std::string method;   ///< "simulate", "pmp", …
   std::string message;  ///< why it is not optimal/converged, or remarks
-  double objective = std::numeric_limits<double>::quiet_NaN();  ///< q̇(t_f) [rad/s]
-  double final_time = 0.0;                                      ///< t_f [s]
-  std::vector<double> switch_times;                             ///< motor command switches [s]
+  /// The objective's value (Problem::objective): q̇(t_f) [rad/s], the link velocity at the hit
+  /// [rad/s], or the throw's distance [m].
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  /// A throw's release (throw_distance only).
+  std::optional<Release> release;
+  /// When the link reaches the hitting position (link_velocity_at; NaN if it never does) [s].
+  double hit_time = std::numeric_limits<double>::quiet_NaN();
+  double final_time = 0.0;           ///< t_f [s]
+  std::vector<double> switch_times;  ///< motor command switches [s]
   sim::Level first_level = sim::Level::upper;
   /// The command rests at u = 0 on [0, rest_until) before its first bang-bang arc [s]: a
   /// fixed-t_f throw that is best thrown later (switch times alone cannot say so).

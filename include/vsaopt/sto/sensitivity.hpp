@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/ocp/objective.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::sto {
@@ -27,9 +28,10 @@ struct SwitchingEvaluation {
   bool ok = false;
   bool timed_out = false;  ///< a simulation stopped at SimOptions::deadline
   std::string message;
-  double q_dot = 0.0;          ///< q̇(t_f) [rad/s]
-  Vector gradient;             ///< ∂q̇(t_f)/∂τ_j
-  double d_final_time = 0.0;   ///< ∂q̇(t_f)/∂t_f = q̈(t_f) = τ_J(t_f)/M
+  /// The objective J(x(t_f)): q̇(t_f) [rad/s] by default, the throw's distance [m] (issue 15).
+  double q_dot = 0.0;
+  Vector gradient;             ///< ∂J/∂τ_j
+  double d_final_time = 0.0;   ///< ∂J/∂t_f = ∇Jᵀ f(x(t_f)) (q̈(t_f) for J = q̇(t_f))
   std::vector<ArcPeak> peaks;  ///< one per arc, in order
 };
 
@@ -72,7 +74,8 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
                                        const std::vector<double>& tau, sim::Level first,
                                        double u_min, double u_max, double t_f,
                                        const sim::SimOptions& options, bool with_gradients = true,
-                                       FirstArc* first_arc = nullptr);
+                                       FirstArc* first_arc = nullptr,
+                                       const ocp::Objective& objective = {});
 
 /// The costate form of the same gradient, as Pontryagin's principle writes it:
 /// ∂q̇(t_f)/∂τ_j = λ(τ_j)ᵀ (f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺)), with λ integrated backwards from
