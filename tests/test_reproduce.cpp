@@ -152,6 +152,35 @@ TEST(Plots, SweepPlotLeavesOutUnansweredPointsAndOrdersCurvesByValue) {
   EXPECT_EQ(std::count(job.csv.begin(), job.csv.end(), '\n'), 1 + 3);
 }
 
+// A throw's trajectory view (issue 15): q with the joint range, and the ball's flight from the
+// release in summary.json, landing at the distance it reports.
+TEST(Plots, TrajectoryPlotShowsTheRangeAndTheBallsFlight) {
+  const std::string csv = "t,u,q,q_dot,phi\n0,1,0,0,0\n0.5,1,0.4,3,0.1\n";
+  const std::string summary =
+      R"({"range": [-1.0, 1.0], "release": {"angle": 0.4, "speed": 0.9, "distance": 0.0},)"
+      R"( "ball": {"radius": 0.3, "height": 1.0, "gravity": 9.81}})";
+  const io::PlotJob job = io::output_plot("trajectory.csv", csv, summary);
+  ASSERT_EQ(job.spec.panels.size(), 4u);  // velocities, φ, q with its range, the flight
+  EXPECT_EQ(job.spec.panels[2].series.size(), 3u);
+  EXPECT_EQ(job.spec.panels[3].x_label, "x [m]");
+  // Two trajectory rows and 101 flight rows after the header; the last one on the floor.
+  std::vector<std::string> lines;
+  std::istringstream in(job.csv);
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  ASSERT_EQ(lines.size(), 1u + 2u + 101u);
+  const std::string last = lines.back();
+  const auto fields = [&] {
+    std::vector<std::string> f;
+    std::istringstream row(last);
+    for (std::string c; std::getline(row, c, ',');) f.push_back(c);
+    return f;
+  }();
+  ASSERT_EQ(fields.size(), 5u + 7u);
+  EXPECT_NEAR(std::stod(fields[9]), 0.0, 1e-12);  // flight_y at landing
+  // Without a summary the view is as before: three panels' worth of data, untouched.
+  EXPECT_EQ(io::output_plot("trajectory.csv", csv).csv, csv);
+}
+
 TEST(Report, TablesCarryTheRunsNumbersAndTheErrata) {
   repro::PaperRun run;
   run.cases.push_back(

@@ -65,9 +65,12 @@ int run_plot(const std::string& dir) {
     std::ifstream in(p, std::ios::binary);
     std::ostringstream text;
     text << in.rdbuf();
+    std::ostringstream summary;
+    if (const fs::path s = fs::path(dir) / "summary.json"; fs::exists(s))
+      summary << std::ifstream(s, std::ios::binary).rdbuf();
     io::PlotJob job;
     try {
-      job = io::output_plot(name, text.str());
+      job = io::output_plot(name, text.str(), summary.str());
     } catch (const std::invalid_argument& e) {
       throw io::InputError(p.string(), 1, "", e.what());
     }

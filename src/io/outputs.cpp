@@ -90,6 +90,10 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
     j["release"] = {{"angle", s.release->angle},
                     {"speed", s.release->speed},
                     {"distance", s.release->distance}};
+  if (kind == ocp::ObjectiveKind::throw_distance) {
+    const ocp::ThrowGeometry& b = problem.objective.ball;
+    j["ball"] = {{"radius", b.radius}, {"height", b.height}, {"gravity", b.gravity}};
+  }
   if (kind == ocp::ObjectiveKind::link_velocity_at) {
     j["target_position"] = problem.objective.position;
     j["hit_time"] = number_or_null(s.hit_time);
@@ -118,6 +122,7 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   j["optimality"] = optimality_json(s.optimality);
   j["units"] = {{"objective", std::string(ocp::objective_unit(kind))},
                 {"release", "angle rad, speed m/s, distance m"},
+                {"ball", "radius m, height m, gravity m/s^2"},
                 {"target_position", "rad"},
                 {"hit_time", "s"},
                 {"final_time", "s"},

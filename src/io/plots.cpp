@@ -3,9 +3,11 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <optional>
 #include <sstream>
@@ -251,7 +253,61 @@ PlotSpec paper_plot(const repro::FigureData& f) {
   throw std::invalid_argument("no plot layout for " + n);
 }
 
-PlotJob output_plot(const std::string& kind, const std::string& csv) {
+/// The task's marks on a trajectory, from summary.json: q's range and a hitting position as
+/// constant columns, and a thrown ball's flight (x, y) from its release as rows of their own.
+struct TaskMarks {
+  std::optional<std::pair<double, double>> range;
+  std::optional<double> target;
+  std::vector<std::pair<double, double>> flight;  ///< (x, y) [m] from release to landing
+};
+
+TaskMarks task_marks(const std::string& summary) {
+  TaskMarks m;
+  if (summary.empty()) return m;
+  const nlohmann::json j = nlohmann::json::parse(summary, nullptr, false);
+  if (j.is_discarded() || !j.is_object()) return m;
+  auto number = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : NAN; };
+  if (j.contains("range") && j["range"].is_array() && j["range"].size() == 2)
+    m.range = {number(j["range"][0]), number(j["range"][1])};
+  if (j.contains("target_position")) m.target = number(j["target_position"]);
+  if (j.contains("release") && j.contains("ball")) {
+    const double q = number(j["release"]["angle"]), v = number(j["release"]["speed"]);
+    const double r = number(j["ball"]["radius"]), h = number(j["ball"]["height"]),
+                 g = number(j["ball"]["gravity"]);
+    const double x0 = r * std::sin(q), y0 = h - r * std::cos(q);
+    const double vx = v * std::cos(q), vy = v * std::sin(q);
+    const double flight_time = (vy + std::sqrt(vy * vy + 2.0 * g * y0)) / g;
+    if (std::isfinite(flight_time))
+      for (int k = 0; k <= 100; ++k) {
+        const double t = flight_time * k / 100.0;
+        m.flight.emplace_back(x0 + vx * t, y0 + vy * t - 0.5 * g * t * t);
+      }
+  }
+  return m;
+}
+
+/// The trajectory's CSV with the marks' columns appended (q_min, q_max, target on every row;
+/// the flight on rows of its own, every trajectory column `nan` there, which gnuplot skips).
+std::string with_marks(const std::string& csv, const TaskMarks& m) {
+  std::istringstream in(csv);
+  std::ostringstream out;
+  std::string text;
+  std::getline(in, text);
+  const std::size_t columns = split_csv_line(text).size();
+  out << text << ",q_min,q_max,target,flight_x,flight_y,release_x,release_y\n";
+  const std::string range = m.range ? fmt(m.range->first) + "," + fmt(m.range->second) : "nan,nan";
+  const std::string target = m.target ? fmt(*m.target) : "nan";
+  while (std::getline(in, text))
+    if (!text.empty()) out << text << "," << range << "," << target << ",nan,nan,nan,nan\n";
+  for (std::size_t k = 0; k < m.flight.size(); ++k) {
+    for (std::size_t c = 0; c < columns + 3; ++c) out << "nan,";
+    out << fmt(m.flight[k].first) << "," << fmt(m.flight[k].second) << ","
+        << (k == 0 ? fmt(m.flight[k].first) + "," + fmt(m.flight[k].second) : "nan,nan") << "\n";
+  }
+  return out.str();
+}
+
+PlotJob output_plot(const std::string& kind, const std::string& csv, const std::string& summary) {
   const std::vector<std::string> cols = csv_columns(csv);
   auto has = [&](const std::string& c) {
     return std::find(cols.begin(), cols.end(), c) != cols.end();
@@ -261,6 +317,22 @@ PlotJob output_plot(const std::string& kind, const std::string& csv) {
     PlotSpec s{"vsaopt trajectory", {}, false};
     s.panels.push_back({t, "[rad/s]", {line("t", "u", "u = θ̇_d"), line("t", "q_dot", "q̇")}});
     s.panels.push_back({t, "φ [rad]", {line("t", "phi", "φ")}});
+    const TaskMarks marks = task_marks(summary);
+    if (marks.range || marks.target || !marks.flight.empty()) {
+      Panel q{t, "q [rad]", {line("t", "q", "q")}};
+      if (marks.range) {
+        q.series.push_back(line("t", "q_min", "joint range"));
+        q.series.push_back(line("t", "q_max", "joint range"));
+      }
+      if (marks.target) q.series.push_back(line("t", "target", "hitting position"));
+      s.panels.push_back(q);
+    }
+    if (!marks.flight.empty()) {
+      Series release = line("release_x", "release_y", "release");
+      release.points = true;
+      s.panels.push_back(
+          {"x [m]", "y [m] (floor at 0)", {line("flight_x", "flight_y", "ball"), release}});
+    }
     if (has("stiffness") && column_varies(csv, cols, "stiffness"))
       s.panels.push_back({t, "stiffness variable", {line("t", "stiffness", "K_J or σ")}});
     Panel costates{t, "costates", {}};
@@ -269,7 +341,7 @@ PlotJob output_plot(const std::string& kind, const std::string& csv) {
     if (!costates.series.empty()) s.panels.push_back(costates);
     if (has("switching_function"))
       s.panels.push_back({t, "∂H/∂u", {line("t", "switching_function", "switching function")}});
-    return {s, csv};
+    return {s, marks.range || marks.target || !marks.flight.empty() ? with_marks(csv, marks) : csv};
   }
   if (kind == "sweep.csv") {
     const auto status = std::find(cols.begin(), cols.end(), "status");

@@ -55,7 +55,10 @@ struct PlotJob {
 /// velocity, deflection and its limit, costates and switching function when present), and
 /// `sweep.csv` (objective and speed gain over the first swept key, one curve per value of the
 /// second; the swept values are read with their units). `kind` is the file's name. Throws
-/// std::invalid_argument for a file it does not know or cannot read.
-PlotJob output_plot(const std::string& kind, const std::string& csv);
+/// std::invalid_argument for a file it does not know or cannot read. `summary` is the folder's
+/// summary.json text, if any: with it the trajectory view adds q with its joint range or
+/// hitting position and, for a throw, the ball's flight from its release (issue 15).
+PlotJob output_plot(const std::string& kind, const std::string& csv,
+                    const std::string& summary = "");
 
 }  // namespace vsaopt::io
