@@ -2,6 +2,7 @@ add_library(vsaopt SHARED
   model/state_layout.cpp
   model/joint_params.cpp
   model/monotone_cubic.cpp
+  model/spring_table.cpp
   model/spring.cpp
   model/joint_model.cpp
   model/presets.cpp

@@ -233,8 +233,8 @@ TEST(ProblemLoader, ReadsTheUsersOwnSpringLoadRangeAndStart) {
       "control: {motor_velocity: 3}\nhorizon: {final_time: 0.5}\ninitial_state: {q: 30 deg}\n",
       "t.yaml");
   ASSERT_EQ(t.joint.spring.kind, model::SpringKind::table);
-  EXPECT_NEAR(t.joint.spring.table->curve.first(), -10 * kDeg, 1e-15);
-  EXPECT_TRUE(t.joint.spring.table->extrapolate);
+  EXPECT_NEAR(t.joint.spring.table->first(), -10 * kDeg, 1e-15);
+  EXPECT_TRUE(t.joint.spring.table->extrapolate());
   EXPECT_DOUBLE_EQ(t.joint.link.gravity_torque, 2.0);
   EXPECT_DOUBLE_EQ(t.joint.link.damping, 0.01);
   EXPECT_NEAR(t.joint.link.range->max, 90 * kDeg, 1e-15);

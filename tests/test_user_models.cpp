@@ -33,12 +33,9 @@ model::SpringParams sampled_table(const model::SpringParams& spring, int points,
     phi.push_back(-reach + 2.0 * reach * i / (points - 1));
     tau.push_back(model::spring_torque(spring, phi.back(), spring.preset()).tau);
   }
-  auto table = std::make_shared<model::SpringTable>();
-  table->curve = MonotoneCubic(phi, tau);
-  table->extrapolate = extrapolate;
   model::SpringParams s;
   s.kind = model::SpringKind::table;
-  s.table = std::move(table);
+  s.table = std::make_shared<model::SpringTable>(MonotoneCubic(phi, tau), extrapolate);
   return s;
 }
 
@@ -464,6 +461,92 @@ TEST(Hitting, CollocationReachesThePositionExactlyAtTfAndNotBefore) {
   const double bound = solve::solve(free).objective;
   EXPECT_GT(s.objective, 0.5 * bound);
   EXPECT_LE(s.objective, bound + 1e-6);
+}
+
+}  // namespace
+}  // namespace vsaopt
+
+namespace vsaopt {
+namespace {
+
+TEST(TableSpring, SettingsSampledFromALinearSpringAreThatVariableStiffnessJoint) {
+  // K_J = s: the blend across settings is exact for a torque linear in s, so the table is the
+  // linear joint with an adjustable K_J (case F): same f and Jacobians everywhere.
+  model::JointParams linear = testing::linear_joint(model::MotorKind::pt2_jtf);
+  linear.spring.adjustable = model::Range{25.0, 400.0};
+  std::vector<double> settings{25.0, 60.0, 150.0, 400.0}, phi{-1.0, -0.2, 0.0, 0.5, 1.0};
+  std::vector<model::MonotoneCubic> curves;
+  for (double k : settings) {
+    std::vector<double> tau;
+    for (double p : phi) tau.push_back(k * p);
+    curves.emplace_back(phi, tau);
+  }
+  model::JointParams table = linear;
+  table.spring = model::SpringParams{};
+  table.spring.kind = model::SpringKind::table;
+  table.spring.table = std::make_shared<model::SpringTable>(settings, curves, true);
+  table.spring.setting = linear.spring.stiffness;
+  table.spring.adjustable = linear.spring.adjustable;
+  const model::JointModel a(linear), b(table);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0), k(25.0, 400.0);
+  for (int trial = 0; trial < 200; ++trial) {
+    Vector x(5), u(2);
+    for (int i = 0; i < 5; ++i) x[i] = unit(rng);
+    u << unit(rng), k(rng);
+    const model::Mode mode = a.mode_at(x, u);
+    Vector fa(5), fb(5);
+    model::Matrix ax(5, 5), au(5, 2), bx(5, 5), bu(5, 2);
+    a.f_and_jacobians(x, u, mode, fa, ax, au);
+    b.f_and_jacobians(x, u, mode, fb, bx, bu);
+    // Rounding of four-term blends of ~400 N m values: 1e-12 relative to the largest entry.
+    EXPECT_LT((fa - fb).lpNorm<Eigen::Infinity>(), 1e-12 * (1 + fa.lpNorm<Eigen::Infinity>()));
+    EXPECT_LT((ax - bx).lpNorm<Eigen::Infinity>(), 1e-12 * (1 + ax.lpNorm<Eigen::Infinity>()));
+    EXPECT_LT((au - bu).lpNorm<Eigen::Infinity>(), 1e-12 * (1 + au.lpNorm<Eigen::Infinity>()));
+    const double phi_x = x[a.theta_index()] - x[a.q_index()];
+    EXPECT_NEAR(model::spring_potential(table.spring, phi_x, u[1]),
+                model::spring_potential(linear.spring, phi_x, u[1]), 1e-12 * u[1]);
+  }
+}
+
+TEST(TableSpring, SettingsSampledFromTheQaSpringConvergeToItBetweenSettings) {
+  // At the table's own deflections only the blend across settings errs: halving the settings'
+  // spacing must shrink its error about eightfold (cubic Hermite with three-point slopes is
+  // third order), and every blend stays increasing in φ.
+  const model::SpringParams qa = model::qa_joint_preset().spring;
+  const double deg = 0.017453292519943295;
+  auto table_with = [&](int count) {
+    std::vector<double> settings, phi;
+    std::vector<model::MonotoneCubic> curves;
+    for (int j = 0; j < count; ++j) settings.push_back((3.0 + 12.0 * j / (count - 1)) * deg);
+    for (int i = 0; i <= 20; ++i) phi.push_back(-0.3 + 0.03 * i);
+    for (double s : settings) {
+      std::vector<double> tau;
+      for (double p : phi) tau.push_back(model::spring_torque(qa, p, s).tau);
+      curves.emplace_back(phi, tau);
+    }
+    model::SpringParams t;
+    t.kind = model::SpringKind::table;
+    t.table = std::make_shared<model::SpringTable>(settings, curves, true);
+    return t;
+  };
+  auto worst_error = [&](const model::SpringParams& t) {
+    double worst = 0.0;
+    for (double s = 3.0; s <= 15.0; s += 0.1)
+      for (int i = 0; i <= 20; ++i) {
+        const double phi = -0.3 + 0.03 * i;
+        const double exact = model::spring_torque(qa, phi, s * deg).tau;
+        worst = std::max(worst, std::abs(model::spring_torque(t, phi, s * deg).tau - exact) /
+                                    (1.0 + std::abs(exact)));
+      }
+    return worst;
+  };
+  const model::SpringParams coarse = table_with(5), fine = table_with(9);
+  const double e5 = worst_error(coarse), e9 = worst_error(fine);
+  EXPECT_LT(e5, 0.1) << e5;  // 3° apart: c Δσ = 0.79 in the exponent of e^{−cσ}
+  EXPECT_LT(e9, e5 / 6.0) << e5 << " -> " << e9;
+  EXPECT_GT(coarse.table->least_stiffness().slope, 0.0);
+  EXPECT_GT(fine.table->least_stiffness().slope, 0.0);
 }
 
 }  // namespace

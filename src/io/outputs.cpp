@@ -291,11 +291,16 @@ std::string problem_report(const ocp::Problem& p) {
       row("  sigma", fmt("%.6g rad", s.sigma) + fmt("  (%.4g deg)", s.sigma * kDeg));
       break;
     case model::SpringKind::table: {
-      const model::MonotoneCubic& c = s.table->curve;
-      row("  table", std::to_string(c.knots().size()) + fmt(" points, phi in [%.6g, ", c.first()) +
+      const model::SpringTable& c = *s.table;
+      row("  table", std::to_string(c.points()) + fmt(" points, phi in [%.6g, ", c.first()) +
                          fmt("%.6g] rad, monotone cubic", c.last()));
+      if (c.adjustable())
+        row("  settings", std::to_string(c.settings().size()) +
+                              fmt(" curves, s in [%.6g, ", c.settings().front()) +
+                              fmt("%.6g], blended by cubic Hermite; preset ", c.settings().back()) +
+                              fmt("%.6g", s.setting));
       row("  beyond the table",
-          s.table->extrapolate ? "end tangents (linear)" : "an error: a deflection limit");
+          c.extrapolate() ? "end tangents (linear)" : "an error: a deflection limit");
       break;
     }
     case model::SpringKind::maccepa: {
@@ -309,7 +314,9 @@ std::string problem_report(const ocp::Problem& p) {
   }
   if (s.adjustable) {
     const bool lin = s.kind == model::SpringKind::linear;
-    const char* name = s.kind == model::SpringKind::maccepa ? "p" : "sigma";
+    const char* name = s.kind == model::SpringKind::maccepa ? "p"
+                       : s.kind == model::SpringKind::table ? "s"
+                                                            : "sigma";
     row("  adjustable", lin ? fmt("K_J in [%.6g, ", s.adjustable->min) +
                                   fmt("%.6g] N m/rad (second input)", s.adjustable->max)
                             : std::string(name) + fmt(" in [%.4g, ", s.adjustable->min * kDeg) +

@@ -38,10 +38,9 @@ const std::vector<std::pair<SpringKind, std::vector<std::string>>> kSpringKeys =
      {"spring_constant", "lever", "pin_distance", "drum_radius", "pretension"}},
 };
 
-/// A list of at least two numbers, strictly increasing.
-std::vector<double> read_increasing_list(MapReader& m, const std::string& key, const Quantity& q,
-                                         const std::string& what) {
-  const YAML::Node n = m.get(key);
+/// A list of at least two numbers, strictly increasing; `key` names `n` in messages.
+std::vector<double> increasing_list_at(MapReader& m, const YAML::Node& n, const std::string& key,
+                                       const Quantity& q, const std::string& what) {
   if (!n.IsSequence() || n.size() < 2)
     m.fail(n, key, "expected a list of at least two " + what + ", got " + detail::describe(n));
   std::vector<double> out;
@@ -56,30 +55,67 @@ std::vector<double> read_increasing_list(MapReader& m, const std::string& key, c
   return out;
 }
 
+std::vector<double> read_increasing_list(MapReader& m, const std::string& key, const Quantity& q,
+                                         const std::string& what) {
+  return increasing_list_at(m, m.get(key), key, q, what);
+}
+
+/// One torque curve over the deflections `phi` (the `torque` list, or one row of it).
+model::MonotoneCubic read_curve(MapReader& s, const YAML::Node& n, const std::string& key,
+                                const std::vector<double>& phi, bool extrapolate) {
+  if (n.IsSequence() && n.size() != phi.size())
+    s.fail(n, key,
+           "expected one torque per deflection (" + std::to_string(phi.size()) + "), got " +
+               std::to_string(n.size()));
+  std::vector<double> tau = increasing_list_at(s, n, key, kTorque, "torques [N m]");
+  if (!extrapolate && !(tau.front() <= 0.0 && tau.back() >= 0.0))
+    s.fail(n, key,
+           "expected torques from <= 0 to >= 0: the spring must rest (tau_J = 0) inside the table");
+  return model::MonotoneCubic(phi, std::move(tau));
+}
+
+/// A measured spring: one curve, or (with `settings`) one curve per setting of the stiffness
+/// variable, `setting` its preset.
 void read_table_spring(MapReader& s, JointParams& joint) {
-  if (s.has("settings") || s.has("setting"))
-    s.fail(s.node()[s.has("settings") ? "settings" : "setting"],
-           s.has("settings") ? "settings" : "setting",
-           "adjustable tables (one curve per setting) are not supported yet: give one curve");
   std::vector<double> phi = read_increasing_list(s, "deflection", kAnyAngle, "deflections");
   if (!(phi.front() < 0.0 && phi.back() > 0.0))
     s.fail(s.node()["deflection"], "deflection",
            "expected deflections on both sides of 0 (the joint rests near phi = 0)");
-  const YAML::Node tn = s.node()["torque"];
-  if (s.has("torque") && tn.IsSequence() && tn.size() != phi.size())
-    s.fail(tn, "torque",
-           "expected one torque per deflection (" + std::to_string(phi.size()) + "), got " +
-               std::to_string(tn.size()));
-  std::vector<double> tau = read_increasing_list(s, "torque", kTorque, "torques [N m]");
   bool extrapolate = false;
   if (s.has("extrapolation"))
     extrapolate = s.word("extrapolation", {"error", "linear"}) == "linear";
-  if (!extrapolate && !(tau.front() <= 0.0 && tau.back() >= 0.0))
+  const YAML::Node tn = s.get("torque");
+  if (!s.has("settings")) {
+    s.forbid("setting", "belongs to an adjustable table (with settings)");
+    joint.spring.table = std::make_shared<model::SpringTable>(
+        read_curve(s, tn, "torque", phi, extrapolate), extrapolate);
+    return;
+  }
+  const Quantity setting_q{Dimension::plain, "", Sign::any};
+  std::vector<double> settings = read_increasing_list(s, "settings", setting_q, "settings");
+  if (!tn.IsSequence() || tn.size() != settings.size())
     s.fail(tn, "torque",
-           "expected torques from <= 0 to >= 0: the spring must rest (tau_J = 0) inside the table");
-  auto table = std::make_shared<model::SpringTable>();
-  table->curve = model::MonotoneCubic(std::move(phi), std::move(tau));
-  table->extrapolate = extrapolate;
+           "expected one row of torques per setting (" + std::to_string(settings.size()) +
+               "), got " +
+               (tn.IsSequence() ? std::to_string(tn.size()) + " rows" : detail::describe(tn)));
+  std::vector<model::MonotoneCubic> curves;
+  for (std::size_t i = 0; i < tn.size(); ++i)
+    curves.push_back(read_curve(s, tn[i], "torque[" + std::to_string(i) + "]", phi, extrapolate));
+  joint.spring.setting = s.has("setting") ? s.number("setting", setting_q) : settings.front();
+  if (joint.spring.setting < settings.front() || joint.spring.setting > settings.back())
+    s.fail(s.has("setting") ? s.node()["setting"] : s.node()["settings"], "setting",
+           "expected the preset within the settings");
+  auto table =
+      std::make_shared<model::SpringTable>(std::move(settings), std::move(curves), extrapolate);
+  // The blend across settings can bend a curve backwards between two of them: refuse that.
+  if (const model::SpringTable::Dip dip = table->least_stiffness(); !(dip.slope > 0.0)) {
+    char buf[200];
+    std::snprintf(buf, sizeof buf,
+                  "the curves blended between settings are not increasing in deflection (slope "
+                  "%.3g N m/rad at phi = %.4g rad, s = %.4g): add settings in between",
+                  dip.slope, dip.phi, dip.s);
+    s.fail(tn, "torque", buf);
+  }
   joint.spring.table = std::move(table);
 }
 
@@ -141,8 +177,14 @@ void read_adjustable(MapReader a, JointParams& joint) {
   const Quantity q = kind == SpringKind::linear
                          ? Quantity{Dimension::plain, "N m/rad", Sign::positive}
                      : kind == SpringKind::maccepa ? kAngle0
+                     : kind == SpringKind::table   ? Quantity{Dimension::plain, "", Sign::any}
                                                    : kAnyAngle;
   model::Range r{a.number("min", q), a.number("max", q)};
+  if (kind == SpringKind::table && (r.min < joint.spring.table->settings().front() ||
+                                    r.max > joint.spring.table->settings().back()))
+    a.fail(a.get(r.min < joint.spring.table->settings().front() ? "min" : "max"),
+           r.min < joint.spring.table->settings().front() ? "min" : "max",
+           "expected a range within the table's settings");
   if (!(r.min < r.max)) a.fail(a.get("max"), "max", "expected max > min");
   joint.spring.adjustable = r;
   a.finish();
@@ -181,7 +223,10 @@ void read_spring(MapReader s, JointParams& joint, bool from_preset) {
       sp.stiffness = s.number("stiffness", {Dimension::plain, "N m/rad", Sign::positive});
   } else if (sp.kind == SpringKind::table) {
     read_table_spring(s, joint);
-    s.forbid("adjustable", "a single measured curve has no stiffness variable to adjust");
+    if (!sp.table->adjustable())
+      s.forbid("adjustable",
+               "a single measured curve has no stiffness variable to adjust: give "
+               "settings and one torque row per setting");
   } else if (sp.kind == SpringKind::maccepa) {
     read_maccepa_spring(s, joint, from_preset);
   } else {
@@ -196,6 +241,7 @@ void read_spring(MapReader s, JointParams& joint, bool from_preset) {
   if (sp.adjustable && (sp.preset() < sp.adjustable->min || sp.preset() > sp.adjustable->max)) {
     const char* key = sp.kind == SpringKind::linear    ? "stiffness"
                       : sp.kind == SpringKind::maccepa ? "pretension"
+                      : sp.kind == SpringKind::table   ? "setting"
                                                        : "sigma";
     s.fail(s.has(key) ? s.get(key) : s.node(), key,
            "the preset must lie within adjustable [min, max]");

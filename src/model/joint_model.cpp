@@ -39,8 +39,13 @@ void validate(const JointParams& p) {
   const SpringParams& s = p.spring;
   if (s.kind == SpringKind::table && !s.table)
     throw std::invalid_argument("table spring needs its table");
-  if (s.kind == SpringKind::table && s.adjustable)
-    throw std::invalid_argument("a table spring has no stiffness variable to adjust");
+  if (s.kind == SpringKind::table && s.adjustable.has_value() != s.table->adjustable())
+    throw std::invalid_argument(
+        "a table spring is adjustable exactly when it has one curve per setting");
+  if (s.kind == SpringKind::table && s.adjustable &&
+      !(s.adjustable->min >= s.table->settings().front() &&
+        s.adjustable->max <= s.table->settings().back()))
+    throw std::invalid_argument("the adjustable range must lie within the table's settings");
   if (s.kind == SpringKind::maccepa) {
     const MaccepaParams& m = s.maccepa;
     if (!(positive_finite(m.spring_constant) && positive_finite(m.lever) &&
@@ -80,8 +85,8 @@ JointModel::JointModel(JointParams params)
     : params_(std::move(params)), layout_(layout_for(params_.motor.kind)) {
   validate(params_);
   if (const auto& t = params_.spring.table;
-      params_.spring.kind == SpringKind::table && !t->extrapolate)
-    params_.deflection_limit.cap = std::min(-t->curve.first(), t->curve.last());
+      params_.spring.kind == SpringKind::table && !t->extrapolate())
+    params_.deflection_limit.cap = std::min(-t->first(), t->last());
   i_theta_d_ = layout_.find("theta_d");
   i_theta_ = layout_.index("theta");
   i_theta_dot_ = layout_.find("theta_dot");

@@ -58,8 +58,8 @@ SpringTorque spring_torque(const SpringParams& spring, double phi, double s, dou
     case SpringKind::linear:
       return {s * phi, s, phi};
     case SpringKind::table: {
-      const CubicSample c = spring.table->curve.at(phi);
-      return {c.value, c.slope, 0.0};
+      const TableSample t = spring.table->at(phi, s);
+      return {t.tau, t.d_phi, t.d_s};
     }
     case SpringKind::maccepa:
       return maccepa_torque(spring.maccepa, phi, s);
@@ -83,7 +83,7 @@ double spring_potential(const SpringParams& spring, double phi, double s) {
     case SpringKind::linear:
       return 0.5 * s * phi * phi;
     case SpringKind::table:
-      return spring.table->curve.integral(0.0, phi);
+      return spring.table->potential(phi, s);
     case SpringKind::maccepa:
       return maccepa_potential(spring.maccepa, phi, s);
     case SpringKind::qa_exponential:
@@ -107,7 +107,7 @@ double spring_potential_rate(const SpringParams& spring, double phi, double s) {
       return m.spring_constant * m.drum_radius * elongation;
     }
     case SpringKind::table:
-      return 0.0;
+      return spring.table->potential_rate(phi, s);
   }
   return 0.0;
 }

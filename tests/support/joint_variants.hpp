@@ -7,6 +7,7 @@
 
 #include "vsaopt/model/joint_params.hpp"
 #include "vsaopt/model/presets.hpp"
+#include "vsaopt/model/spring.hpp"
 
 namespace vsaopt::testing {
 
@@ -22,11 +23,32 @@ inline model::JointParams linear_joint(model::MotorKind motor) {
 
 /// The measured progressive spring of examples/sea_measured_spring.yaml.
 inline std::shared_ptr<const model::SpringTable> measured_table(bool extrapolate) {
-  auto t = std::make_shared<model::SpringTable>();
-  t->curve = model::MonotoneCubic({-0.3, -0.2, -0.1, -0.05, 0, 0.05, 0.1, 0.2, 0.3},
-                                  {-14.0, -6.5, -2.3, -1.05, 0, 1.03, 2.28, 6.4, 14.2});
-  t->extrapolate = extrapolate;
-  return t;
+  return std::make_shared<model::SpringTable>(
+      model::MonotoneCubic({-0.3, -0.2, -0.1, -0.05, 0, 0.05, 0.1, 0.2, 0.3},
+                           {-14.0, -6.5, -2.3, -1.05, 0, 1.03, 2.28, 6.4, 14.2}),
+      extrapolate);
+}
+
+/// A measured adjustable spring: the QA spring (36) sampled at 21 deflections on each of five
+/// settings of σ from 3° to 15°.
+inline model::SpringParams qa_sampled_settings() {
+  const model::SpringParams qa = model::qa_joint_preset().spring;
+  std::vector<double> settings, phi;
+  std::vector<model::MonotoneCubic> curves;
+  for (int j = 0; j < 5; ++j) settings.push_back((3.0 + 3.0 * j) * 0.017453292519943295);
+  for (int i = 0; i <= 20; ++i) phi.push_back(-0.3 + 0.03 * i);
+  for (double s : settings) {
+    std::vector<double> tau;
+    for (double p : phi) tau.push_back(model::spring_torque(qa, p, s).tau);
+    curves.emplace_back(phi, tau);
+  }
+  model::SpringParams out;
+  out.kind = model::SpringKind::table;
+  out.table = std::make_shared<model::SpringTable>(settings, curves, true);
+  // Between settings: a central difference across one (where ∂²τ/∂σ² jumps) would be O(h) off.
+  out.setting = 8.0 * 0.017453292519943295;
+  out.adjustable = model::Range{settings.front(), settings.back()};
+  return out;
 }
 
 /// MACCEPA with the geometry of examples/maccepa_throw.yaml (Van Ham et al.'s κ, B, C, r).
@@ -98,6 +120,10 @@ inline std::vector<Variant> all_variants() {
   model::JointParams a_damp = linear_joint(MotorKind::velocity_source);
   a_damp.link.damping = 0.4;
   v.push_back({"A_link_damping", a_damp});
+  model::JointParams h_table = model::qa_joint_preset();
+  h_table.spring = qa_sampled_settings();
+  h_table.deflection_limit = model::DeflectionLimit{};
+  v.push_back({"H_table_with_settings", h_table});
   return v;
 }
 

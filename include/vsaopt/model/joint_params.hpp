@@ -10,7 +10,7 @@
 #include <utility>
 #include <vector>
 
-#include "vsaopt/model/monotone_cubic.hpp"
+#include "vsaopt/model/spring_table.hpp"
 
 namespace vsaopt::model {
 
@@ -38,15 +38,6 @@ struct MaccepaParams {
   double lever = 0.0;            ///< B [m]
   double pin_distance = 0.0;     ///< C [m], C > B
   double drum_radius = 0.0;      ///< r [m]
-};
-
-/// A measured spring: torque over deflection, interpolated (SpringKind::table).
-struct SpringTable {
-  MonotoneCubic curve;  ///< τ_J(φ) [N m] over φ [rad]
-  /// Beyond the table's ends: false (`extrapolation: error`) makes the table's range a deflection
-  /// limit every method keeps (the larger symmetric one inside it, DeflectionLimit::cap); true
-  /// continues along the end tangents.
-  bool extrapolate = false;
 };
 
 struct Range {
@@ -82,6 +73,7 @@ struct SpringParams {
   double sigma = 0.0;      ///< σ [rad] (qa_exponential): preset, or the initial command
   MaccepaParams maccepa;   ///< (maccepa)
   double pretension = 0.0;  ///< p [rad] (maccepa): preset, or the initial command
+  double setting = 0.0;     ///< (table with settings) the stiffness variable's preset
   /// (table) shared, immutable: copies of a problem do not copy the measured curve.
   std::shared_ptr<const SpringTable> table;
   FrictionParams friction;
@@ -99,7 +91,7 @@ struct SpringParams {
       case SpringKind::maccepa:
         return pretension;
       case SpringKind::table:
-        return 0.0;
+        return setting;
     }
     return 0.0;
   }
