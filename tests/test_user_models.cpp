@@ -17,6 +17,7 @@
 #include "vsaopt/model/spring.hpp"
 #include "vsaopt/sim/simulate.hpp"
 #include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sto/sensitivity.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 
 namespace vsaopt {
@@ -547,6 +548,66 @@ TEST(TableSpring, SettingsSampledFromTheQaSpringConvergeToItBetweenSettings) {
   EXPECT_LT(e9, e5 / 6.0) << e5 << " -> " << e9;
   EXPECT_GT(coarse.table->least_stiffness().slope, 0.0);
   EXPECT_GT(fine.table->least_stiffness().slope, 0.0);
+}
+
+}  // namespace
+}  // namespace vsaopt
+
+namespace vsaopt {
+namespace {
+
+TEST(LinkLoad, AStartHeldUnderGravityIsWhereEveryMethodStarts) {
+  // Case A's joint hanging under m g l = 30 N m, held at rest at q = 0.6 rad: the switching-time
+  // search's own value (its sensitivities' integration) must equal a plain simulation of its
+  // command from that start, and collocation must find the same optimum.
+  ocp::Problem p = case_a();
+  p.joint.link.gravity_torque = 30.0;
+  p.joint.initial_position = 0.6;
+  const ocp::Solution sto = sto::solve_switching_time(p);
+  ASSERT_TRUE(ocp::answered(sto.status)) << sto.message;
+  const model::JointModel m = p.model();
+  ASSERT_EQ(sto.rest_until, 0.0);  // the search's evaluation below knows no rest
+  const auto e = sto::evaluate_switching(m, sto.switch_times, sto.first_level, -1.0, 1.0,
+                                         sto.final_time, p.simulation, false, nullptr, p.objective);
+  ASSERT_TRUE(e.ok) << e.message;
+  const ocp::Solution simulated =
+      ocp::evaluate(p, m,
+                    sim::bang_bang(sto.switch_times, sto.first_level, -1.0, 1.0, sto.final_time,
+                                   std::nullopt, sto.rest_until));
+  // Both integrate the same command at the default 1e-11 tolerance.
+  EXPECT_NEAR(e.q_dot, simulated.objective, 1e-8 * std::abs(simulated.objective));
+  EXPECT_NEAR(sto.objective, simulated.objective, 1e-8 * std::abs(simulated.objective));
+  ocp::Problem by_collocation = p;
+  by_collocation.solver.method = ocp::SolverMethod::collocation;
+  const ocp::Solution direct = solve::solve(by_collocation);
+  ASSERT_TRUE(ocp::answered(direct.status)) << direct.message;
+  EXPECT_NEAR(direct.objective, sto.objective, 1e-4 * std::abs(sto.objective));
+  EXPECT_NE(sto.optimality.verdict, ocp::Verdict::inconsistent) << sto.optimality.note;
+}
+
+TEST(Hitting, ACommandThatStopsShortIsAMissAndALateOneIsNoHit) {
+  // u = 1 on case A's joint reaches 0.5 rad at t* ≈ 0.415 s.
+  ocp::Problem p = case_a();
+  p.objective.kind = ocp::ObjectiveKind::link_velocity_at;
+  p.objective.position = 0.5;
+  const model::JointModel m = p.model();
+  auto run = [&](double t_f) {
+    return ocp::evaluate(p, m, sim::bang_bang({}, sim::Level::upper, -1.0, 1.0, t_f));
+  };
+  const ocp::Solution reached = run(0.6);
+  ASSERT_EQ(reached.status, ocp::Status::converged) << reached.message;
+  const double t_hit = reached.hit_time;
+  EXPECT_GT(t_hit, 0.3);
+  EXPECT_LT(t_hit, 0.5);
+  // Ending 1 % before the hit: beyond the hold of kHitTimeTolerance, a miss.
+  const ocp::Solution short_of_it = run(0.99 * t_hit);
+  EXPECT_EQ(short_of_it.status, ocp::Status::infeasible) << short_of_it.message;
+  EXPECT_TRUE(std::isnan(short_of_it.objective));
+  // Ending a hundredth of the tolerance before it: the hold finds the hit, and says so.
+  const ocp::Solution just_short = run(t_hit * (1.0 - 1e-5));
+  EXPECT_EQ(just_short.status, ocp::Status::converged);
+  EXPECT_NEAR(just_short.hit_time, t_hit, 1e-9);
+  EXPECT_NE(just_short.message.find("after t_f"), std::string::npos) << just_short.message;
 }
 
 }  // namespace

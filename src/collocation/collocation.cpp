@@ -183,10 +183,6 @@ std::string collocation_unsupported_reason(const ocp::Problem& problem) {
 
 namespace {
 
-/// How close to t_f the simulated command must reach a hitting position: the discretization
-/// moves the instant by ~1e-5 of t_f on the default meshes; an earlier touch is a different hit.
-constexpr double kHitTimeTolerance = 1e-3;
-
 ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOptions& options,
                                 const StateBoundMargin& margin) {
   const auto start_clock = std::chrono::steady_clock::now();
@@ -344,7 +340,7 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
                        : fmt("; the command simulated: objective %.8g ", check.objective) +
                              std::string(ocp::objective_unit(problem.objective.kind));
         if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at &&
-            !(std::abs(check.hit_time - sol.final_time) <= kHitTimeTolerance * sol.final_time))
+            !(std::abs(check.hit_time - sol.final_time) <= ocp::kHitTimeTolerance * sol.final_time))
           message += fmt(", reaching the position at %.6g s", check.hit_time);
         if (sol.range_excess > ocp::kRangeTolerance)
           message += fmt(", q leaves the joint range by %.3g rad between collocation points",
@@ -381,11 +377,6 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
 /// from one round to the next, so one or two rounds suffice (docs/theory.md §12).
 constexpr int kBackOffs = 4;
 
-/// Whether a simulated hit comes where the NLP put it, at t_f (relative to t_f).
-bool hits_at_final_time(const ocp::Solution& s) {
-  return std::abs(s.hit_time - s.final_time) <= kHitTimeTolerance * s.final_time;
-}
-
 }  // namespace
 
 ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOptions& options) {
@@ -394,33 +385,49 @@ ocp::Solution solve_collocation(const ocp::Problem& problem, const CollocationOp
   StateBoundMargin margin;
   ocp::Solution sol = solve_with_margin(problem, shared, margin);
   const std::optional<double>& velocity_limit = problem.joint.motor.velocity_limit;
+  const bool hitting = problem.objective.kind == ocp::ObjectiveKind::link_velocity_at;
+  auto range_kept = [&] { return !(sol.range_excess > ocp::kRangeTolerance); };
+  auto velocity_kept = [&] {
+    return !(velocity_limit &&
+             sol.motor_velocity_excess > ocp::kMotorVelocityTolerance * *velocity_limit);
+  };
+  // Early: the simulated command touches the position before t_f (a miss, NaN, is not early).
+  auto hits_early = [&] {
+    return hitting && sol.hit_time < sol.final_time * (1.0 - ocp::kHitTimeTolerance);
+  };
   double time = sol.solve_time_s;
   int iterations = sol.iterations;
-  for (int round = 0; round < kBackOffs && options.resimulate && ocp::answered(sol.status);
+  for (int round = 0; round < kBackOffs && options.resimulate && ocp::answered(sol.status) &&
+                      !shared.run.deadline.passed();
        ++round) {
-    const bool range_kept = !(sol.range_excess > ocp::kRangeTolerance);
-    const bool hit_kept =
-        problem.objective.kind != ocp::ObjectiveKind::link_velocity_at || hits_at_final_time(sol);
-    const bool velocity_kept =
-        !(velocity_limit &&
-          sol.motor_velocity_excess > ocp::kMotorVelocityTolerance * *velocity_limit);
-    if (range_kept && velocity_kept && hit_kept) break;
-    if (!hit_kept) {
-      // It touches the position earlier: keep the points before t_f further short of it.
+    if (range_kept() && velocity_kept() && !hits_early()) break;
+    if (hits_early()) {
+      // Keep the points before t_f further short of the position.
       const double reach = std::abs(problem.objective.position - problem.joint.initial_position);
       margin.hit = margin.hit > 0.0 ? 4.0 * margin.hit : 1e-4 * reach;
     }
-    if (!range_kept) margin.range += 1.5 * sol.range_excess;
-    if (!velocity_kept) margin.motor_velocity += 1.5 * sol.motor_velocity_excess;
+    if (!range_kept()) margin.range += 1.5 * sol.range_excess;
+    if (!velocity_kept()) margin.motor_velocity += 1.5 * sol.motor_velocity_excess;
     ocp::Solution next = solve_with_margin(problem, shared, margin);
     time += next.solve_time_s;
     iterations += next.iterations;
     if (!ocp::answered(next.status)) break;  // the previous answer stands, with its excess
     sol = std::move(next);
+    std::string narrowed;
+    if (margin.range > 0.0) narrowed += fmt(", q by %.3g rad", margin.range);
+    if (margin.motor_velocity > 0.0)
+      narrowed += fmt(", theta_dot by %.3g rad/s", margin.motor_velocity);
+    if (margin.hit > 0.0) narrowed += fmt(", %.3g rad short of the hit before t_f", margin.hit);
+    sol.message += "; the points' bounds narrowed" + narrowed + " to keep them between points";
+  }
+  // Still outside after the rounds: not an answer that keeps the problem's constraints.
+  if (ocp::answered(sol.status) && options.resimulate &&
+      (!range_kept() || !velocity_kept() || hits_early() ||
+       (hitting && std::isnan(sol.hit_time)))) {
+    sol.status = ocp::Status::infeasible;
     sol.message +=
-        fmt("; bounds at the points narrowed by %.3g rad (q", margin.range) +
-        fmt(", %.3g rad short of the hit before t_f)", margin.hit) +
-        fmt(" and %.3g rad/s (theta_dot) to keep them between points", margin.motor_velocity);
+        "; the simulated command still leaves the joint range, the motor velocity "
+        "limit or the hit's instant after the back-off";
   }
   sol.solve_time_s = time;
   sol.iterations = iterations;

@@ -136,8 +136,8 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
                 {"motor_velocity_limit", "rad/s"},
                 {"motor_velocity_excess", "rad/s"},
                 {"solve_time_s", "s"},
-                {"objective_adjoint", "rad/s"},
-                {"objective_simulated", "rad/s"},
+                {"objective_adjoint", std::string(ocp::objective_unit(kind))},
+                {"objective_simulated", std::string(ocp::objective_unit(kind))},
                 {"rest_until", "s"}};
   return j.dump(2) + "\n";
 }

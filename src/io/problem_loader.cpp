@@ -131,7 +131,8 @@ void read_maccepa_spring(MapReader& s, JointParams& joint, bool from_preset) {
   if (!(m.pin_distance > m.lever))
     s.fail(s.node()["pin_distance"], "pin_distance",
            "expected pin_distance C > lever B (the spring must stay between pin and lever)");
-  if (s.has("pretension") || !from_preset)
+  // A preset of another spring model has no pretension of its own to keep.
+  if (s.has("pretension") || !from_preset || s.has("model"))
     joint.spring.pretension = s.number("pretension", kAngle0);
 }
 
@@ -457,7 +458,12 @@ void read_objective(MapReader& top, ocp::Objective& objective) {
 /// `initial_state: rest` (q = 0) or `{q: angle}`: at rest in static equilibrium there.
 void read_initial_state(MapReader& top, JointParams& joint) {
   const YAML::Node n = top.get("initial_state");
-  if (n.IsScalar() && n.Scalar() == "rest") return;
+  if (n.IsScalar() && n.Scalar() == "rest") {
+    const auto& r = joint.link.range;
+    if (r && !(r->min < 0.0 && r->max > 0.0))
+      top.fail(n, "initial_state", "rest starts at q = 0, outside joint.link.range");
+    return;
+  }
   if (!n.IsMap())
     top.fail(n, "initial_state",
              "expected rest or {q: angle} (at rest in static equilibrium at q), got " +

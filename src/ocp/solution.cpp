@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+#include <vector>
 
 namespace vsaopt::ocp {
 
@@ -10,6 +12,29 @@ double Solution::speed_gain(const Problem& problem) const {
       std::max(std::abs(problem.motor_velocity.min), std::abs(problem.motor_velocity.max));
   return objective / v;
 }
+
+namespace {
+
+/// The located zeros of `watch` along the command (a simulation of its own, two samples), or
+/// nullopt with the failed run's status in `sol` if it fails.
+std::optional<std::vector<sim::Crossing>> zeros_of(const model::JointModel& model,
+                                                   const sim::ControlSchedule& control,
+                                                   sim::SimOptions options,
+                                                   sim::WatchFunction watch, Solution& sol,
+                                                   model::Vector* x_final = nullptr) {
+  options.watch = std::move(watch);
+  options.samples = 2;
+  const sim::SimResult probe = sim::simulate(model, model.initial_state(), control, options);
+  if (!probe.ok) {
+    sol.status = probe.timed_out ? Status::time_limit : Status::failed;
+    sol.message = probe.message;
+    return std::nullopt;
+  }
+  if (x_final) *x_final = probe.x_final;
+  return probe.watch_crossings;
+}
+
+}  // namespace
 
 Solution evaluate(const Problem& problem, const model::JointModel& model,
                   const sim::ControlSchedule& control) {
@@ -25,28 +50,27 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   std::optional<sim::Crossing> hit;
   if (hitting) {
     // The first instant q reaches the position: the hit, where the motion's value is taken.
-    sim::SimOptions find = options;
     const double target = problem.objective.position;
     const int iq = model.q_index();
-    find.watch = [target, iq](const model::Vector& x, const model::Vector&) {
+    auto reach = [target, iq](const model::Vector& x, const model::Vector&) {
       return x[iq] - target;
     };
-    find.samples = 2;
-    const sim::SimResult probe = sim::simulate(model, model.initial_state(), control, find);
-    if (!probe.ok) {
-      sol.status = probe.timed_out ? Status::time_limit : Status::failed;
-      sol.message = probe.message;
-      return sol;
-    }
-    if (!probe.watch_crossings.empty()) hit = probe.watch_crossings.front();
+    model::Vector x_end;
+    const auto zeros = zeros_of(model, control, options, reach, sol, &x_end);
+    if (!zeros) return sol;
+    if (!zeros->empty()) hit = zeros->front();
     if (!hit) {
       // Reached a hair after t_f (a direct method's discretization): the last input held on
-      // for up to a hundredth of the horizon finds it.
+      // for kHitTimeTolerance of t_f finds it. Later than that is a miss.
       const model::Vector u_end = control.at(control.final_time());
-      const double extra = 1e-2 * control.final_time();
+      sim::SimOptions find = options;
+      find.watch = reach;
+      find.samples = 2;
       const sim::SimResult on =
-          sim::simulate(model, probe.x_final,
-                        sim::ControlSchedule::piecewise_constant({0.0, extra}, {u_end}), find);
+          sim::simulate(model, x_end,
+                        sim::ControlSchedule::piecewise_constant(
+                            {0.0, kHitTimeTolerance * control.final_time()}, {u_end}),
+                        find);
       if (on.ok && !on.watch_crossings.empty()) {
         hit = on.watch_crossings.front();
         hit->t += control.final_time();
@@ -78,11 +102,15 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     if (hit) {
       sol.objective = terminal_value(problem.objective, model, hit->x);
       sol.hit_time = hit->t;
+      if (hit->t > control.final_time())
+        sol.message = "the link reaches the position " +
+                      std::to_string(hit->t - control.final_time()) +
+                      " s after t_f (the last input held; within the tolerance of a "
+                      "discretized answer)";
     } else {
       sol.status = Status::infeasible;
       sol.message = "the link never reaches the position " +
                     std::to_string(problem.objective.position) + " rad by t_f";
-      sol.objective = terminal_value(problem.objective, model, run.x_final);
     }
   } else {
     sol.objective = terminal_value(problem.objective, model, run.x_final);
@@ -105,6 +133,27 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     visit(control.breakpoints()[k], run.breakpoint_states[k]);
   for (int j = 0; j < run.trajectory.size(); ++j)
     visit(run.trajectory.t[static_cast<std::size_t>(j)], run.trajectory.x.row(j).transpose());
+  // The extremes of q (q̇ = 0) and θ̇ (θ̈ = 0) where a range or a velocity limit bounds them:
+  // between rows they can exceed every sampled value.
+  if (model.params().link.range) {
+    const int iv = model.q_dot_index();
+    const auto zeros = zeros_of(
+        model, control, options,
+        [iv](const model::Vector& x, const model::Vector&) { return x[iv]; }, sol);
+    if (!zeros) return sol;
+    for (const sim::Crossing& c : *zeros) visit(c.t, c.x);
+  }
+  if (model.has_state_bounds() && model.params().motor.velocity_limit) {
+    const int it = model.theta_dot_index();
+    auto accel = [&model, it](const model::Vector& x, const model::Vector& u) {
+      model::Vector xdot(x.size());
+      model.f(x, u, model.mode_at(x, u), xdot);
+      return xdot[it];
+    };
+    const auto zeros = zeros_of(model, control, options, accel, sol);
+    if (!zeros) return sol;
+    for (const sim::Crossing& c : *zeros) visit(c.t, c.x);
+  }
   sol.max_abs_deflection = max_phi;
   sol.deflection_excess = excess;
   auto note = [&](const std::string& what) {

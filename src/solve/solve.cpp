@@ -50,6 +50,7 @@ bool usable_direct(const ocp::Solution& s) {
 /// maximum principle violated (a boundary arc riding the limit, an interior command of a
 /// torque-limited PD motor). The better command, simulated, is returned, and says so.
 ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOptions& o) {
+  const std::string unit = " " + std::string(ocp::objective_unit(problem.objective.kind));
   ocp::Solution bang = sto::solve_switching_time(problem, o);
   const bool doubtful =
       !ocp::answered(bang.status) || bang.optimality.verdict == ocp::Verdict::inconsistent;
@@ -74,11 +75,11 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
       (!ocp::answered(bang.status) || direct.objective_simulated > bang.objective)) {
     const std::string why =
         ocp::answered(bang.status)
-            ? fmt("collocation's command beats the best bang-bang command (%.9g rad/s)",
-                  bang.objective)
+            ? fmt("collocation's command beats the best bang-bang command (%.9g", bang.objective) +
+                  unit + ")"
             : "no bang-bang command keeps the limit (" + bang.message + "); collocation's does";
-    direct.message = "auto: " + why + "; q_dot(t_f) is its simulated value" +
-                     fmt(" (the NLP's own %.9g rad/s); ", direct.objective) + direct.message;
+    direct.message = "auto: " + why + "; the objective is its simulated value" +
+                     fmt(" (the NLP's own %.9g", direct.objective) + unit + "); " + direct.message;
     direct.objective = direct.objective_simulated;
     direct.optimality.collocation_value = direct.objective_simulated;
     direct.optimality.collocation_excess = direct.deflection_excess;
@@ -92,7 +93,7 @@ ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOpt
   }
   const std::string tried =
       usable_direct(direct)
-          ? fmt("collocation reached %.9g rad/s (simulated)", direct.objective_simulated)
+          ? fmt("collocation reached %.9g", direct.objective_simulated) + unit + " (simulated)"
           : "collocation found no usable command (" + std::string(ocp::to_string(direct.status)) +
                 (std::isfinite(direct.deflection_excess)
                      ? fmt(", deflection excess %.3g rad", direct.deflection_excess)

@@ -180,6 +180,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
        (extend_first_arc(model, *first_arc, b[1]) && b[1] <= first_arc->grid.t.back()));
 
   Vector z = Vector::Zero(n * (count + 1));
+  z.head(n) = model.initial_state();  // the sensitivities start at 0, the state at rest
   Vector xdot_before(n), xdot_after(n), final_rate = Vector::Zero(n);
   // ∂φ/∂τ_j at a point: (e_θ − e_q)ᵀ S_j, plus, where the point is the switch τ_own itself, the
   // derivative of φ along the arc that the later switch extends (phi_rate).

@@ -267,6 +267,8 @@ std::optional<Start> linearized_pmp_start(const ocp::Problem& problem,
   const Vector x0 = model.initial_state();
   Matrix a(model.state_dim(), model.state_dim()), b(model.state_dim(), model.input_dim());
   model.jacobians(x0, u0, model.mode_at(x0, u0), a, b);
+  // λ(t_f) = e_q̇ also for a throw: a start, not an answer (∇J of a throw is unknown before
+  // its release, and is mostly along q̇).
   Vector c = Vector::Zero(model.state_dim());
   c[model.q_dot_index()] = 1.0;
   if (!a.allFinite() || !b.allFinite() || !(end > 0.0)) return std::nullopt;

@@ -70,6 +70,10 @@ inline constexpr double kRangeTolerance = 1e-6;
 /// How far a returned motion may exceed the motor velocity limit, relative to the limit:
 /// 1e-4 (issue 15's bound), below a motor driver's velocity resolution.
 inline constexpr double kMotorVelocityTolerance = 1e-4;
+/// How close to t_f a command must reach a hitting position, relative to t_f: a direct method's
+/// discretization moves the instant by ~1e-5 of t_f; a touch earlier or a reach later than this
+/// is a different hit, or a miss.
+inline constexpr double kHitTimeTolerance = 1e-3;
 
 /// Simulates `control` on the problem and summarises it: q̇(t_f), max |φ| (located exactly at
 /// the zeros of φ̇ and at every breakpoint, not only on the output grid) and the deflection

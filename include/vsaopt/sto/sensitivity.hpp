@@ -81,7 +81,8 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
 /// ∂q̇(t_f)/∂τ_j = λ(τ_j)ᵀ (f(x(τ_j), u_j⁻) − f(x(τ_j), u_j⁺)), with λ integrated backwards from
 /// λ(t_f) = e_q̇ along the stored trajectory with the model's own Jacobian
 /// (pmp::costates_along, `samples_per_arc` Magnus steps per arc). Slower and only second-order
-/// accurate in the step; kept as the independent check of the sensitivities.
+/// accurate in the step; kept as the independent check of the sensitivities (of q̇(t_f) only:
+/// the objective of the paper, which the tests check it on).
 Vector costate_gradient(const model::JointModel& model, const std::vector<double>& tau,
                         sim::Level first, double u_min, double u_max, double t_f,
                         const sim::SimOptions& options, int samples_per_arc = 2000);
