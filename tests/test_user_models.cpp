@@ -317,7 +317,6 @@ TEST(JointRange, AThrowThatLeavesTheRangeGetsADifferentFeasibleAnswer) {
 
 TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
   ocp::Problem p = measured_sea();
-  p.solver.max_time = 60;
   const ocp::Solution free = solve::solve(p);
   ASSERT_TRUE(ocp::answered(free.status)) << free.message;
   const model::JointModel free_model = p.model();
