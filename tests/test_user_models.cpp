@@ -515,21 +515,6 @@ TEST(TableSpring, SettingsSampledFromTheQaSpringConvergeToItBetweenSettings) {
   // third order), and every blend stays increasing in φ.
   const model::SpringParams qa = model::qa_joint_preset().spring;
   const double deg = 0.017453292519943295;
-  auto table_with = [&](int count) {
-    std::vector<double> settings, phi;
-    std::vector<model::MonotoneCubic> curves;
-    for (int j = 0; j < count; ++j) settings.push_back((3.0 + 12.0 * j / (count - 1)) * deg);
-    for (int i = 0; i <= 20; ++i) phi.push_back(-0.3 + 0.03 * i);
-    for (double s : settings) {
-      std::vector<double> tau;
-      for (double p : phi) tau.push_back(model::spring_torque(qa, p, s).tau);
-      curves.emplace_back(phi, tau);
-    }
-    model::SpringParams t;
-    t.kind = model::SpringKind::table;
-    t.table = std::make_shared<model::SpringTable>(settings, curves, true);
-    return t;
-  };
   auto worst_error = [&](const model::SpringParams& t) {
     double worst = 0.0;
     for (double s = 3.0; s <= 15.0; s += 0.1)
@@ -541,7 +526,8 @@ TEST(TableSpring, SettingsSampledFromTheQaSpringConvergeToItBetweenSettings) {
       }
     return worst;
   };
-  const model::SpringParams coarse = table_with(5), fine = table_with(9);
+  const model::SpringParams coarse = testing::qa_sampled_at_settings(5),
+                            fine = testing::qa_sampled_at_settings(9);
   const double e5 = worst_error(coarse), e9 = worst_error(fine);
   EXPECT_LT(e5, 0.1) << e5;  // 3° apart: c Δσ = 0.79 in the exponent of e^{−cσ}
   EXPECT_LT(e9, e5 / 6.0) << e5 << " -> " << e9;

@@ -109,22 +109,23 @@ TableSample SpringTable::at(double phi, double s) const {
   return out;
 }
 
+double SpringTable::blended_potential(const double (&weights)[4], int first, int count,
+                                      double phi) const {
+  double v = 0.0;
+  for (int j = 0; j < count; ++j)
+    if (weights[j] != 0.0)
+      v += weights[j] * curves_[static_cast<std::size_t>(first + j)].integral(0.0, phi);
+  return v;
+}
+
 double SpringTable::potential(double phi, double s) const {
   const Weights w = weights(s);
-  double v = 0.0;
-  for (int j = 0; j < w.count; ++j)
-    if (w.a[j] != 0.0)
-      v += w.a[j] * curves_[static_cast<std::size_t>(w.first + j)].integral(0.0, phi);
-  return v;
+  return blended_potential(w.a, w.first, w.count, phi);
 }
 
 double SpringTable::potential_rate(double phi, double s) const {
   const Weights w = weights(s);
-  double v = 0.0;
-  for (int j = 0; j < w.count; ++j)
-    if (w.da[j] != 0.0)
-      v += w.da[j] * curves_[static_cast<std::size_t>(w.first + j)].integral(0.0, phi);
-  return v;
+  return blended_potential(w.da, w.first, w.count, phi);
 }
 
 SpringTable::Dip SpringTable::least_stiffness() const {

@@ -65,7 +65,7 @@ class GridScan {
   }
 
   /// The objective J at sample k: q̇ for the paper's objective, the throw's distance (issue 15).
-  double q_dot(const Matrix& x, int k) const {
+  double objective(const Matrix& x, int k) const {
     if (p_.objective.kind == ocp::ObjectiveKind::link_velocity) return x(k, m_.q_dot_index());
     return ocp::terminal_value(p_.objective, m_, x.row(k).transpose());
   }
@@ -197,7 +197,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
     for (int k = 0; k <= n; ++k)
       run1[static_cast<std::size_t>(k)] = std::max(k ? run1[k - 1] : -1e300, g.excess(a1, k));
     for (int k = g.first_end(); k <= n; ++k)
-      best[0].consider(first, {}, k * g.h(), g.q_dot(a1, k), run1[static_cast<std::size_t>(k)]);
+      best[0].consider(first, {}, k * g.h(), g.objective(a1, k), run1[static_cast<std::size_t>(k)]);
     for (int i = 1; i < n && !deadline.passed(); ++i) {
       if (progress) {
         ocp::Progress p;
@@ -215,7 +215,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         run = std::max(run, g.excess(a2, k));
         run2[static_cast<std::size_t>(k)] = run;
         if (i + k >= g.first_end())
-          best[1].consider(first, {i * g.h()}, (i + k) * g.h(), g.q_dot(a2, k), run);
+          best[1].consider(first, {i * g.h()}, (i + k) * g.h(), g.objective(a2, k), run);
       }
       if (i % step != 0) continue;
       for (int j = i + step; j < n && !deadline.passed(); j += step) {
@@ -226,7 +226,8 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
         for (int k = 1; k <= n - j; ++k) {
           run3 = std::max(run3, g.excess(a3, k));
           if (j + k >= g.first_end())
-            best[2].consider(first, {i * g.h(), j * g.h()}, (j + k) * g.h(), g.q_dot(a3, k), run3);
+            best[2].consider(first, {i * g.h(), j * g.h()}, (j + k) * g.h(), g.objective(a3, k),
+                             run3);
         }
       }
     }

@@ -29,13 +29,14 @@ inline std::shared_ptr<const model::SpringTable> measured_table(bool extrapolate
       extrapolate);
 }
 
-/// A measured adjustable spring: the QA spring (36) sampled at 21 deflections on each of five
-/// settings of σ from 3° to 15°.
-inline model::SpringParams qa_sampled_settings() {
+/// A measured adjustable spring: the QA spring (36) sampled at 21 deflections on each of `count`
+/// settings of σ spread evenly over 3° … 15° (no preset, no adjustable range).
+inline model::SpringParams qa_sampled_at_settings(int count) {
   const model::SpringParams qa = model::qa_joint_preset().spring;
   std::vector<double> settings, phi;
   std::vector<model::MonotoneCubic> curves;
-  for (int j = 0; j < 5; ++j) settings.push_back((3.0 + 3.0 * j) * 0.017453292519943295);
+  for (int j = 0; j < count; ++j)
+    settings.push_back((3.0 + 12.0 * j / (count - 1)) * 0.017453292519943295);
   for (int i = 0; i <= 20; ++i) phi.push_back(-0.3 + 0.03 * i);
   for (double s : settings) {
     std::vector<double> tau;
@@ -45,6 +46,13 @@ inline model::SpringParams qa_sampled_settings() {
   model::SpringParams out;
   out.kind = model::SpringKind::table;
   out.table = std::make_shared<model::SpringTable>(settings, curves, true);
+  return out;
+}
+
+/// Five settings 3° apart, preset 8°, σ adjustable over all of them.
+inline model::SpringParams qa_sampled_settings() {
+  model::SpringParams out = qa_sampled_at_settings(5);
+  const std::vector<double>& settings = out.table->settings();
   // Between settings: a central difference across one (where ∂²τ/∂σ² jumps) would be O(h) off.
   out.setting = 8.0 * 0.017453292519943295;
   out.adjustable = model::Range{settings.front(), settings.back()};

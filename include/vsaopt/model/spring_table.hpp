@@ -59,6 +59,8 @@ class SpringTable {
     double a[4] = {0, 0, 0, 0}, da[4] = {0, 0, 0, 0};
   };
   Weights weights(double s) const;
+  /// Σ_j weights[j] V_j(φ) over the curves first..first+count−1 (V with a or ∂V/∂s with a').
+  double blended_potential(const double (&weights)[4], int first, int count, double phi) const;
 
   std::vector<double> settings_;
   std::vector<MonotoneCubic> curves_;
