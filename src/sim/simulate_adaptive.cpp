@@ -69,7 +69,8 @@ int roots(double t, N_Vector y, double* g, void* data) {
   if (cb.n_events > 0) cb.model->events(x, cb.u, cb.mode, Map(g, cb.n_events));
   if (cb.options->watch) {
     cb.x = x;
-    g[cb.n_events] = cb.options->watch(cb.x, cb.u);
+    for (int i = 0; i < cb.options->watch_count(); ++i)
+      g[cb.n_events + i] = cb.options->watch_value(i, cb.x, cb.u);
   }
   return 0;
 }
@@ -129,7 +130,7 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
   cb.n_events = model.event_count();
   cb.fu.resize(n, m);
   cb.x.resize(n);
-  const int n_roots = cb.n_events + (options.watch ? 1 : 0);
+  const int n_roots = cb.n_events + options.watch_count();
 
   auto fail = [&](const std::string& why) {
     result.ok = false;
@@ -246,7 +247,7 @@ SimResult simulate_adaptive(const model::Dynamics& model, const Vector& x0,
             result.events.push_back(std::move(c));
             branch_changed = true;
           } else {
-            c.index = 0;
+            c.index = i - cb.n_events;
             result.watch_crossings.push_back(std::move(c));
           }
         }

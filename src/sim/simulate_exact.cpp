@@ -18,38 +18,46 @@ double spectral_radius(const Matrix& a) {
   return eig.size() ? eig.cwiseAbs().maxCoeff() : 0.0;
 }
 
-/// Finds the zeros of the watch function on one arc: bracket on a grid that resolves the
+/// Finds the zeros of the watch functions on one arc: bracket on a grid that resolves the
 /// fastest mode (a quarter radian of its phase per cell, stepped with one exponential for the
 /// whole arc), then refine each sign change with TOMS 748 to full double precision in time.
+/// Zeros in one cell are reported in the order of time.
 void locate_watch_zeros(ExactPropagator& prop, const SimOptions& options, double radius, double t0,
                         double h, const Vector& x_start, const Vector& u0, const Vector& rate,
                         std::vector<Crossing>& out) {
   const int cells = std::clamp(static_cast<int>(std::ceil(h * radius / 0.25)), 8, 20000);
+  const int count = options.watch_count();
   const double dt = h / cells;
   const Matrix step = prop.step_matrix(u0, rate, dt);
   Vector x(x_start.size());
-  auto w_exact = [&](double tau) {
-    prop.propagate(x_start, u0, rate, tau, x);
-    return options.watch(x, u0 + tau * rate);
-  };
   Vector xa = x_start, xb(x_start.size());
-  double wa = options.watch(xa, u0);
+  Vector wa(count), wb(count);
+  for (int w = 0; w < count; ++w) wa[w] = options.watch_value(w, xa, u0);
   for (int i = 1; i <= cells; ++i) {
     const double a = dt * (i - 1), b = i == cells ? h : dt * i;
     prop.advance(step, xa, a, xb);
-    const double wb = options.watch(xb, u0 + b * rate);
-    if ((wa < 0.0 && wb > 0.0) || (wa > 0.0 && wb < 0.0)) {
+    const std::size_t first_new = out.size();
+    for (int w = 0; w < count; ++w) {
+      wb[w] = options.watch_value(w, xb, u0 + b * rate);
+      if (!((wa[w] < 0.0 && wb[w] > 0.0) || (wa[w] > 0.0 && wb[w] < 0.0))) continue;
+      auto w_exact = [&](double tau) {
+        prop.propagate(x_start, u0, rate, tau, x);
+        return options.watch_value(w, x, u0 + tau * rate);
+      };
       boost::uintmax_t iterations = 100;
       const auto [lo, hi] = boost::math::tools::toms748_solve(
-          w_exact, a, b, wa, wb, boost::math::tools::eps_tolerance<double>(52), iterations);
+          w_exact, a, b, wa[w], wb[w], boost::math::tools::eps_tolerance<double>(52), iterations);
       const double tau = 0.5 * (lo + hi);
       Crossing c;
       c.t = t0 + tau;
-      c.direction = wb > 0.0 ? 1 : -1;
+      c.index = w;
+      c.direction = wb[w] > 0.0 ? 1 : -1;
       c.x.resize(x_start.size());
       prop.propagate(x_start, u0, rate, tau, c.x);
       out.push_back(std::move(c));
     }
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first_new), out.end(),
+              [](const Crossing& l, const Crossing& r) { return l.t < r.t; });
     xa = xb;
     wa = wb;
   }

@@ -97,7 +97,7 @@ struct Switches {
       : model(m),
         options(o),
         n_events(m.event_count()),
-        values(n_events + (o.watch ? 1 : 0)),
+        values(n_events + o.watch_count()),
         x(m.state_dim()) {}
   int count() const { return static_cast<int>(values.size()); }
   double value(int i, const State& xs, const Vector& u, const model::Mode& mode) {
@@ -106,12 +106,13 @@ struct Switches {
       model.events(x, u, mode, values.head(n_events));
       return values[i];
     }
-    return options.watch(x, u);
+    return options.watch_value(i - n_events, x, u);
   }
   void evaluate(const State& xs, const Vector& u, const model::Mode& mode) {
     x = ConstMap(xs.data(), static_cast<Eigen::Index>(xs.size()));
     if (n_events > 0) model.events(x, u, mode, values.head(n_events));
-    if (options.watch) values[n_events] = options.watch(x, u);
+    for (int w = 0; w < options.watch_count(); ++w)
+      values[n_events + w] = options.watch_value(w, x, u);
   }
 };
 
@@ -232,14 +233,21 @@ SimResult simulate_runge_kutta(const model::Dynamics& model, const Vector& x0,
           kink = i;
         }
       }
-      if (options.watch && crossed(before[n_switch - 1], after[n_switch - 1])) {
-        const double s = after[n_switch - 1] == 0.0 ? t_new : locate(n_switch - 1);
+      // The watch functions' zeros up to the kink, in the order of time (several can fall in
+      // one step).
+      const std::size_t first_new = result.watch_crossings.size();
+      for (int w = 0; w < options.watch_count(); ++w) {
+        const int i = watch.n_events + w;
+        if (!crossed(before[i], after[i])) continue;
+        const double s = after[i] == 0.0 ? t_new : locate(i);
         if (s <= t_kink) {
           interpolate(s, x_at);
-          result.watch_crossings.push_back(
-              {s, 0, after[n_switch - 1] > before[n_switch - 1] ? 1 : -1, as_vector(x_at)});
+          result.watch_crossings.push_back({s, w, after[i] > before[i] ? 1 : -1, as_vector(x_at)});
         }
       }
+      std::sort(result.watch_crossings.begin() + static_cast<std::ptrdiff_t>(first_new),
+                result.watch_crossings.end(),
+                [](const Crossing& a, const Crossing& b) { return a.t < b.t; });
       // Samples up to the kink; one exactly on t1 belongs to the next segment, as in CVODES'.
       for (; j < last && grid[static_cast<std::size_t>(j)] <= t_kink &&
              grid[static_cast<std::size_t>(j)] < t1;

@@ -52,8 +52,18 @@ struct SimOptions {
   /// The leading states under error control; 0 = all. Forward sensitivities appended to a state
   /// ride on the state's steps without steering them (CVODES' partial error control).
   int error_controlled_states = 0;
-  WatchFunction watch;    ///< optional
+  WatchFunction watch;  ///< optional; its zeros are reported with Crossing::index 0
+  /// More watch functions (with `watch` set), reported with index 1, 2, …: kept apart where a
+  /// product of them would hide two zeros that fall in one step (both signs change, the
+  /// product's does not).
+  std::vector<WatchFunction> more_watches;
   Quadrature quadrature;  ///< optional
+  /// How many watch functions there are.
+  int watch_count() const { return watch ? 1 + static_cast<int>(more_watches.size()) : 0; }
+  /// Watch function i (0 = `watch`) at (x, u).
+  double watch_value(int i, const Vector& x, const Vector& u) const {
+    return i == 0 ? watch(x, u) : more_watches[static_cast<std::size_t>(i) - 1](x, u);
+  }
   /// The run stops (ok = false, timed_out) once this passes: the solve's budget (issue 20).
   Deadline deadline;
 };
@@ -61,7 +71,7 @@ struct SimOptions {
 /// A located zero of an event or watch function.
 struct Crossing {
   double t = 0.0;
-  int index = 0;      ///< event index (model events) or 0 (watch function)
+  int index = 0;      ///< event index (model events) or watch index (SimOptions::watch_value)
   int direction = 0;  ///< +1 rising, −1 falling
   Vector x;
 };
