@@ -47,13 +47,19 @@ target_link_libraries(test_properties PRIVATE rapidcheck)
 vsaopt_test(test_certificate)
 vsaopt_test(test_budgets)
 vsaopt_test(test_crosscheck)
-# Issue 13's randomized set: the discovered test runs its first 40 cases, this the other 160 of
-# the 200. CI's release stage runs both; the sanitizer preset leaves both out (ASan is ~20x
-# slower, and the code is the same).
-add_test(NAME crosscheck_full COMMAND test_crosscheck)
-set_tests_properties(crosscheck_full PROPERTIES
-                     ENVIRONMENT "VSAOPT_CROSSCHECK_COUNT=200;VSAOPT_CROSSCHECK_FIRST=40"
-                     LABELS crosscheck_full TIMEOUT 3000)
+# Issue 13's randomized set: the discovered test runs its first 40 cases, the four
+# crosscheck_full shards the other 160 of the 200 (40 each: one case runs on one core, so ctest's
+# two jobs halve the stage's wall time). CI's release stage runs them all; the sanitizer preset
+# leaves them out (ASan is ~20x slower, and the code is the same).
+foreach(shard RANGE 1 4)
+  math(EXPR first "40 * ${shard}")
+  math(EXPR last "40 * ${shard} + 40")
+  add_test(NAME crosscheck_full_${shard} COMMAND test_crosscheck)
+  set_tests_properties(crosscheck_full_${shard} PROPERTIES
+                       ENVIRONMENT
+                       "VSAOPT_CROSSCHECK_COUNT=200;VSAOPT_CROSSCHECK_FIRST=${first};VSAOPT_CROSSCHECK_LAST=${last}"
+                       LABELS crosscheck_full TIMEOUT 1500)
+endforeach()
 vsaopt_test(test_bad_inputs)
 add_dependencies(test_bad_inputs vsaopt_cli)
 vsaopt_test(test_cli)

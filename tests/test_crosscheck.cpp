@@ -161,16 +161,19 @@ int env_int(const char* name, int fallback) {
 }
 
 TEST(CrossCheck, GlobalPhaseBeatsBruteForceAndCollocationOnRandomProblems) {
-  // Cases FIRST … COUNT − 1 of one seeded sequence: the release suite runs 0 … 39, ctest's
-  // crosscheck_full 40 … 199, so the two together are the 200 without running any twice.
-  const std::vector<Case> cases = random_cases(env_int("VSAOPT_CROSSCHECK_COUNT", 40), 20261216);
+  // Cases FIRST … LAST − 1 of one seeded sequence of COUNT: the release suite runs 0 … 39, ctest's
+  // four crosscheck_full shards 40 … 199, so together they are the 200 without running any twice
+  // (in shards so that ctest's two jobs share them: one case uses one core).
+  const int count = env_int("VSAOPT_CROSSCHECK_COUNT", 40);
+  const std::vector<Case> cases = random_cases(count, 20261216);
   const int first = env_int("VSAOPT_CROSSCHECK_FIRST", 0);
+  const int last = std::min(env_int("VSAOPT_CROSSCHECK_LAST", count), count);
   std::map<std::string, int> winners;
   int direct_compared = 0, suboptimal = 0, solved = 0, unfinished = 0;
   double brute_s = 0.0, sto_s = 0.0, auto_s = 0.0, collocation_s = 0.0;
   const char* only = std::getenv("VSAOPT_CROSSCHECK_ONLY");  // one case, by index, to debug
   for (std::size_t index = 0; index < cases.size(); ++index) {
-    if (static_cast<int>(index) < first) continue;
+    if (static_cast<int>(index) < first || static_cast<int>(index) >= last) continue;
     if (only && std::atoi(only) != static_cast<int>(index)) continue;
     const Case& c = cases[index];
     const ocp::Problem& p = c.problem;
