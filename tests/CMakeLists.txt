@@ -21,6 +21,7 @@ endfunction()
 
 vsaopt_test(test_joint_model)
 vsaopt_test(test_user_models)
+vsaopt_test(test_hitting)
 vsaopt_test(test_simulation)
 vsaopt_test(test_energy_balance)
 vsaopt_test(test_units)

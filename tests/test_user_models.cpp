@@ -292,12 +292,7 @@ TEST(JointRange, AThrowThatLeavesTheRangeGetsADifferentFeasibleAnswer) {
   ASSERT_GT(
       max_over_rows(unconstrained.trajectory, [&](const Vector& x) { return m.range_excess(x); }),
       0.3);  // the free optimum swings q to −0.79 rad
-  std::string why;
-  EXPECT_EQ(solve::resolve_method(p, why), ocp::SolverMethod::collocation);
-  p.solver.method = ocp::SolverMethod::switching_time;
-  EXPECT_FALSE(solve::resolve_method(p, why).has_value());
-  EXPECT_NE(why.find("joint range"), std::string::npos) << why;
-  p.solver.method = ocp::SolverMethod::automatic;
+  p.solver.method = ocp::SolverMethod::collocation;
   const ocp::Solution s = solve::solve(p);
   ASSERT_TRUE(ocp::answered(s.status)) << s.message;
   EXPECT_LT(s.objective, unconstrained.objective - 1.0);
@@ -313,6 +308,37 @@ TEST(JointRange, AThrowThatLeavesTheRangeGetsADifferentFeasibleAnswer) {
   ASSERT_TRUE(ocp::answered(finer.status)) << finer.message;
   EXPECT_NEAR(finer.objective, s.objective, 2e-3 * s.objective);
   EXPECT_EQ(s.optimality.verdict, ocp::Verdict::local_only) << s.optimality.note;
+}
+
+TEST(JointRange, SwitchingTimesKeepItAndMatchCollocation) {
+  // Case A within ±0.3 rad: the switching-time search keeps every arc's extremes of q inside
+  // (q's extrema watched, their gradients exact). At four switches it reaches collocation's
+  // command (the same four switches to 1 ms) and beats it by its discretization error.
+  ocp::Problem p = case_a();
+  p.joint.link.range = model::Range{-0.3, 0.3};
+  const model::JointModel m = p.model();
+  ocp::Problem by_collocation = p;
+  by_collocation.solver.method = ocp::SolverMethod::collocation;
+  const ocp::Solution direct = solve::solve(by_collocation);
+  ASSERT_TRUE(ocp::answered(direct.status)) << direct.message;
+  sto::StoOptions o;
+  o.switches = 4;
+  const ocp::Solution s = sto::solve_switching_time(p, o);
+  ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
+  EXPECT_LE(s.range_excess, ocp::kRangeTolerance);
+  EXPECT_GE(s.objective, direct.objective_simulated - 1e-9);
+  EXPECT_NEAR(s.objective, direct.objective_simulated, 1e-3 * s.objective);
+  ASSERT_EQ(s.switch_times.size(), direct.switch_times.size());
+  for (std::size_t k = 0; k < s.switch_times.size(); ++k)
+    EXPECT_NEAR(s.switch_times[k], direct.switch_times[k], 1e-3);
+  // The range is active: without it the optimum is faster.
+  const ocp::Solution free = solve::solve(case_a());
+  EXPECT_GT(free.objective, s.objective + 1.0);
+  // `auto` runs both (the certificate does not check the contacts) and returns the better.
+  const ocp::Solution chosen = solve::solve(p);
+  ASSERT_TRUE(ocp::answered(chosen.status)) << chosen.message;
+  EXPECT_GE(chosen.objective, direct.objective_simulated - 1e-9);
+  EXPECT_LE(chosen.range_excess, ocp::kRangeTolerance);
 }
 
 TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
@@ -445,8 +471,7 @@ TEST(Hitting, CollocationReachesThePositionExactlyAtTfAndNotBefore) {
   p.objective.kind = ocp::ObjectiveKind::link_velocity_at;
   p.objective.position = 0.5;
   p.final_time_range = model::Range{0.1, 1.2};
-  std::string why;
-  EXPECT_EQ(solve::resolve_method(p, why), ocp::SolverMethod::collocation);
+  p.solver.method = ocp::SolverMethod::collocation;
   const ocp::Solution s = solve::solve(p);
   ASSERT_TRUE(ocp::answered(s.status)) << s.message;
   const model::JointModel m = p.model();

@@ -55,6 +55,22 @@ double approach_sign(const Objective& objective, const model::JointModel& model)
   return objective.position >= model.initial_state()[model.q_index()] ? 1.0 : -1.0;
 }
 
+double hit_margin(const Objective& objective, const model::JointModel& model,
+                  const model::Vector& x) {
+  return approach_sign(objective, model) * (x[model.q_index()] - objective.position);
+}
+
+model::Vector end_gradient(const Objective& objective, const model::JointModel& model,
+                           const model::Vector& x, const model::Vector& x_dot) {
+  model::Vector g;
+  terminal_value(objective, model, x, &g);
+  if (!ends_at_hit(objective)) return g;
+  // ∇J = s e_q̇, ∇a = s e_q: ∇Jᵀẋ / ∇aᵀẋ = q̈ / q̇ (the hit is a crossing, q̇ ≠ 0 toward it).
+  const int iq = model.q_index(), iv = model.q_dot_index();
+  g[iq] = -approach_sign(objective, model) * x_dot[iv] / x_dot[iq];
+  return g;
+}
+
 double terminal_value(const Objective& objective, const model::JointModel& model,
                       const model::Vector& x, model::Vector* gradient) {
   const int iq = model.q_index(), iv = model.q_dot_index();

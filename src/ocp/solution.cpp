@@ -102,7 +102,9 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     if (hit) {
       sol.objective = terminal_value(problem.objective, model, hit->x);
       sol.hit_time = hit->t;
-      if (hit->t > control.final_time())
+      // Within 1e-6 of t_f the hit is at t_f: a switching-time answer ends at the hit its
+      // search located at a looser tolerance, which this simulation places ~1e-9 t_f apart.
+      if (hit->t > control.final_time() * (1.0 + 1e-6))
         sol.message = "the link reaches the position " +
                       std::to_string(hit->t - control.final_time()) +
                       " s after t_f (the last input held; within the tolerance of a "

@@ -118,8 +118,11 @@ void certify(const ocp::Problem& problem, const model::JointModel& m,
              ocp::Solution& solution, double kkt_tolerance) {
   ocp::Optimality& o = solution.optimality;
   if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at) {
-    // λ(t_f) = s e_q̇ + ν e_q with ν the multiplier of q(t_f) = position; only a free t_f inside
-    // its range pins ν down (H(t_f) = 0), and before t_f the link rides close to the position.
+    // λ(t_f) = s e_q̇ + ν e_q with ν the multiplier of q(t_f) = position; only a hit free to
+    // come earlier and later pins ν down (H(t_f) = 0: ν = −q̈/q̇, ocp::end_gradient), and before
+    // t_f the link may ride close to the position (more multipliers). Tried with that ν on hits
+    // known optimal in closed form (q̇ = v + ω φ_max), the check reported gains of 0.4–7 % (the
+    // limit's multipliers are not unique there): not checked until that is understood.
     o.verdict = ocp::Verdict::local_only;
     o.note =
         "a hit ends at the position (a terminal constraint whose multiplier the costates lack) "

@@ -48,12 +48,17 @@ bool usable_direct(const ocp::Solution& s) {
 /// `auto` on a one-input joint: the switching-time global phase, and collocation where a
 /// bang-bang command may not be the answer — none keeps the limit, or the certificate finds the
 /// maximum principle violated (a boundary arc riding the limit, an interior command of a
-/// torque-limited PD motor). The better command, simulated, is returned, and says so.
+/// torque-limited PD motor), or cannot check a hit or a joint range's contacts. The better
+/// command, simulated, is returned, and says so.
 ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOptions& o) {
   const std::string unit = " " + std::string(ocp::objective_unit(problem.objective.kind));
   ocp::Solution bang = sto::solve_switching_time(problem, o);
-  const bool doubtful =
-      !ocp::answered(bang.status) || bang.optimality.verdict == ocp::Verdict::inconsistent;
+  // The certificate does not check a hit, nor a motion along a joint range up to its last
+  // contact: collocation, the independent method, is asked too.
+  const bool unchecked = (ocp::ends_at_hit(problem.objective) || problem.joint.link.range) &&
+                         bang.optimality.verdict != ocp::Verdict::pmp_consistent;
+  const bool doubtful = !ocp::answered(bang.status) ||
+                        bang.optimality.verdict == ocp::Verdict::inconsistent || unchecked;
   if (!doubtful || !collocation::collocation_unsupported_reason(problem).empty()) return bang;
   if (bang.status == ocp::Status::time_limit || o.run.deadline.passed()) return bang;
   ocp::Solution direct = by_collocation(problem, o.run);

@@ -16,6 +16,32 @@ namespace {
 
 using model::Vector;
 
+/// The link angle's constraints at an evaluation, each c ≤ 0 [rad], one row of `jac` (∂c/∂τ)
+/// each: for a hit, every arc's approach a hair short of the position (a + clearance); for a
+/// joint range, every arc's q_high − max and min − q_low.
+void link_angle_constraints(const SwitchingEvaluation& e, const model::JointModel& m, bool hitting,
+                            double hit_clearance, Vector& c, model::Matrix& jac) {
+  const auto& range = m.params().link.range;
+  const auto arcs = static_cast<Eigen::Index>(e.peaks.size());
+  const Eigen::Index rows = (hitting ? arcs : 0) + (range ? 2 * arcs : 0);
+  const auto cols = static_cast<Eigen::Index>(e.gradient.size());
+  c.resize(rows);
+  jac.setZero(rows, cols);
+  Eigen::Index r = 0;
+  auto add = [&](double value, const Vector& gradient, double sign) {
+    c[r] = value;
+    if (gradient.size() == cols) jac.row(r) = sign * gradient.transpose();
+    ++r;
+  };
+  if (hitting)
+    for (const ArcExtreme& a : e.approach) add(a.value + hit_clearance, a.gradient, 1.0);
+  if (range)
+    for (std::size_t k = 0; k < e.q_high.size(); ++k) {
+      add(e.q_high[k].value - range->max, e.q_high[k].gradient, 1.0);
+      add(range->min - e.q_low[k].value, e.q_low[k].gradient, -1.0);
+    }
+}
+
 /// What the NLopt callbacks share: one evaluation cached per point, since objective and
 /// constraints ask for the same x.
 struct Context {
@@ -26,7 +52,14 @@ struct Context {
   int switches = 0;
   bool free_final_time = false;  // x = [τ_1 … τ_N, t_f]
   double phi_max = std::numeric_limits<double>::infinity();
-  sim::SimOptions search;             ///< the problem's simulation options at the search tolerance
+  // Hitting (ocp::ends_at_hit): the motion ends at the hit, which must come by `hit_horizon` (the
+  // hit-time constraint); evaluations simulate on to `hit_cap` so that the constraint is smooth
+  // where a hit moves past the horizon. `hit_scale` (ω |position − q(0)|, rad/s) turns a late
+  // hit into the excess by which candidates are ranked (rad, as the deflection limit's).
+  bool hitting = false;
+  double hit_horizon = 0.0, hit_cap = 0.0, hit_scale = 1.0, hit_clearance = 0.0;
+  int angle_constraints = 0;  ///< of link_angle_constraints: a hit's approaches, a joint range
+  sim::SimOptions search;     ///< the problem's simulation options at the search tolerance
   std::optional<FirstArc> first_arc;  ///< stored as far as asked for, continued by evaluations
   int evaluations = 0;
   std::vector<double> last_x;
@@ -39,6 +72,7 @@ struct Context {
   std::vector<double> seen_x;
   double seen_q_dot = -std::numeric_limits<double>::infinity();
   double seen_excess = std::numeric_limits<double>::infinity();
+  double seen_end = 0.0;
   // NLopt's SLSQP applies its x and f tolerances only between major iterations; at a vertex of
   // the deflection constraints it can keep proposing points 1e-14 s apart (measured: 7 of 12
   // evaluations of the QA throw). Two feasible evaluations within both tolerances end the search.
@@ -50,7 +84,18 @@ struct Context {
   double excess_of(const SwitchingEvaluation& e) const {
     double worst = -std::numeric_limits<double>::infinity();
     for (const ArcPeak& p : e.peaks) worst = std::max(worst, p.abs_phi - phi_max);
+    if (hitting) worst = std::max(worst, hit_scale * (e.hit_time - hit_horizon));
+    if (angle_constraints > 0) {
+      Vector values;
+      model::Matrix unused;
+      link_angle_constraints(e, *model, hitting, hit_clearance, values, unused);
+      worst = std::max(worst, values.maxCoeff());
+    }
     return worst;
+  }
+  /// Where the command at x ends: t_f, or its hit (the latest evaluation at x).
+  double end_of(const SwitchingEvaluation& e, const std::vector<double>& x) const {
+    return hitting ? std::min(e.hit_time, hit_cap) : final_time(x);
   }
   void remember(const std::vector<double>& x, const SwitchingEvaluation& e) {
     const double excess = excess_of(e);
@@ -63,21 +108,26 @@ struct Context {
     seen_x = x;
     seen_q_dot = e.q_dot;
     seen_excess = excess;
+    seen_end = end_of(e, x);
   }
-  /// The command at x: switches pushed onto 0 or t_f vanish (one dropped at 0 flips the first
-  /// level), coinciding ones cancel pairwise. Value and excess are left for the caller.
-  Candidate candidate_at(const std::vector<double>& x, ocp::Status status,
+  /// The command at x, ending at t_f: switches pushed onto 0 or t_f vanish (one dropped at 0
+  /// flips the first level), coinciding ones cancel pairwise. Value and excess are left for the
+  /// caller.
+  Candidate candidate_at(const std::vector<double>& x, double t_f, ocp::Status status,
                          const std::string& message) const {
-    const double t_f = final_time(x);
     std::vector<double> tau(x.begin(), x.begin() + switches);
     std::sort(tau.begin(), tau.end());
     Candidate out;
     out.first = first;
+    // Arcs shorter than the search's resolution of switch times are none: a switch within it of
+    // 0 flips the first level (one 5.5e-14 s in was left on the QA throw, and its gradient
+    // against the bound at 0 made the KKT residual 0.5), of the end vanishes, a pair cancels.
+    const double resolution = options->x_tolerance;
     for (double t : tau) {
-      if (t <= 0.0) {
+      if (t <= resolution) {
         out.first = other(out.first);
-      } else if (t < t_f) {
-        if (!out.switch_times.empty() && t - out.switch_times.back() <= 1e-12) {
+      } else if (t < t_f - resolution) {
+        if (!out.switch_times.empty() && t - out.switch_times.back() <= resolution) {
           out.switch_times.pop_back();
         } else {
           out.switch_times.push_back(t);
@@ -102,7 +152,7 @@ struct Context {
       none.excess = std::numeric_limits<double>::infinity();  // nothing to rank
       return none;
     }
-    Candidate out = candidate_at(seen_x, ocp::Status::time_limit, message);
+    Candidate out = candidate_at(seen_x, seen_end, ocp::Status::time_limit, message);
     out.value = seen_q_dot;
     out.excess = seen_excess;
     return out;
@@ -122,6 +172,13 @@ struct Context {
   }
 
   bool feasible(const SwitchingEvaluation& e) const {
+    if (hitting && !(e.hit && e.hit_time <= hit_horizon + options->x_tolerance)) return false;
+    if (angle_constraints > 0) {
+      Vector values;
+      model::Matrix unused;
+      link_angle_constraints(e, *model, hitting, hit_clearance, values, unused);
+      if (values.maxCoeff() > options->constraint_tolerance) return false;
+    }
     return std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
       return p.abs_phi - phi_max <= options->constraint_tolerance;
     });
@@ -160,7 +217,8 @@ struct Context {
   bool polish_enabled = true;
 
   void check_active_limits(const std::vector<double>& x) {
-    if (!polish_enabled) return;
+    // The Newton step keeps only the deflection limits: not for a hit's constraints.
+    if (!polish_enabled || hitting) return;
     const int dim = static_cast<int>(x.size());
     const double clear = 1e3 * options->x_tolerance;
     for (int i = 0; i < dim; ++i)
@@ -229,7 +287,7 @@ struct Context {
     if (x != last_x || !last.ok) {
       std::vector<double> tau(x.begin(), x.begin() + switches);
       if (!gradients) std::sort(tau.begin(), tau.end());  // Nelder–Mead may leave the order
-      const double t_f = final_time(x);
+      const double t_f = hitting ? hit_cap : final_time(x);
       for (double& t : tau) t = std::min(t, t_f);
       const SwitchingEvaluation before = std::move(last);
       last = evaluate_switching(*model, tau, first, problem->motor_velocity.min,
@@ -276,6 +334,36 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
   }
 }
 
+/// The link angle's constraints (link_angle_constraints): a hit's approaches, a joint range.
+void angle_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                       void* data) {
+  auto& c = *static_cast<Context*>(data);
+  const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
+  if (!e.ok || c.stalled || c.on_active_limits) throw nlopt::forced_stop();
+  Vector values;
+  model::Matrix jac;
+  link_angle_constraints(e, *c.model, c.hitting, c.hit_clearance, values, jac);
+  for (unsigned i = 0; i < m; ++i) {
+    result[i] = values[i];
+    if (grad) {
+      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
+      for (int j = 0; j < c.switches; ++j) grad[i * n + static_cast<unsigned>(j)] = jac(i, j);
+    }
+  }
+}
+
+/// Hitting: t_h − horizon ≤ 0, the hit by the horizon.
+void hit_time_constraint(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                         void* data) {
+  auto& c = *static_cast<Context*>(data);
+  const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
+  if (!e.ok || c.stalled || c.on_active_limits) throw nlopt::forced_stop();
+  (void)m;
+  result[0] = e.hit_time - c.hit_horizon;
+  if (grad)
+    for (int j = 0; j < c.switches; ++j) grad[j] = e.hit_time_gradient[j];
+}
+
 /// τ_j − τ_{j+1} ≤ 0 (and τ_N − t_f ≤ 0 when t_f is a variable: the same form).
 void ordering_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                           void*) {
@@ -295,9 +383,8 @@ double objective_nelder_mead(unsigned n, const double* x, double*, void* data) {
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
   if (c.timed_out) throw nlopt::forced_stop();
   if (!e.ok) return std::numeric_limits<double>::max();
-  double peak = 0.0;
-  for (const ArcPeak& p : e.peaks) peak = std::max(peak, p.abs_phi);
-  const double penalty = peak > c.phi_max ? std::exp(peak - c.phi_max) : 0.0;
+  const double excess = c.excess_of(e);  // the deflection limit's (and a late hit's) [rad]
+  const double penalty = excess > 0.0 ? std::exp(excess) : 0.0;
   return -e.q_dot + penalty;
 }
 
@@ -323,26 +410,44 @@ ocp::Status status_of(nlopt::result r) {
 /// The multipliers of the limits active at the evaluation `e` (within kActive of φ_max) and the
 /// KKT residual ‖∇q̇ − Σ μ_i ∇peak_i‖∞ with μ ≥ 0 (an active set: the most negative multiplier
 /// leaves until none is). With t_f a variable at one of its bounds, only a gradient pointing out
-/// of the range counts towards the residual.
+/// of the range counts towards the residual. The link angle's constraints (a hit's approaches, a
+/// joint range: values and ∂/∂τ rows) within kActive join the active set, and the hit at the
+/// horizon if `hit_time_active`; only the deflection limits' touches are returned (the
+/// certificate's costate jumps; it does not check hits, and counts a range's contacts as
+/// unchecked).
 void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, int t_f_bound,
+            const Vector& angle_values, const model::Matrix& angle_jac, bool hit_time_active,
             LocalResult& out) {
   constexpr double kActive = 1e-6;  // rad: the polish lands within 1e-9, SLSQP within ~1e-7
   const int n = static_cast<int>(e.gradient.size()) + (free_final_time ? 1 : 0);
   Vector g(n);
   g.head(e.gradient.size()) = e.gradient;
   if (free_final_time) g[n - 1] = e.d_final_time;
+  // Columns of the active set: peaks by index i ≥ 0, link-angle constraints as −2 − i, the hit
+  // time as −1.
   std::vector<int> active;
   for (std::size_t i = 0; i < e.peaks.size(); ++i)
     if (std::isfinite(phi_max) && e.peaks[i].abs_phi - phi_max >= -kActive)
       active.push_back(static_cast<int>(i));
+  for (Eigen::Index i = 0; i < angle_values.size(); ++i)
+    if (angle_values[i] >= -kActive) active.push_back(-2 - static_cast<int>(i));
+  if (hit_time_active) active.push_back(-1);
   Vector mu;
   model::Matrix jac;
   for (;;) {
     jac.resize(n, static_cast<Eigen::Index>(active.size()));
+    jac.setZero();
     for (std::size_t r = 0; r < active.size(); ++r) {
-      const ArcPeak& pk = e.peaks[static_cast<std::size_t>(active[r])];
-      jac.col(static_cast<Eigen::Index>(r)).head(pk.gradient.size()) = pk.gradient;
-      if (free_final_time) jac(n - 1, static_cast<Eigen::Index>(r)) = pk.d_final_time;
+      const auto col = static_cast<Eigen::Index>(r);
+      if (active[r] == -1) {
+        jac.col(col).head(e.hit_time_gradient.size()) = e.hit_time_gradient;
+      } else if (active[r] < -1) {
+        jac.col(col).head(angle_jac.cols()) = angle_jac.row(-2 - active[r]).transpose();
+      } else {
+        const ArcPeak& pk = e.peaks[static_cast<std::size_t>(active[r])];
+        jac.col(col).head(pk.gradient.size()) = pk.gradient;
+        if (free_final_time) jac(n - 1, col) = pk.d_final_time;
+      }
     }
     mu = active.empty() ? Vector() : Vector(jac.colPivHouseholderQr().solve(g));
     Eigen::Index worst = -1;
@@ -358,8 +463,9 @@ void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, 
   out.kkt_residual = n > 0 ? r.cwiseAbs().maxCoeff() : 0.0;
   out.active.clear();
   for (std::size_t r2 = 0; r2 < active.size(); ++r2)
-    out.active.push_back(
-        {e.peaks[static_cast<std::size_t>(active[r2])].t, mu[static_cast<Eigen::Index>(r2)]});
+    if (active[r2] >= 0)
+      out.active.push_back(
+          {e.peaks[static_cast<std::size_t>(active[r2])].t, mu[static_cast<Eigen::Index>(r2)]});
 }
 
 /// SLSQP's quadratic subproblem is a dense least-squares solve, O(n³) per iteration, that the
@@ -383,7 +489,9 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
   c.first = start.first;
   c.gradients = o.algorithm == Algorithm::slsqp;
   c.switches = switches;
-  c.free_final_time = p.final_time_range.has_value();
+  c.hitting = ocp::ends_at_hit(p.objective);
+  // A hit ends the motion: t_f is no variable, the switches lie in [0, horizon].
+  c.free_final_time = p.final_time_range.has_value() && !c.hitting;
   c.search = p.simulation;
   c.search.deadline = p.simulation.deadline.earlier(o.run.deadline);
   c.search.rel_tol = std::max(p.simulation.rel_tol, o.search_rel_tol);
@@ -394,8 +502,15 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
   if (c.search.method == sim::Method::automatic && !m.is_linear())
     c.search.method = sim::fastest_adaptive_method(m, horizon);
   c.options = &o;
-  c.first_arc =
-      start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max, horizon, c.search);
+  if (c.hitting) {
+    c.hit_horizon = horizon;
+    c.hit_cap = kHitCap * horizon;
+    c.hit_scale = hit_scale(p, m);
+    c.hit_clearance = hit_clearance(p, m);
+  }
+  c.angle_constraints = (switches + 1) * ((c.hitting ? 1 : 0) + (m.params().link.range ? 2 : 0));
+  c.first_arc = start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
+                                c.hitting ? c.hit_cap : horizon, c.search, p.objective);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
   if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
   c.phi_max = m.deflection_limit(u0);
@@ -431,6 +546,12 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
         opt.add_inequality_mconstraint(
             peak_constraints, &c,
             std::vector<double>(static_cast<std::size_t>(switches) + 1, o.constraint_tolerance));
+      if (c.hitting) opt.add_inequality_mconstraint(hit_time_constraint, &c, {o.x_tolerance});
+      if (c.angle_constraints > 0)
+        opt.add_inequality_mconstraint(
+            angle_constraints, &c,
+            std::vector<double>(static_cast<std::size_t>(c.angle_constraints),
+                                o.constraint_tolerance));
       if (dim > 1)
         opt.add_inequality_mconstraint(ordering_constraints, nullptr,
                                        std::vector<double>(dim - 1, 0.0));
@@ -488,7 +609,7 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
   // Out of time: the best point seen stands, as the search evaluated it.
   if (status == ocp::Status::time_limit || c.search.deadline.passed())
     return c.seen_candidate(message);
-  Candidate out = c.candidate_at(x, status, message);
+  Candidate out = c.candidate_at(x, c.hitting ? c.hit_cap : c.final_time(x), status, message);
   // Ranked by the search's own evaluation of the final point (at the search tolerance).
   const SwitchingEvaluation& e = evaluate_switching(
       m, out.switch_times, out.first, p.motor_velocity.min, p.motor_velocity.max, out.end, c.search,
@@ -501,12 +622,19 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
     out.message = "a simulation failed: " + e.message;
     return out;
   }
+  if (c.hitting) {
+    // The command ends at its hit: the switches after it are no part of it.
+    const Candidate all = out;
+    out = c.candidate_at(x, c.end_of(e, x), status, message);
+    out.evaluations = all.evaluations;
+  }
   out.value = e.q_dot;
   out.excess = c.excess_of(e);
   return out;
 }
 
-/// The problem a start is searched in: t_f free in (0, t_f] for a start that rests first.
+/// The problem a start is searched in: t_f free in (0, t_f] for a start that rests first. (A hit
+/// is searched by [0, horizon] as it is: an early one rests first in finish().)
 ocp::Problem search_problem(const ocp::Problem& problem, const Start& start) {
   if (!rests(problem, start)) return problem;
   // A joint at rest stays at rest under u = 0, and the model does not depend on time: the best
@@ -520,7 +648,20 @@ ocp::Problem search_problem(const ocp::Problem& problem, const Start& start) {
 }  // namespace
 
 bool rests(const ocp::Problem& problem, const Start& start) {
-  return !problem.final_time_range && start.end < problem.final_time * (1.0 - 1e-12);
+  return !ocp::ends_at_hit(problem.objective) && !problem.final_time_range &&
+         start.end < problem.final_time * (1.0 - 1e-12);
+}
+
+double hit_clearance(const ocp::Problem& problem, const model::JointModel& model) {
+  return kHitClearance *
+         std::abs(problem.objective.position - model.initial_state()[model.q_index()]);
+}
+
+double hit_scale(const ocp::Problem& problem, const model::JointModel& model) {
+  const double omega = model.natural_frequency(problem.joint.spring.preset());
+  const double reach =
+      std::abs(problem.objective.position - model.initial_state()[model.q_index()]);
+  return std::isfinite(omega) && omega > 0.0 ? omega * reach : reach / horizon_of(problem);
 }
 
 Candidate search_from(const ocp::Problem& problem, const model::JointModel& model,
@@ -535,11 +676,24 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
   LocalResult out;
   const ocp::Problem p =
       c.rested ? search_problem(problem, Start{c.first, {}, c.end, "", 0.0}) : problem;
-  const double t_f = problem.final_time_range ? c.end : problem.final_time;
+  const bool hitting = ocp::ends_at_hit(problem.objective);
+  const double horizon = horizon_of(problem);
+  // A hit earlier than t_f (fixed) or than its range's lower end rests first: at rest under
+  // u = 0 the joint stays at rest, so the delayed command hits as fast, and when it must.
+  const double earliest_hit =
+      problem.final_time_range ? problem.final_time_range->min : problem.final_time;
+  double t_f = problem.final_time_range ? c.end : problem.final_time;
+  double rest = problem.final_time_range ? 0.0 : std::max(0.0, t_f - c.end);
+  if (hitting) {
+    rest = std::max(0.0, earliest_hit - c.end);
+    // A hit at the horizon within the hit-time constraint's tolerance ends at the horizon.
+    t_f = c.end + rest <= horizon + 10.0 * o.x_tolerance ? std::min(c.end + rest, horizon)
+                                                         : c.end + rest;
+  }
   // An answer that ends at t_f (within the search's resolution) needs no rest.
-  const double rest = problem.final_time_range ? 0.0 : std::max(0.0, t_f - c.end);
   const bool delayed = rest > o.x_tolerance;
-  const double end = delayed ? c.end : t_f;
+  // The frame the search ran in: a hit's evaluations simulate on to kHitCap × the horizon.
+  const double end = hitting ? kHitCap * horizon : delayed ? c.end : t_f;
   // The multipliers and the KKT residual, from one evaluation with gradients (in the frame the
   // search ran in).
   if (o.algorithm == Algorithm::slsqp && c.status != ocp::Status::time_limit) {
@@ -556,11 +710,16 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
         if (m.input_dim() > 1) u0[1] = p.joint.spring.preset();
         return u0;
       }());
-      const bool free = p.final_time_range.has_value();
+      const bool free = p.final_time_range.has_value() && !hitting;
       int bound = 0;
       if (free && end >= p.final_time_range->max - o.x_tolerance) bound = 1;
       if (free && end <= p.final_time_range->min + o.x_tolerance) bound = -1;
-      kkt_at(e, phi_max, free, bound, out);
+      const bool hit_time_active = hitting && e.hit_time >= horizon - 10.0 * o.x_tolerance;
+      Vector angle_values;
+      model::Matrix angle_jac;
+      link_angle_constraints(e, m, hitting, hitting ? hit_clearance(problem, m) : 0.0, angle_values,
+                             angle_jac);
+      kkt_at(e, phi_max, free, bound, angle_values, angle_jac, hit_time_active, out);
     }
   }
   std::vector<double> shifted = c.switch_times;
@@ -595,17 +754,36 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
                   std::max(p.simulation.rel_tol, o.search_rel_tol));
     sol.message = buf;
   }
+  // A hit the re-simulation does not find (never, or much earlier than the search's) is what
+  // that simulation says, not what the search thought.
+  const bool hit_lost = hitting && !report_timed_out && sol.status == ocp::Status::infeasible;
+  const std::string resimulated = sol.message;
   // Out of time for the report too: time_limit whatever the search said (and not certified).
   sol.status = report_timed_out                  ? ocp::Status::time_limit
+               : hit_lost                        ? ocp::Status::infeasible
                : c.status == ocp::Status::failed ? ocp::Status::failed
                                                  : c.status;
+  if (hit_lost) sol.message = "re-simulated at the problem's tolerance: " + resimulated;
+  if (hitting && ocp::answered(sol.status) && sol.hit_time < t_f * (1.0 - ocp::kHitTimeTolerance)) {
+    sol.status = ocp::Status::suboptimal;
+    sol.message =
+        "re-simulated at the problem's tolerance, the command reaches the position "
+        "already at " +
+        std::to_string(sol.hit_time) + " s, not at t_f";
+  }
   if (!c.message.empty())
-    sol.message = report_timed_out ? sol.message + "; " + c.message : c.message;
+    sol.message = report_timed_out || hit_lost ? sol.message + "; " + c.message : c.message;
   if (sol.status != ocp::Status::time_limit &&
       sol.deflection_excess > 10 * o.constraint_tolerance) {
     sol.status = ocp::Status::infeasible;
     sol.message = "the best command found exceeds the deflection limit by " +
                   std::to_string(sol.deflection_excess) + " rad";
+  }
+  if (hitting && sol.status != ocp::Status::time_limit && ocp::answered(sol.status) &&
+      c.end > horizon + 10.0 * o.x_tolerance) {
+    sol.status = ocp::Status::infeasible;
+    sol.message = "the best command found reaches the position only " +
+                  std::to_string(c.end - horizon) + " s after the horizon";
   }
   return out;
 }

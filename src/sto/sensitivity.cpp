@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "vsaopt/pmp/costates_along.hpp"
 
@@ -80,10 +81,20 @@ Vector level_input(const model::JointModel& m, double u) {
 }
 
 /// The options every arc is simulated with: the state steers the steps (sensitivities follow
-/// them), φ̇ watched for the deflection extrema, no quadrature, `auto` resolved once for the
-/// joint (the augmented system has its spectrum), not per arc.
+/// The watch functions of an arc, by their index in sim::Crossing.
+enum Watch { kDeflectionRate = 0, kLinkVelocity = 1, kHitMargin = 2 };
+
+/// Whether the link angle's extremes are tracked: for a hit, or a joint range.
+bool tracks_q(const model::JointModel& model, const ocp::Objective& objective) {
+  return ocp::ends_at_hit(objective) || model.params().link.range.has_value();
+}
+
+/// The options every arc is simulated with: the state steers the steps (sensitivities follow
+/// them), φ̇ watched for the deflection extrema (and q̇ for the link angle's, a(x) for the hit,
+/// where they count), no quadrature, `auto` resolved once for the joint (the augmented system
+/// has its spectrum), not per arc.
 sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOptions& options,
-                            double t_f) {
+                            double t_f, const ocp::Objective& objective) {
   const int n = model.state_dim();
   sim::SimOptions o = options;
   o.samples = 2;
@@ -93,8 +104,22 @@ sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOption
   o.watch = [&model, n](const Vector& z, const Vector& u) {
     return model.deflection_rate(z.head(n), u);
   };
+  o.more_watches.clear();
+  if (tracks_q(model, objective)) {
+    const int iv = model.q_dot_index();
+    o.more_watches.push_back([iv](const Vector& z, const Vector&) { return z[iv]; });
+  }
+  if (ocp::ends_at_hit(objective))
+    o.more_watches.push_back([&model, n, objective](const Vector& z, const Vector&) {
+      return ocp::hit_margin(objective, model, z.head(n));
+    });
   o.quadrature = {};
   return o;
+}
+
+/// |position − q(0)| [rad]: the scale of the hit margin.
+double reach_of(const ocp::Objective& objective, const model::JointModel& model) {
+  return std::abs(objective.position - model.initial_state()[model.q_index()]);
 }
 
 // Grid of the stored first arc: ~0.4 ms on the QA throw's horizon, about one integrator step at
@@ -107,14 +132,15 @@ constexpr int kFirstArcGrowth = kFirstArcCells / 8;
 
 std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Level first,
                                         double u_min, double u_max, double horizon,
-                                        const sim::SimOptions& options) {
+                                        const sim::SimOptions& options,
+                                        const ocp::Objective& objective) {
   if (!(horizon > 0.0)) return std::nullopt;
   FirstArc a;
   a.level = first;
   a.u = level_input(model, first == sim::Level::upper ? u_max : u_min);
   a.horizon = horizon;
   a.spacing = horizon / kFirstArcCells;
-  a.options = arc_options(model, options, horizon);
+  a.options = arc_options(model, options, horizon, objective);
   a.grid.t = {0.0};
   a.grid.x = model.initial_state().transpose();
   return a;
@@ -173,7 +199,22 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     return level_input(model, upper ? u_max : u_min);
   };
 
-  const sim::SimOptions o = arc_options(model, options, t_f);
+  const sim::SimOptions o = arc_options(model, options, t_f, objective);
+  const bool hitting = ocp::ends_at_hit(objective), track_q = tracks_q(model, objective);
+  const double reach = hitting ? reach_of(objective, model) : 0.0;
+  // ∂q/∂τ_j at a point: S_j,q, plus the switch's own term q̇ where the point is the switch.
+  auto q_gradient = [&](const Vector& zz, int switches_before, int own, double q_rate) {
+    Vector g = Vector::Zero(count);
+    for (int j = 0; j < switches_before; ++j) g[j] = zz[n * (j + 1) + i_q];
+    if (own >= 0) g[own] = q_rate;
+    return g;
+  };
+  auto consider_q = [&](ArcExtreme& high, ArcExtreme& low, double t, const Vector& zz,
+                        const Vector& grad) {
+    const double q = zz[i_q];
+    if (q > high.value) high = ArcExtreme{t, q, grad};
+    if (q < low.value) low = ArcExtreme{t, q, grad};
+  };
   const bool continue_first_arc =
       first_arc != nullptr && first_arc->level == first && b[1] <= first_arc->horizon &&
       (b[1] <= first_arc->grid.t.back() ||
@@ -206,12 +247,27 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     }
   };
 
-  Vector start_gradient = Vector::Zero(count);  // of φ at the current arc's start
+  // The hit, once found (hitting only): its instant and the state with the sensitivities there.
+  bool hit = false;
+  int hit_arc = -1;  // the arc the hit ends
+  double t_hit = 0.0;
+  Vector hit_time_gradient = Vector::Zero(count);
+  auto end_at_hit = [&](double t, const Vector& carried_state) {
+    hit = true;
+    t_hit = t;
+    z.head(carried_state.size()) = carried_state;
+  };
+
+  Vector start_gradient = Vector::Zero(count);    // of φ at the current arc's start
+  Vector start_q_gradient = Vector::Zero(count);  // of q there (tracked)
   for (int k = 0; k <= switches; ++k) {
     const Vector u = level(k);
     ArcPeak peak;
     peak.gradient = Vector::Zero(count);
     consider(peak, b[k], z, start_gradient, 0.0, true);
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    ArcExtreme high{b[k], -kInf, Vector::Zero(count)}, low{b[k], kInf, Vector::Zero(count)};
+    if (track_q) consider_q(high, low, b[k], z, start_q_gradient);
     const double h = b[k + 1] - b[k];
     double start = b[k];  // where this arc's simulation starts
     if (k == 0 && h > 0.0 && continue_first_arc) {
@@ -220,24 +276,65 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       const auto j = std::upper_bound(grid.begin(), grid.end(), b[1]) - grid.begin() - 1;
       start = grid[static_cast<std::size_t>(j)];
       z.head(n) = first_arc->grid.x.row(j).transpose();
-      for (const sim::Crossing& c : first_arc->extrema)
-        if (c.t <= start) consider(peak, c.t, c.x, Vector::Zero(count));
+      for (const sim::Crossing& c : first_arc->extrema) {
+        if (c.t > start) continue;
+        if (c.index == kHitMargin) {
+          end_at_hit(c.t, c.x);
+          break;
+        }
+        if (c.index == kLinkVelocity) {
+          consider_q(high, low, c.t, c.x, Vector::Zero(count));
+        } else {
+          consider(peak, c.t, c.x, Vector::Zero(count));
+        }
+      }
     }
-    if (b[k + 1] > start) {
+    const int carried_switches = std::min(k, count);
+    if (!hit && b[k + 1] > start) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, b[k + 1] - start}, {u});
-      const int carried = n * (std::min(k, count) + 1);
-      const SensitivityDynamics aug(model, std::min(k, count));
+      const int carried = n * (carried_switches + 1);
+      const SensitivityDynamics aug(model, carried_switches);
       const sim::SimResult r = sim::simulate(aug, z.head(carried), control, o);
       if (!r.ok) {
         out.timed_out = r.timed_out;
         out.message = r.message;
         return out;
       }
-      for (const sim::Crossing& c : r.watch_crossings)
-        consider(peak, start + c.t, c.x, phi_gradient(c.x, std::min(k, count), -1, 0.0));
-      z.head(carried) = r.x_final;
+      for (const sim::Crossing& c : r.watch_crossings) {
+        if (c.index == kHitMargin) {
+          end_at_hit(start + c.t, c.x);
+          break;
+        }
+        if (c.index == kLinkVelocity) {
+          consider_q(high, low, start + c.t, c.x, q_gradient(c.x, carried_switches, -1, 0.0));
+        } else {
+          consider(peak, start + c.t, c.x, phi_gradient(c.x, carried_switches, -1, 0.0));
+        }
+      }
+      if (!hit) z.head(carried) = r.x_final;
     }
     const Vector x = z.head(n);
+    if (hit) {
+      // The motion ends at the hit, whose instant moves with the switches before it:
+      // ∂t_h/∂τ_j = −∂a/∂τ_j / ȧ = −S_j,q / q̇, and φ at the hit moves by φ̇ ∂t_h/∂τ_j more.
+      model.f(x, u, model.mode_at(x, u), final_rate);
+      for (int j = 0; j < carried_switches; ++j)
+        hit_time_gradient[j] = -z[n * (j + 1) + i_q] / final_rate[i_q];
+      const double rate = final_rate[i_theta] - final_rate[i_q];
+      consider(peak, t_hit, z,
+               phi_gradient(z, carried_switches, -1, 0.0) + rate * hit_time_gradient);
+      out.peaks.push_back(std::move(peak));
+      out.q_high.push_back(std::move(high));  // its start and extrema, not the hit itself
+      out.q_low.push_back(std::move(low));
+      // The arcs the hit cut off: nothing to keep.
+      hit_arc = k;
+      for (int later = k + 1; later <= switches; ++later) {
+        out.peaks.push_back(ArcPeak{t_hit, 0.0, Vector::Zero(count), 0.0});
+        out.q_high.push_back(ArcExtreme{t_hit, x[i_q], Vector::Zero(count)});
+        out.q_low.push_back(out.q_high.back());
+      }
+      break;
+    }
     if (k < switches) {
       // The switch at b[k+1]: moving it later extends this arc, so φ there moves with φ̇ of
       // this arc, and every later state shifts by S_k = f(x, u_k) − f(x, u_{k+1}).
@@ -249,6 +346,12 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
           with_gradients ? phi_gradient(z, k, k, rate) : Vector::Zero(0).eval();
       consider(peak, b[k + 1], z, end_gradient);
       start_gradient = end_gradient;
+      if (track_q) {
+        const Vector end_q_gradient =
+            with_gradients ? q_gradient(z, k, k, xdot_before[i_q]) : Vector::Zero(0).eval();
+        consider_q(high, low, b[k + 1], z, end_q_gradient);
+        start_q_gradient = end_q_gradient;
+      }
       if (with_gradients) z.segment(n * (k + 1), n) = xdot_before - xdot_after;
     } else {
       // t_f itself: a later release extends the last arc.
@@ -256,16 +359,63 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       final_rate = xdot_before;
       consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0),
                xdot_before[i_theta] - xdot_before[i_q]);
+      if (track_q) consider_q(high, low, b[k + 1], z, q_gradient(z, count, -1, 0.0));
     }
     out.peaks.push_back(std::move(peak));
+    if (track_q) {
+      out.q_high.push_back(std::move(high));
+      out.q_low.push_back(std::move(low));
+    }
   }
-  // J(x(t_f)) and its gradients through ∂J/∂x: ∂J/∂τ_j = ∇Jᵀ S_j, ∂J/∂t_f = ∇Jᵀ f(t_f).
-  Vector grad_j(n);
-  out.q_dot = ocp::terminal_value(objective, model, z.head(n), &grad_j);
-  out.d_final_time = grad_j.dot(final_rate);
+  const Vector x_end = z.head(n);
+  Vector grad_j(n);  // ∂J/∂x at the end
+  if (!hitting) {
+    // J(x(t_f)) and its gradients through ∂J/∂x: ∂J/∂τ_j = ∇Jᵀ S_j, ∂J/∂t_f = ∇Jᵀ f(t_f).
+    out.q_dot = ocp::terminal_value(objective, model, x_end, &grad_j);
+    out.d_final_time = grad_j.dot(final_rate);
+  } else if (hit || ocp::hit_margin(objective, model, x_end) >= 0.0) {
+    if (!hit) {
+      // At the position at t_f without a located zero (it lies on the end): a hit at t_f.
+      t_hit = t_f;
+      for (int j = 0; j < count; ++j)
+        hit_time_gradient[j] = -z[n * (j + 1) + i_q] / final_rate[i_q];
+    }
+    out.hit = true;
+    out.hit_time = t_hit;
+    out.hit_time_gradient = hit_time_gradient;
+    out.q_dot = ocp::terminal_value(objective, model, x_end);
+    grad_j = ocp::end_gradient(objective, model, x_end, final_rate);
+  } else {
+    // A miss: J = s q̇ − ω d and t_h = t_f + d / (ω reach), both continuous where the hit leaves.
+    const double a = ocp::hit_margin(objective, model, x_end);
+    const double s = ocp::approach_sign(objective, model);  // ∂a/∂q
+    double omega = model.natural_frequency(model.params().spring.preset());
+    if (!(omega > 0.0) || !std::isfinite(omega)) omega = 1.0 / t_f;
+    out.shortfall = -a;
+    out.q_dot = ocp::terminal_value(objective, model, x_end, &grad_j) + omega * a;
+    grad_j[i_q] += omega * s;
+    out.hit_time = t_f - a / (omega * reach);
+    out.hit_time_gradient.resize(count);
+    for (int j = 0; j < count; ++j)
+      out.hit_time_gradient[j] = -s * z[n * (j + 1) + i_q] / (omega * reach);
+  }
+  if (hitting) {
+    // How close each arc comes to the position before the hit: a = s (q − position) of its
+    // extreme toward it; the arcs the hit cut off are out of it.
+    const double s = ocp::approach_sign(objective, model);
+    const std::vector<ArcExtreme>& toward = s > 0.0 ? out.q_high : out.q_low;
+    for (std::size_t k = 0; k < toward.size(); ++k) {
+      const bool cut_off = hit_arc >= 0 && static_cast<int>(k) > hit_arc;
+      out.approach.push_back(cut_off ? ArcExtreme{t_hit, -reach, Vector::Zero(count)}
+                                     : ArcExtreme{toward[k].t,
+                                                  s * (toward[k].value - objective.position),
+                                                  s * toward[k].gradient});
+    }
+  }
   out.gradient.resize(count);
   for (int j = 0; j < count; ++j) out.gradient[j] = grad_j.dot(z.segment(n * (j + 1), n));
-  out.ok = std::isfinite(out.q_dot) && out.gradient.allFinite();
+  out.ok = std::isfinite(out.q_dot) && out.gradient.allFinite() &&
+           (!hitting || (std::isfinite(out.hit_time) && out.hit_time_gradient.allFinite()));
   if (!out.ok) out.message = "non-finite value or gradient";
   return out;
 }

@@ -41,6 +41,11 @@ class GridScan {
     first_end_ = static_cast<int>(std::ceil(earliest_end(p, h_, o.rest) / h_ - 1e-9));
     first_end_ = std::clamp(first_end_, 1, cells_);
     coarse_step_ = std::max(1, cells_ / std::max(o.coarse_cells, 2));
+    // A hit ends its command, so the scan's loops stop there (no switch after a hit) and the
+    // two-switch scan is cheaper: it takes every cell (a short back-swing of 1.7 cells was the best
+    // command of a random hammer whose search the 3-cell grid never started near: 2.85 instead
+    // of 3.00 rad/s).
+    if (ocp::ends_at_hit(p.objective)) coarse_step_ = 1;
   }
 
   int cells() const { return cells_; }
@@ -64,15 +69,42 @@ class GridScan {
     return run.trajectory.x;
   }
 
-  /// The objective J at sample k: q̇ for the paper's objective, the throw's distance (issue 15).
+  /// The objective J at sample k: q̇ for the paper's objective, the throw's distance (issue 15);
+  /// for a hit at sample k (hit_index), s q̇ interpolated to where the margin crosses zero.
   double objective(const Matrix& x, int k) const {
     if (p_.objective.kind == ocp::ObjectiveKind::link_velocity) return x(k, m_.q_dot_index());
+    if (hitting() && k > 0) {
+      const double before = margin(x, k - 1), after = margin(x, k);
+      const double w = before < 0.0 && after > before ? -before / (after - before) : 1.0;
+      const Vector at = ((1.0 - w) * x.row(k - 1) + w * x.row(k)).transpose();
+      return ocp::terminal_value(p_.objective, m_, at);
+    }
     return ocp::terminal_value(p_.objective, m_, x.row(k).transpose());
+  }
+  bool hitting() const { return ocp::ends_at_hit(p_.objective); }
+  /// Hitting: the first sample from `from` on at or past the position (the hit, to a cell), or
+  /// past the last row if none is: an arc's command ends there.
+  int hit_index(const Matrix& x, int from) const {
+    if (!hitting()) return static_cast<int>(x.rows());
+    for (int k = from; k < x.rows(); ++k)
+      if (margin(x, k) >= 0.0) return k;
+    return static_cast<int>(x.rows());
+  }
+  /// Whether a command is judged at sample k of its last arc, which starts `offset` cells into
+  /// the horizon and reaches the position at sample `hit`: at every end instant the problem
+  /// allows, or only at its hit (an early one rests first).
+  bool judged_at(int offset, int k, int hit) const {
+    return hitting() ? k == hit : offset + k >= first_end_;
   }
   /// |φ| − φ_max at sample k (−∞ without a limit); at a local maximum of |φ| on the samples,
   /// the vertex of the parabola through it and its neighbours: a peak between samples (12 ms
   /// apart on a 0.6 s horizon) can exceed both by more than the limit's width of interest.
   double excess(const Matrix& x, int k) const {
+    // A joint range counts too: how far q leaves it [rad], on the samples.
+    const double outside = m_.range_excess(x.row(k).transpose());
+    return std::max(outside, deflection_excess(x, k));
+  }
+  double deflection_excess(const Matrix& x, int k) const {
     if (!std::isfinite(phi_max_)) return -std::numeric_limits<double>::infinity();
     auto abs_phi = [&](int j) { return std::abs(m_.deflection(x.row(j).transpose())); };
     const double here = abs_phi(k);
@@ -84,6 +116,9 @@ class GridScan {
     return here - phi_max_;
   }
   double phi_max() const { return phi_max_; }
+  double margin(const Matrix& x, int k) const {
+    return ocp::hit_margin(p_.objective, m_, x.row(k).transpose());
+  }
   const sim::SimOptions& options() const { return options_; }
   int state_dim() const { return m_.state_dim(); }
   Vector initial_state() const { return m_.initial_state(); }
@@ -196,9 +231,13 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
     std::vector<double> run1(static_cast<std::size_t>(n) + 1);
     for (int k = 0; k <= n; ++k)
       run1[static_cast<std::size_t>(k)] = std::max(k ? run1[k - 1] : -1e300, g.excess(a1, k));
-    for (int k = g.first_end(); k <= n; ++k)
-      best[0].consider(first, {}, k * g.h(), g.objective(a1, k), run1[static_cast<std::size_t>(k)]);
-    for (int i = 1; i < n && !deadline.passed(); ++i) {
+    // Hitting: a command ends at its hit, so switches after it are none.
+    const int hit1 = g.hit_index(a1, 1);
+    for (int k = 1; k <= n; ++k)
+      if (g.judged_at(0, k, hit1))
+        best[0].consider(first, {}, k * g.h(), g.objective(a1, k),
+                         run1[static_cast<std::size_t>(k)]);
+    for (int i = 1; i < std::min(n, hit1) && !deadline.passed(); ++i) {
       if (progress) {
         ocp::Progress p;
         p.stage = "switching-time global phase: scanning the grid";
@@ -211,21 +250,23 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       if (a2.size() == 0) continue;
       double run = run1[static_cast<std::size_t>(i)];
       std::vector<double> run2(static_cast<std::size_t>(n - i) + 1, run);
+      const int hit2 = g.hit_index(a2, 1);
       for (int k = 1; k <= n - i; ++k) {
         run = std::max(run, g.excess(a2, k));
         run2[static_cast<std::size_t>(k)] = run;
-        if (i + k >= g.first_end())
+        if (g.judged_at(i, k, hit2))
           best[1].consider(first, {i * g.h()}, (i + k) * g.h(), g.objective(a2, k), run);
       }
       if (i % step != 0) continue;
-      for (int j = i + step; j < n && !deadline.passed(); j += step) {
+      for (int j = i + step; j < std::min(n, i + hit2) && !deadline.passed(); j += step) {
         const Matrix a3 = g.arc(a2.row(j - i).transpose(), first, n - j);
         ++arcs;
         if (a3.size() == 0) continue;
         double run3 = run2[static_cast<std::size_t>(j - i)];
+        const int hit3 = g.hit_index(a3, 1);
         for (int k = 1; k <= n - j; ++k) {
           run3 = std::max(run3, g.excess(a3, k));
-          if (j + k >= g.first_end())
+          if (g.judged_at(j, k, hit3))
             best[2].consider(first, {i * g.h(), j * g.h()}, (j + k) * g.h(), g.objective(a3, k),
                              run3);
         }
@@ -240,12 +281,18 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
       int kept = 0;
       for (const Start& s : b.feasible) {
         if (kept == kVerifiedKept || deadline.passed()) break;
+        // A hit is checked over the whole horizon: the grid places it only to a cell.
         const SwitchingEvaluation e = evaluate_switching(
             model, s.switch_times, s.first, problem.motor_velocity.min, problem.motor_velocity.max,
-            s.end, g.options(), false, nullptr, problem.objective);
-        if (!e.ok) continue;
+            g.hitting() ? horizon_of(problem) : s.end, g.options(), false, nullptr,
+            problem.objective);
+        if (!e.ok || (g.hitting() && !e.hit)) continue;
         double worst = -std::numeric_limits<double>::infinity();
         for (const ArcPeak& pk : e.peaks) worst = std::max(worst, pk.abs_phi - g.phi_max());
+        if (const auto& range = model.params().link.range)
+          for (std::size_t k = 0; k < e.q_high.size(); ++k)
+            worst =
+                std::max({worst, e.q_high[k].value - range->max, range->min - e.q_low[k].value});
         if (worst <= 0.0) {
           found.push_back(s);
           ++kept;

@@ -7,6 +7,7 @@
 
 #include "local_search.hpp"
 #include "vsaopt/pmp/certificate.hpp"
+#include "vsaopt/sto/sensitivity.hpp"
 
 namespace vsaopt::sto {
 namespace {
@@ -52,10 +53,11 @@ class GlobalPhase {
     } else {
       levels_ = {sim::Level::lower, sim::Level::upper};
     }
+    end_ = ocp::ends_at_hit(p.objective) ? earliest_constant_hit() : horizon_of(p_);
     if (o.global_phase) {
       stage_ = "switching-time global phase: scanning the grid";
       scanned_ = scan_starts(p_, m, levels_, o.scan, o_.run.progress);
-      linearized_ = linearized_pmp_start(p_, m, horizon_of(p_));
+      linearized_ = linearized_pmp_start(p_, m, end_);
     }
   }
   GlobalPhase(const GlobalPhase&) = delete;  // its progress callback points at it
@@ -73,7 +75,7 @@ class GlobalPhase {
   }
 
   std::vector<Start> starts_for(int switches) const {
-    const double end = horizon_of(p_);
+    const double end = end_;
     std::vector<Start> starts;
     auto add = [&](Start s) {
       if (!allowed(s.first) || static_cast<int>(s.switch_times.size()) != switches) return;
@@ -135,7 +137,9 @@ class GlobalPhase {
       // With symmetric bounds the mirrored command of a symmetric joint reaches −q̇ with the
       // same |φ|: an answer below zero, mirrored, is a start of its own (issue 13: −31.16 rad/s).
       const bool symmetric = p_.motor_velocity.min == -p_.motor_velocity.max;
-      if (symmetric && c.status != ocp::Status::failed && c.value < 0.0 && allowed(other(c.first)))
+      // (Not for a hit: the mirror heads away from the position.)
+      if (symmetric && !ocp::ends_at_hit(p_.objective) && c.status != ocp::Status::failed &&
+          c.value < 0.0 && allowed(other(c.first)))
         starts.push_back(Start{other(c.first), c.switch_times, c.end, s.source + "+mirror", 0.0});
       if (usable(c)) answers_.push_back(c.value);
       if (!have_best_ || better(c, best_, tolerance())) {
@@ -177,7 +181,7 @@ class GlobalPhase {
       ++starts_;
       if (!better(best_, again, tolerance())) best_ = std::move(again);
     }
-    if (p_.final_time_range && usable(best_) &&
+    if (p_.final_time_range && !ocp::ends_at_hit(p_.objective) && usable(best_) &&
         (best_.end <= p_.final_time_range->min + o_.x_tolerance ||
          best_.end >= p_.final_time_range->max - o_.x_tolerance)) {
       // Released at an end of its range: the same search with t_f fixed there, where the
@@ -231,6 +235,18 @@ class GlobalPhase {
   }
 
  private:
+  /// Hitting: the earliest hit of a constant command (either level), where the starts that count
+  /// back from their end (half periods, the linearized optimum) end; the horizon if none hits.
+  double earliest_constant_hit() const {
+    double best = horizon_of(p_);
+    for (sim::Level level : levels_) {
+      const SwitchingEvaluation e =
+          evaluate_switching(m_, {}, level, p_.motor_velocity.min, p_.motor_velocity.max,
+                             horizon_of(p_), p_.simulation, false, nullptr, p_.objective);
+      if (e.ok && e.hit) best = std::min(best, e.hit_time);
+    }
+    return best;
+  }
   static ocp::Problem bounded_by(ocp::Problem p, const sim::Deadline& deadline) {
     p.simulation.deadline = p.simulation.deadline.earlier(deadline);
     return p;
@@ -298,17 +314,17 @@ class GlobalPhase {
   std::string winner_;
   std::vector<double> answers_;
   int evaluations_ = 0, starts_ = 0;
+  double end_ = 0.0;  ///< where the counted-back starts end: the horizon, or a hit
 };
 
 }  // namespace
 
 std::string sto_unsupported_reason(const ocp::Problem& problem) {
-  if (problem.objective.kind == ocp::ObjectiveKind::link_velocity_at)
-    return "the hitting objective ends the motion where q reaches the position, a terminal "
-           "constraint the switching-time methods do not keep (use collocation)";
-  if (problem.model().has_state_bounds())
-    return "a joint range or a PD motor's velocity limit bounds the state along the motion; the "
-           "switching-time methods keep only the deflection limit (use collocation)";
+  const model::JointModel m = problem.model();
+  // (−∞ without a limit, or for the velocity source, whose command bounds the loader narrowed.)
+  if (std::isfinite(m.motor_velocity_excess(m.initial_state())))
+    return "a PD motor's velocity limit bounds theta_dot along the motion, which the "
+           "switching-time methods do not watch (use collocation)";
   return {};
 }
 

@@ -55,4 +55,23 @@ Release release_of(const ThrowGeometry& ball, const model::JointModel& model,
 /// The direction s of travel to a hitting target from the joint's start: +1 or −1.
 double approach_sign(const Objective& objective, const model::JointModel& model);
 
+/// Whether the motion ends where the link first reaches a position (hitting), not at t_f.
+inline bool ends_at_hit(const Objective& objective) {
+  return objective.kind == ObjectiveKind::link_velocity_at;
+}
+
+/// How far past the hitting position the link is: a(x) = s (q − position), negative until the
+/// hit, zero at it. Its gradient is s e_q.
+double hit_margin(const Objective& objective, const model::JointModel& model,
+                  const model::Vector& x);
+
+/// ∂J/∂x at the end of the motion, with ẋ = `x_dot` there: ∇J for an end at a fixed instant;
+/// for a hit, whose instant moves with the state (a(x(t_h)) = 0, so dt_h = −∇aᵀdx / ∇aᵀẋ),
+/// ∇J − (∇Jᵀẋ / ∇aᵀẋ) ∇a = s (e_q̇ − (q̈/q̇) e_q). It is both the gradient of J through the hit
+/// (∂J/∂τ_j = λᵀ S_j(t_h) for the sensitivities S_j of a switch time) and the costate λ(t_h) of
+/// the maximum principle with the terminal constraint a = 0 at a free instant, whose multiplier
+/// ν = −q̈/q̇ makes H(t_h) = λᵀẋ = 0 (docs/theory.md §12).
+model::Vector end_gradient(const Objective& objective, const model::JointModel& model,
+                           const model::Vector& x, const model::Vector& x_dot);
+
 }  // namespace vsaopt::ocp

@@ -11,7 +11,8 @@ enum class Status {
   optimal,    ///< proven optimal (necessary and sufficient conditions hold)
   converged,  ///< a local method met its tolerances (or a simulation completed)
   /// A local method met its tolerances, but the optimality certificate found the necessary
-  /// conditions violated (Solution::optimality says where): a better command exists.
+  /// conditions violated (Solution::optimality says where), or the answer's re-simulation ends
+  /// a hit earlier than the search did: a better command exists.
   suboptimal,
   max_iterations,  ///< stopped by an iteration limit
   /// Stopped by the wall-clock budget (`solver.max_time`) with the best point found so far,

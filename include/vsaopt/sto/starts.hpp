@@ -30,7 +30,8 @@ struct Start {
 /// the back-swing's basin, 32 already lose 3 % of the one-switch value (performance.md).
 struct ScanOptions {
   int cells = 48;         ///< of the one-switch scan over [0, horizon] (switch and end instants)
-  int coarse_cells = 16;  ///< of the two-switch scan (both switches on this coarser grid)
+  int coarse_cells = 16;  ///< of the two-switch scan (both switches on this coarser grid; a
+                          ///< hit scans every cell, starts.cpp)
   double rel_tol = 1e-4;  ///< of its simulations
   /// With t_f fixed and 0 an admissible motor velocity, scan commands that rest at u = 0 first
   /// (end before t_f) too.
