@@ -45,7 +45,9 @@ TEST(HittingGradients, MatchCentralDifferencesOnEveryVariantWithoutCoulombFricti
     SCOPED_TRACE(v.name);
     model::JointParams params = v.params;
     params.link.range = model::Range{-10.0, 10.0};  // tracked too: q's extremes on every arc
+    params.motor.velocity_limit = 1e3;              // and θ̇'s, for a PD motor
     const model::JointModel m(params);
+    const bool pd = std::isfinite(m.motor_velocity_excess(m.initial_state()));
     const double u_max = 1.0, q0 = m.initial_state()[m.q_index()];
     // A position the constant command reaches at ~0.6 s, then a back-swing before the hit.
     sim::SimOptions probe;
@@ -75,32 +77,44 @@ TEST(HittingGradients, MatchCentralDifferencesOnEveryVariantWithoutCoulombFricti
     ASSERT_TRUE(e.hit);
     ASSERT_GT(e.hit_time, tau[1]);  // the hit on the last arc: both switches move it
     // Value, hit instant, each arc's approach and q's extremes, as one vector function of τ.
+    const int per_arc = pd ? 5 : 3;
     auto values = [&](const sto::SwitchingEvaluation& r) {
-      Vector out(11);
+      Vector out(2 + 3 * per_arc);
       out[0] = r.q_dot;
       out[1] = r.hit_time;
       for (std::size_t k = 0; k < 3; ++k) {
-        out[2 + 3 * static_cast<Eigen::Index>(k)] = r.approach[k].value;
-        out[3 + 3 * static_cast<Eigen::Index>(k)] = r.q_high[k].value;
-        out[4 + 3 * static_cast<Eigen::Index>(k)] = r.q_low[k].value;
+        const auto row = 2 + per_arc * static_cast<Eigen::Index>(k);
+        out[row] = r.approach[k].value;
+        out[row + 1] = r.q_high[k].value;
+        out[row + 2] = r.q_low[k].value;
+        if (pd) {
+          out[row + 3] = r.theta_dot_high[k].value;
+          out[row + 4] = r.theta_dot_low[k].value;
+        }
       }
       return out;
     };
     ASSERT_EQ(e.approach.size(), 3u);
     ASSERT_EQ(e.q_high.size(), 3u);
-    Eigen::MatrixXd analytic(11, 2);
+    ASSERT_EQ(e.theta_dot_high.size(), pd ? 3u : 0u);
+    Eigen::MatrixXd analytic(2 + 3 * per_arc, 2);
     analytic.row(0) = e.gradient.transpose();
     analytic.row(1) = e.hit_time_gradient.transpose();
     for (int k = 0; k < 3; ++k) {
       const auto i = static_cast<std::size_t>(k);
-      analytic.row(2 + 3 * k) = e.approach[i].gradient.transpose();
-      analytic.row(3 + 3 * k) = e.q_high[i].gradient.transpose();
-      analytic.row(4 + 3 * k) = e.q_low[i].gradient.transpose();
+      const int row = 2 + per_arc * k;
+      analytic.row(row) = e.approach[i].gradient.transpose();
+      analytic.row(row + 1) = e.q_high[i].gradient.transpose();
+      analytic.row(row + 2) = e.q_low[i].gradient.transpose();
+      if (pd) {
+        analytic.row(row + 3) = e.theta_dot_high[i].gradient.transpose();
+        analytic.row(row + 4) = e.theta_dot_low[i].gradient.transpose();
+      }
     }
     const Eigen::MatrixXd numeric = testing::central_difference(
         [&](const Vector& t) { return values(eval(t, false)); }, tau, 1e-6);
     // Simulations to 1e-12 over steps of 1e-6 s: central differences good to ~1e-6 of the
-    // values' size (q̇ ~ 1 rad/s, t ~ 1 s, margins ~ 0.1 rad).
+    // values' size (q̇, θ̇ ~ 1 rad/s, t ~ 1 s, margins ~ 0.1 rad).
     EXPECT_LT(testing::jacobian_error(analytic, numeric), 1e-5) << "analytic\n"
                                                                 << analytic << "\nnumeric\n"
                                                                 << numeric;

@@ -354,7 +354,16 @@ TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
   const model::JointModel m = p.model();
   const ocp::Solution s = solve::solve(p);
   ASSERT_TRUE(ocp::answered(s.status)) << s.message;
+  // auto runs the switching-time search (every arc's extremes of θ̇ kept) and collocation, and
+  // returns the better: collocation's here, whose command rides the limit (15.17 rad/s against
+  // the best bang-bang command's 14.06).
   EXPECT_EQ(s.method, "collocation");
+  ocp::Problem by_sto = p;
+  by_sto.solver.method = ocp::SolverMethod::switching_time;
+  const ocp::Solution bang = solve::solve(by_sto);
+  ASSERT_TRUE(ocp::answered(bang.status)) << bang.message;
+  EXPECT_LE(bang.motor_velocity_excess, 8.0 * ocp::kMotorVelocityTolerance) << bang.message;
+  EXPECT_GE(s.objective, bang.objective - 1e-9);
   EXPECT_LT(s.objective, free.objective - 0.5);
   EXPECT_LE(max_over_rows(s.trajectory, [&](const Vector& x) { return std::abs(x[i_theta_dot]); }),
             8.0 * (1.0 + ocp::kMotorVelocityTolerance));

@@ -48,15 +48,16 @@ bool usable_direct(const ocp::Solution& s) {
 /// `auto` on a one-input joint: the switching-time global phase, and collocation where a
 /// bang-bang command may not be the answer — none keeps the limit, or the certificate finds the
 /// maximum principle violated (a boundary arc riding the limit, an interior command of a
-/// torque-limited PD motor), or cannot check a hit or a joint range's contacts. The better
+/// torque-limited PD motor), or cannot check a hit or a state bound's contacts. The better
 /// command, simulated, is returned, and says so.
 ocp::Solution automatic_one_input(const ocp::Problem& problem, const sto::StoOptions& o) {
   const std::string unit = " " + std::string(ocp::objective_unit(problem.objective.kind));
   ocp::Solution bang = sto::solve_switching_time(problem, o);
-  // The certificate does not check a hit, nor a motion along a joint range up to its last
-  // contact: collocation, the independent method, is asked too.
-  const bool unchecked = (ocp::ends_at_hit(problem.objective) || problem.joint.link.range) &&
-                         bang.optimality.verdict != ocp::Verdict::pmp_consistent;
+  // The certificate does not check a hit, nor a motion along a joint range or a motor velocity
+  // limit up to its last contact: collocation, the independent method, is asked too.
+  const bool unchecked =
+      (ocp::ends_at_hit(problem.objective) || problem.model().has_state_bounds()) &&
+      bang.optimality.verdict != ocp::Verdict::pmp_consistent;
   const bool doubtful = !ocp::answered(bang.status) ||
                         bang.optimality.verdict == ocp::Verdict::inconsistent || unchecked;
   if (!doubtful || !collocation::collocation_unsupported_reason(problem).empty()) return bang;
@@ -124,14 +125,10 @@ std::optional<ocp::SolverMethod> resolve_method(const ocp::Problem& problem, std
       return std::nullopt;
     case SolverMethod::switching_time:
     case SolverMethod::nelder_mead:
-      why = sto::sto_unsupported_reason(problem);
-      if (why.empty())
-        return asked;  // with an adjustable spring, the stiffness is held at its preset
-      return std::nullopt;
+      return asked;  // with an adjustable spring, the stiffness is held at its preset
     case SolverMethod::automatic:
       if (pmp_why.empty()) return SolverMethod::pmp;
-      if (problem.model().input_dim() == 1 && sto::sto_unsupported_reason(problem).empty())
-        return SolverMethod::switching_time;
+      if (problem.model().input_dim() == 1) return SolverMethod::switching_time;
       return SolverMethod::collocation;  // two inputs: no specialized solver covers them
     case SolverMethod::collocation:
       why = collocation::collocation_unsupported_reason(problem);

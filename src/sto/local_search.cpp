@@ -16,14 +16,23 @@ namespace {
 
 using model::Vector;
 
-/// The link angle's constraints at an evaluation, each c ≤ 0 [rad], one row of `jac` (∂c/∂τ)
-/// each: for a hit, every arc's approach a hair short of the position (a + clearance); for a
-/// joint range, every arc's q_high − max and min − q_low.
-void link_angle_constraints(const SwitchingEvaluation& e, const model::JointModel& m, bool hitting,
-                            double hit_clearance, Vector& c, model::Matrix& jac) {
+/// How many state-bound constraints per arc: a hit's approach (1), a joint range (2), a PD
+/// motor's velocity limit (2).
+int state_bounds_per_arc(const model::JointModel& m, bool hitting) {
+  const bool velocity_limit = std::isfinite(m.motor_velocity_excess(m.initial_state()));
+  return (hitting ? 1 : 0) + (m.params().link.range ? 2 : 0) + (velocity_limit ? 2 : 0);
+}
+
+/// The state-bound constraints at an evaluation, each c ≤ 0, one row of `jac` (∂c/∂τ) each: for
+/// a hit, every arc's approach a hair short of the position (a + clearance) [rad]; for a joint
+/// range, every arc's q_high − max and min − q_low [rad]; for a PD motor's velocity limit v,
+/// every arc's θ̇_high/v − 1 and −1 − θ̇_low/v (relative).
+void state_bound_constraints(const SwitchingEvaluation& e, const model::JointModel& m, bool hitting,
+                             double hit_clearance, Vector& c, model::Matrix& jac) {
   const auto& range = m.params().link.range;
+  const bool velocity_limit = std::isfinite(m.motor_velocity_excess(m.initial_state()));
   const auto arcs = static_cast<Eigen::Index>(e.peaks.size());
-  const Eigen::Index rows = (hitting ? arcs : 0) + (range ? 2 * arcs : 0);
+  const Eigen::Index rows = arcs * state_bounds_per_arc(m, hitting);
   const auto cols = static_cast<Eigen::Index>(e.gradient.size());
   c.resize(rows);
   jac.setZero(rows, cols);
@@ -40,6 +49,14 @@ void link_angle_constraints(const SwitchingEvaluation& e, const model::JointMode
       add(e.q_high[k].value - range->max, e.q_high[k].gradient, 1.0);
       add(range->min - e.q_low[k].value, e.q_low[k].gradient, -1.0);
     }
+  if (velocity_limit) {
+    // Relative to the limit, so that one tolerance (and the KKT's "active") serves every row.
+    const double v = *m.params().motor.velocity_limit;
+    for (std::size_t k = 0; k < e.theta_dot_high.size(); ++k) {
+      add(e.theta_dot_high[k].value / v - 1.0, e.theta_dot_high[k].gradient, 1.0 / v);
+      add(-1.0 - e.theta_dot_low[k].value / v, e.theta_dot_low[k].gradient, -1.0 / v);
+    }
+  }
 }
 
 /// What the NLopt callbacks share: one evaluation cached per point, since objective and
@@ -58,8 +75,8 @@ struct Context {
   // hit into the excess by which candidates are ranked (rad, as the deflection limit's).
   bool hitting = false;
   double hit_horizon = 0.0, hit_cap = 0.0, hit_scale = 1.0, hit_clearance = 0.0;
-  int angle_constraints = 0;  ///< of link_angle_constraints: a hit's approaches, a joint range
-  sim::SimOptions search;     ///< the problem's simulation options at the search tolerance
+  int state_bounds = 0;    ///< of state_bound_constraints: a hit's approaches, range, velocity
+  sim::SimOptions search;  ///< the problem's simulation options at the search tolerance
   std::optional<FirstArc> first_arc;  ///< stored as far as asked for, continued by evaluations
   int evaluations = 0;
   std::vector<double> last_x;
@@ -85,10 +102,10 @@ struct Context {
     double worst = -std::numeric_limits<double>::infinity();
     for (const ArcPeak& p : e.peaks) worst = std::max(worst, p.abs_phi - phi_max);
     if (hitting) worst = std::max(worst, hit_scale * (e.hit_time - hit_horizon));
-    if (angle_constraints > 0) {
+    if (state_bounds > 0) {
       Vector values;
       model::Matrix unused;
-      link_angle_constraints(e, *model, hitting, hit_clearance, values, unused);
+      state_bound_constraints(e, *model, hitting, hit_clearance, values, unused);
       worst = std::max(worst, values.maxCoeff());
     }
     return worst;
@@ -173,10 +190,10 @@ struct Context {
 
   bool feasible(const SwitchingEvaluation& e) const {
     if (hitting && !(e.hit && e.hit_time <= hit_horizon + options->x_tolerance)) return false;
-    if (angle_constraints > 0) {
+    if (state_bounds > 0) {
       Vector values;
       model::Matrix unused;
-      link_angle_constraints(e, *model, hitting, hit_clearance, values, unused);
+      state_bound_constraints(e, *model, hitting, hit_clearance, values, unused);
       if (values.maxCoeff() > options->constraint_tolerance) return false;
     }
     return std::all_of(e.peaks.begin(), e.peaks.end(), [&](const ArcPeak& p) {
@@ -334,15 +351,16 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
   }
 }
 
-/// The link angle's constraints (link_angle_constraints): a hit's approaches, a joint range.
-void angle_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                       void* data) {
+/// The state-bound constraints (state_bound_constraints): a hit's approaches, a joint range, a
+/// PD motor's velocity limit.
+void state_bound_constraint(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                            void* data) {
   auto& c = *static_cast<Context*>(data);
   const SwitchingEvaluation& e = c.at(std::vector<double>(x, x + n));
   if (!e.ok || c.stalled || c.on_active_limits) throw nlopt::forced_stop();
   Vector values;
   model::Matrix jac;
-  link_angle_constraints(e, *c.model, c.hitting, c.hit_clearance, values, jac);
+  state_bound_constraints(e, *c.model, c.hitting, c.hit_clearance, values, jac);
   for (unsigned i = 0; i < m; ++i) {
     result[i] = values[i];
     if (grad) {
@@ -410,27 +428,28 @@ ocp::Status status_of(nlopt::result r) {
 /// The multipliers of the limits active at the evaluation `e` (within kActive of φ_max) and the
 /// KKT residual ‖∇q̇ − Σ μ_i ∇peak_i‖∞ with μ ≥ 0 (an active set: the most negative multiplier
 /// leaves until none is). With t_f a variable at one of its bounds, only a gradient pointing out
-/// of the range counts towards the residual. The link angle's constraints (a hit's approaches, a
-/// joint range: values and ∂/∂τ rows) within kActive join the active set, and the hit at the
+/// of the range counts towards the residual. The state-bound constraints (a hit's approaches, a
+/// joint range, a motor velocity limit: values and ∂/∂τ rows) within kActive join the active
+/// set, and the hit at the
 /// horizon if `hit_time_active`; only the deflection limits' touches are returned (the
 /// certificate's costate jumps; it does not check hits, and counts a range's contacts as
 /// unchecked).
 void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, int t_f_bound,
-            const Vector& angle_values, const model::Matrix& angle_jac, bool hit_time_active,
+            const Vector& bound_values, const model::Matrix& bound_jac, bool hit_time_active,
             LocalResult& out) {
   constexpr double kActive = 1e-6;  // rad: the polish lands within 1e-9, SLSQP within ~1e-7
   const int n = static_cast<int>(e.gradient.size()) + (free_final_time ? 1 : 0);
   Vector g(n);
   g.head(e.gradient.size()) = e.gradient;
   if (free_final_time) g[n - 1] = e.d_final_time;
-  // Columns of the active set: peaks by index i ≥ 0, link-angle constraints as −2 − i, the hit
+  // Columns of the active set: peaks by index i ≥ 0, state-bound constraints as −2 − i, the hit
   // time as −1.
   std::vector<int> active;
   for (std::size_t i = 0; i < e.peaks.size(); ++i)
     if (std::isfinite(phi_max) && e.peaks[i].abs_phi - phi_max >= -kActive)
       active.push_back(static_cast<int>(i));
-  for (Eigen::Index i = 0; i < angle_values.size(); ++i)
-    if (angle_values[i] >= -kActive) active.push_back(-2 - static_cast<int>(i));
+  for (Eigen::Index i = 0; i < bound_values.size(); ++i)
+    if (bound_values[i] >= -kActive) active.push_back(-2 - static_cast<int>(i));
   if (hit_time_active) active.push_back(-1);
   Vector mu;
   model::Matrix jac;
@@ -442,7 +461,7 @@ void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, 
       if (active[r] == -1) {
         jac.col(col).head(e.hit_time_gradient.size()) = e.hit_time_gradient;
       } else if (active[r] < -1) {
-        jac.col(col).head(angle_jac.cols()) = angle_jac.row(-2 - active[r]).transpose();
+        jac.col(col).head(bound_jac.cols()) = bound_jac.row(-2 - active[r]).transpose();
       } else {
         const ArcPeak& pk = e.peaks[static_cast<std::size_t>(active[r])];
         jac.col(col).head(pk.gradient.size()) = pk.gradient;
@@ -508,7 +527,7 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
     c.hit_scale = hit_scale(p, m);
     c.hit_clearance = hit_clearance(p, m);
   }
-  c.angle_constraints = (switches + 1) * ((c.hitting ? 1 : 0) + (m.params().link.range ? 2 : 0));
+  c.state_bounds = (switches + 1) * state_bounds_per_arc(m, c.hitting);
   c.first_arc = start_first_arc(m, c.first, p.motor_velocity.min, p.motor_velocity.max,
                                 c.hitting ? c.hit_cap : horizon, c.search, p.objective);
   Vector u0 = Vector::Zero(m.input_dim());  // the deflection limit at the preset stiffness
@@ -547,11 +566,10 @@ Candidate search_once(const ocp::Problem& p, const model::JointModel& m, const S
             peak_constraints, &c,
             std::vector<double>(static_cast<std::size_t>(switches) + 1, o.constraint_tolerance));
       if (c.hitting) opt.add_inequality_mconstraint(hit_time_constraint, &c, {o.x_tolerance});
-      if (c.angle_constraints > 0)
+      if (c.state_bounds > 0)
         opt.add_inequality_mconstraint(
-            angle_constraints, &c,
-            std::vector<double>(static_cast<std::size_t>(c.angle_constraints),
-                                o.constraint_tolerance));
+            state_bound_constraint, &c,
+            std::vector<double>(static_cast<std::size_t>(c.state_bounds), o.constraint_tolerance));
       if (dim > 1)
         opt.add_inequality_mconstraint(ordering_constraints, nullptr,
                                        std::vector<double>(dim - 1, 0.0));
@@ -715,11 +733,11 @@ LocalResult finish(const ocp::Problem& problem, const model::JointModel& m, cons
       if (free && end >= p.final_time_range->max - o.x_tolerance) bound = 1;
       if (free && end <= p.final_time_range->min + o.x_tolerance) bound = -1;
       const bool hit_time_active = hitting && e.hit_time >= horizon - 10.0 * o.x_tolerance;
-      Vector angle_values;
-      model::Matrix angle_jac;
-      link_angle_constraints(e, m, hitting, hitting ? hit_clearance(problem, m) : 0.0, angle_values,
-                             angle_jac);
-      kkt_at(e, phi_max, free, bound, angle_values, angle_jac, hit_time_active, out);
+      Vector bound_values;
+      model::Matrix bound_jac;
+      state_bound_constraints(e, m, hitting, hitting ? hit_clearance(problem, m) : 0.0,
+                              bound_values, bound_jac);
+      kkt_at(e, phi_max, free, bound, bound_values, bound_jac, hit_time_active, out);
     }
   }
   std::vector<double> shifted = c.switch_times;

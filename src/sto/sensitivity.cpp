@@ -80,19 +80,37 @@ Vector level_input(const model::JointModel& m, double u) {
   return v;
 }
 
-/// The options every arc is simulated with: the state steers the steps (sensitivities follow
-/// The watch functions of an arc, by their index in sim::Crossing.
-enum Watch { kDeflectionRate = 0, kLinkVelocity = 1, kHitMargin = 2 };
+/// A state component whose extremes on every arc the search keeps: q for a hit or a joint range,
+/// θ̇ for a PD motor's velocity limit. The zeros of its rate (`watch`, an index of sim::Crossing)
+/// are its interior extrema.
+struct Tracked {
+  int state = 0;
+  int watch = 0;
+};
 
-/// Whether the link angle's extremes are tracked: for a hit, or a joint range.
-bool tracks_q(const model::JointModel& model, const ocp::Objective& objective) {
-  return ocp::ends_at_hit(objective) || model.params().link.range.has_value();
+/// The watch functions of an arc: φ̇ (index 0, the deflection extrema), then the rate of each
+/// tracked component, then the hit margin a(x) (`hit`, −1 without a hit).
+struct Watches {
+  std::vector<Tracked> tracked;
+  int hit = -1;
+};
+
+Watches watches_of(const model::JointModel& model, const ocp::Objective& objective) {
+  Watches w;
+  int next = 1;
+  if (ocp::ends_at_hit(objective) || model.params().link.range)
+    w.tracked.push_back({model.q_index(), next++});
+  // (−∞ without a limit, or for the velocity source, whose command bounds the loader narrowed.)
+  if (std::isfinite(model.motor_velocity_excess(model.initial_state())))
+    w.tracked.push_back({model.theta_dot_index(), next++});
+  if (ocp::ends_at_hit(objective)) w.hit = next++;
+  return w;
 }
 
 /// The options every arc is simulated with: the state steers the steps (sensitivities follow
-/// them), φ̇ watched for the deflection extrema (and q̇ for the link angle's, a(x) for the hit,
-/// where they count), no quadrature, `auto` resolved once for the joint (the augmented system
-/// has its spectrum), not per arc.
+/// them), the watch functions of watches_of (rates from f, so exact at the kinks of a torque
+/// clip too), no quadrature, `auto` resolved once for the joint (the augmented system has its
+/// spectrum), not per arc.
 sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOptions& options,
                             double t_f, const ocp::Objective& objective) {
   const int n = model.state_dim();
@@ -105,11 +123,17 @@ sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOption
     return model.deflection_rate(z.head(n), u);
   };
   o.more_watches.clear();
-  if (tracks_q(model, objective)) {
-    const int iv = model.q_dot_index();
-    o.more_watches.push_back([iv](const Vector& z, const Vector&) { return z[iv]; });
+  const Watches w = watches_of(model, objective);
+  for (const Tracked& t : w.tracked) {
+    const int i = t.state;
+    o.more_watches.push_back([&model, n, i](const Vector& z, const Vector& u) {
+      Vector x_dot(n);
+      const Vector x = z.head(n);
+      model.f(x, u, model.mode_at(x, u), x_dot);
+      return x_dot[i];
+    });
   }
-  if (ocp::ends_at_hit(objective))
+  if (w.hit >= 0)
     o.more_watches.push_back([&model, n, objective](const Vector& z, const Vector&) {
       return ocp::hit_margin(objective, model, z.head(n));
     });
@@ -200,20 +224,38 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   };
 
   const sim::SimOptions o = arc_options(model, options, t_f, objective);
-  const bool hitting = ocp::ends_at_hit(objective), track_q = tracks_q(model, objective);
+  const bool hitting = ocp::ends_at_hit(objective);
   const double reach = hitting ? reach_of(objective, model) : 0.0;
-  // ∂q/∂τ_j at a point: S_j,q, plus the switch's own term q̇ where the point is the switch.
-  auto q_gradient = [&](const Vector& zz, int switches_before, int own, double q_rate) {
+  const Watches watches = watches_of(model, objective);
+  const std::size_t tracked = watches.tracked.size();
+  // ∂x_i/∂τ_j at a point: S_j,i, plus the switch's own term ẋ_i where the point is the switch.
+  auto state_gradient = [&](const Vector& zz, int i, int switches_before, int own, double rate) {
     Vector g = Vector::Zero(count);
-    for (int j = 0; j < switches_before; ++j) g[j] = zz[n * (j + 1) + i_q];
-    if (own >= 0) g[own] = q_rate;
+    for (int j = 0; j < switches_before; ++j) g[j] = zz[n * (j + 1) + i];
+    if (own >= 0) g[own] = rate;
     return g;
   };
-  auto consider_q = [&](ArcExtreme& high, ArcExtreme& low, double t, const Vector& zz,
-                        const Vector& grad) {
-    const double q = zz[i_q];
-    if (q > high.value) high = ArcExtreme{t, q, grad};
-    if (q < low.value) low = ArcExtreme{t, q, grad};
+  // Per tracked component: the arc's highest and lowest value so far.
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::vector<ArcExtreme> high(tracked), low(tracked);
+  std::vector<Vector> start_state_gradient(tracked, Vector::Zero(count));
+  auto consider_state = [&](std::size_t c, double t, const Vector& zz, const Vector& grad) {
+    const double v = zz[watches.tracked[c].state];
+    if (v > high[c].value) high[c] = ArcExtreme{t, v, grad};
+    if (v < low[c].value) low[c] = ArcExtreme{t, v, grad};
+  };
+  // The arc's extremes so far into `out`, per tracked component (q, θ̇).
+  auto store_extremes = [&](const std::vector<ArcExtreme>& hi, const std::vector<ArcExtreme>& lo) {
+    for (std::size_t c = 0; c < tracked; ++c) {
+      const bool is_q = watches.tracked[c].state == i_q;
+      (is_q ? out.q_high : out.theta_dot_high).push_back(hi[c]);
+      (is_q ? out.q_low : out.theta_dot_low).push_back(lo[c]);
+    }
+  };
+  auto tracked_of = [&](int watch) {
+    for (std::size_t c = 0; c < tracked; ++c)
+      if (watches.tracked[c].watch == watch) return static_cast<int>(c);
+    return -1;
   };
   const bool continue_first_arc =
       first_arc != nullptr && first_arc->level == first && b[1] <= first_arc->horizon &&
@@ -258,16 +300,17 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     z.head(carried_state.size()) = carried_state;
   };
 
-  Vector start_gradient = Vector::Zero(count);    // of φ at the current arc's start
-  Vector start_q_gradient = Vector::Zero(count);  // of q there (tracked)
+  Vector start_gradient = Vector::Zero(count);  // of φ at the current arc's start
   for (int k = 0; k <= switches; ++k) {
     const Vector u = level(k);
     ArcPeak peak;
     peak.gradient = Vector::Zero(count);
     consider(peak, b[k], z, start_gradient, 0.0, true);
-    constexpr double kInf = std::numeric_limits<double>::infinity();
-    ArcExtreme high{b[k], -kInf, Vector::Zero(count)}, low{b[k], kInf, Vector::Zero(count)};
-    if (track_q) consider_q(high, low, b[k], z, start_q_gradient);
+    for (std::size_t c = 0; c < tracked; ++c) {
+      high[c] = ArcExtreme{b[k], -kInf, Vector::Zero(count)};
+      low[c] = ArcExtreme{b[k], kInf, Vector::Zero(count)};
+      consider_state(c, b[k], z, start_state_gradient[c]);
+    }
     const double h = b[k + 1] - b[k];
     double start = b[k];  // where this arc's simulation starts
     if (k == 0 && h > 0.0 && continue_first_arc) {
@@ -278,12 +321,12 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       z.head(n) = first_arc->grid.x.row(j).transpose();
       for (const sim::Crossing& c : first_arc->extrema) {
         if (c.t > start) continue;
-        if (c.index == kHitMargin) {
+        if (c.index == watches.hit) {
           end_at_hit(c.t, c.x);
           break;
         }
-        if (c.index == kLinkVelocity) {
-          consider_q(high, low, c.t, c.x, Vector::Zero(count));
+        if (const int t = tracked_of(c.index); t >= 0) {
+          consider_state(static_cast<std::size_t>(t), c.t, c.x, Vector::Zero(count));
         } else {
           consider(peak, c.t, c.x, Vector::Zero(count));
         }
@@ -301,12 +344,14 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
         return out;
       }
       for (const sim::Crossing& c : r.watch_crossings) {
-        if (c.index == kHitMargin) {
+        if (c.index == watches.hit) {
           end_at_hit(start + c.t, c.x);
           break;
         }
-        if (c.index == kLinkVelocity) {
-          consider_q(high, low, start + c.t, c.x, q_gradient(c.x, carried_switches, -1, 0.0));
+        if (const int t = tracked_of(c.index); t >= 0) {
+          const auto ct = static_cast<std::size_t>(t);
+          consider_state(ct, start + c.t, c.x,
+                         state_gradient(c.x, watches.tracked[ct].state, carried_switches, -1, 0.0));
         } else {
           consider(peak, start + c.t, c.x, phi_gradient(c.x, carried_switches, -1, 0.0));
         }
@@ -324,14 +369,24 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       consider(peak, t_hit, z,
                phi_gradient(z, carried_switches, -1, 0.0) + rate * hit_time_gradient);
       out.peaks.push_back(std::move(peak));
-      out.q_high.push_back(std::move(high));  // its start and extrema, not the hit itself
-      out.q_low.push_back(std::move(low));
-      // The arcs the hit cut off: nothing to keep.
+      // Its extremes over its start and extrema, not the hit itself (the approach to the
+      // position ends there; q between the last extremum and the hit lies between the two,
+      // θ̇ is at the hit, a point of the motion, as well).
+      for (std::size_t c = 0; c < tracked; ++c)
+        if (watches.tracked[c].state != i_q) {
+          const Vector g = state_gradient(z, watches.tracked[c].state, carried_switches, -1, 0.0) +
+                           final_rate[watches.tracked[c].state] * hit_time_gradient;
+          consider_state(c, t_hit, z, g);
+        }
+      store_extremes(high, low);
+      // The arcs the hit cut off: nothing to keep (the hit's values, gradient 0).
       hit_arc = k;
+      std::vector<ArcExtreme> at_hit(tracked);
+      for (std::size_t c = 0; c < tracked; ++c)
+        at_hit[c] = ArcExtreme{t_hit, x[watches.tracked[c].state], Vector::Zero(count)};
       for (int later = k + 1; later <= switches; ++later) {
         out.peaks.push_back(ArcPeak{t_hit, 0.0, Vector::Zero(count), 0.0});
-        out.q_high.push_back(ArcExtreme{t_hit, x[i_q], Vector::Zero(count)});
-        out.q_low.push_back(out.q_high.back());
+        store_extremes(at_hit, at_hit);
       }
       break;
     }
@@ -346,11 +401,12 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
           with_gradients ? phi_gradient(z, k, k, rate) : Vector::Zero(0).eval();
       consider(peak, b[k + 1], z, end_gradient);
       start_gradient = end_gradient;
-      if (track_q) {
-        const Vector end_q_gradient =
-            with_gradients ? q_gradient(z, k, k, xdot_before[i_q]) : Vector::Zero(0).eval();
-        consider_q(high, low, b[k + 1], z, end_q_gradient);
-        start_q_gradient = end_q_gradient;
+      for (std::size_t c = 0; c < tracked; ++c) {
+        const int i = watches.tracked[c].state;
+        const Vector g =
+            with_gradients ? state_gradient(z, i, k, k, xdot_before[i]) : Vector::Zero(0).eval();
+        consider_state(c, b[k + 1], z, g);
+        start_state_gradient[c] = g;
       }
       if (with_gradients) z.segment(n * (k + 1), n) = xdot_before - xdot_after;
     } else {
@@ -359,13 +415,11 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       final_rate = xdot_before;
       consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0),
                xdot_before[i_theta] - xdot_before[i_q]);
-      if (track_q) consider_q(high, low, b[k + 1], z, q_gradient(z, count, -1, 0.0));
+      for (std::size_t c = 0; c < tracked; ++c)
+        consider_state(c, b[k + 1], z, state_gradient(z, watches.tracked[c].state, count, -1, 0.0));
     }
     out.peaks.push_back(std::move(peak));
-    if (track_q) {
-      out.q_high.push_back(std::move(high));
-      out.q_low.push_back(std::move(low));
-    }
+    store_extremes(high, low);
   }
   const Vector x_end = z.head(n);
   Vector grad_j(n);  // ∂J/∂x at the end

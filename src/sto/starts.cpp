@@ -100,9 +100,10 @@ class GridScan {
   /// the vertex of the parabola through it and its neighbours: a peak between samples (12 ms
   /// apart on a 0.6 s horizon) can exceed both by more than the limit's width of interest.
   double excess(const Matrix& x, int k) const {
-    // A joint range counts too: how far q leaves it [rad], on the samples.
-    const double outside = m_.range_excess(x.row(k).transpose());
-    return std::max(outside, deflection_excess(x, k));
+    // A joint range and a motor velocity limit count too: how far q [rad] or θ̇ [rad/s] leaves
+    // it, on the samples.
+    const Vector xk = x.row(k).transpose();
+    return std::max({m_.range_excess(xk), m_.motor_velocity_excess(xk), deflection_excess(x, k)});
   }
   double deflection_excess(const Matrix& x, int k) const {
     if (!std::isfinite(phi_max_)) return -std::numeric_limits<double>::infinity();
@@ -293,6 +294,10 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
           for (std::size_t k = 0; k < e.q_high.size(); ++k)
             worst =
                 std::max({worst, e.q_high[k].value - range->max, range->min - e.q_low[k].value});
+        if (const auto& v = model.params().motor.velocity_limit)
+          for (std::size_t k = 0; k < e.theta_dot_high.size(); ++k)
+            worst =
+                std::max({worst, e.theta_dot_high[k].value - *v, -*v - e.theta_dot_low[k].value});
         if (worst <= 0.0) {
           found.push_back(s);
           ++kept;

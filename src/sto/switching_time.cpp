@@ -319,25 +319,8 @@ class GlobalPhase {
 
 }  // namespace
 
-std::string sto_unsupported_reason(const ocp::Problem& problem) {
-  const model::JointModel m = problem.model();
-  // (−∞ without a limit, or for the velocity source, whose command bounds the loader narrowed.)
-  if (std::isfinite(m.motor_velocity_excess(m.initial_state())))
-    return "a PD motor's velocity limit bounds theta_dot along the motion, which the "
-           "switching-time methods do not watch (use collocation)";
-  return {};
-}
-
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  if (const std::string why = sto_unsupported_reason(problem); !why.empty()) {
-    ocp::Solution refused;
-    refused.method = options.algorithm == Algorithm::nelder_mead ? "nelder_mead" : "switching_time";
-    refused.final_time = problem.final_time;
-    refused.status = ocp::Status::failed;
-    refused.message = why;
-    return refused;
-  }
   const model::JointModel m = problem.model();
   GlobalPhase phase(problem, m, options, ocp::solve_deadline(problem, options.run.deadline));
   if (options.switches) {

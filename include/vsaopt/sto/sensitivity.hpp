@@ -55,6 +55,9 @@ struct SwitchingEvaluation {
   /// smallest q over the arc's start, its interior extrema (q̇ = 0) and its end — for the arc of
   /// the hit, up to the hit and not at it. An arc after the hit has the hit's q, gradient 0.
   std::vector<ArcExtreme> q_high, q_low;
+  /// The same for the motor velocity θ̇ where a PD motor's velocity limit bounds it (its rate θ̈
+  /// watched): the hit's own θ̇ counts on the arc of the hit.
+  std::vector<ArcExtreme> theta_dot_high, theta_dot_low;
   /// Hitting, one per arc: how close the link comes to the position before the hit, as the
   /// margin a = s (q − position) of q_high (s = +1) or q_low (s = −1); −|position − q(0)| for an
   /// arc after the hit. A motion that reaches the position early hits there, so the search keeps
@@ -95,7 +98,8 @@ bool extend_first_arc(const model::JointModel& model, FirstArc& arc, double unti
 /// extremum φ̇ = 0, so ∂φ(t_peak)/∂τ_j = (e_θ − e_q)ᵀ S_j(t_peak); at an arc's end the end's own
 /// motion adds φ̇ there. For a hitting objective the motion ends at the hit (see
 /// SwitchingEvaluation), found by a watch on a(x) = ocp::hit_margin beside the watches on φ̇ (the
-/// deflection extrema) and q̇ (the extrema of q, also watched for a joint range). Models with
+/// deflection extrema) and q̇ (the extrema of q, also watched for a joint range); θ̈ is watched
+/// for a PD motor's velocity limit. Models with
 /// Coulomb friction are refused (their state jumps in f would need saltation matrices). Without
 /// `with_gradients` only the values are computed (no sensitivity states): what a derivative-free
 /// method such as Nelder–Mead needs. `first_arc`, if given, must come from start_first_arc with the

@@ -64,9 +64,4 @@ struct StoOptions {
 /// `iterations` counts model evaluations over all starts.
 ocp::Solution solve_switching_time(const ocp::Problem& problem, const StoOptions& options = {});
 
-/// Why the switching-time methods cannot take this problem (empty if they can): bang-bang
-/// commands keep a deflection limit, not bounds on q or θ̇, whose optimum rides the bound on an
-/// arc that is not bang-bang.
-std::string sto_unsupported_reason(const ocp::Problem& problem);
-
 }  // namespace vsaopt::sto
