@@ -341,6 +341,33 @@ TEST(JointRange, SwitchingTimesKeepItAndMatchCollocation) {
   EXPECT_LE(chosen.range_excess, ocp::kRangeTolerance);
 }
 
+TEST(TableSpring, ACommandThatLeavesTheTableIsInfeasibleAndSaysWhere) {
+  // The measured SEA (table over ±0.3 rad, extrapolation: error): one switch at 0.3 s swings φ
+  // to 0.46 rad. A simulation past the table is no motion of the joint: infeasible, with the
+  // table's range in the message. Its own optimum stays inside.
+  ocp::Problem p = measured_sea();
+  const model::JointModel m = p.model();
+  const ocp::Solution out =
+      ocp::evaluate(p, m,
+                    sim::bang_bang({0.3}, sim::Level::upper, p.motor_velocity.min,
+                                   p.motor_velocity.max, p.final_time));
+  EXPECT_EQ(out.status, ocp::Status::infeasible);
+  EXPECT_GT(out.max_abs_deflection, 0.4);
+  EXPECT_NE(out.message.find("table [-0.3, 0.3] rad"), std::string::npos) << out.message;
+  const ocp::Solution inside = ocp::evaluate(
+      p, m,
+      sim::bang_bang({0.05}, sim::Level::upper, p.motor_velocity.min, p.motor_velocity.max, 0.1));
+  ASSERT_LT(inside.max_abs_deflection, 0.3);
+  EXPECT_EQ(inside.status, ocp::Status::converged) << inside.message;
+  // The same command with `extrapolation: linear` is a motion of the joint (end slopes).
+  p.joint.spring.table = testing::measured_table(true);
+  const ocp::Solution linear =
+      ocp::evaluate(p, p.model(),
+                    sim::bang_bang({0.3}, sim::Level::upper, p.motor_velocity.min,
+                                   p.motor_velocity.max, p.final_time));
+  EXPECT_EQ(linear.status, ocp::Status::converged) << linear.message;
+}
+
 TEST(MotorVelocityLimit, TheTorqueLimitedSeaKeepsItAndTheAnswerChanges) {
   ocp::Problem p = measured_sea();
   const ocp::Solution free = solve::solve(p);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <vector>
 
@@ -14,6 +15,13 @@ double Solution::speed_gain(const Problem& problem) const {
 }
 
 namespace {
+
+/// Six significant digits: an excess of 1.3e-9 rad reads as that, not as 0.000000.
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
 
 /// The located zeros of `watch` along the command (a simulation of its own, two samples), or
 /// nullopt with the failed run's status in `sol` if it fails.
@@ -122,8 +130,21 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
 
   double max_phi = 0.0;
   double excess = -std::numeric_limits<double>::infinity();
+  // A measured spring with `extrapolation: error` is not known outside its table [first, last].
+  const auto& table = model.params().spring.table;
+  const bool table_bounds =
+      model.params().spring.kind == model::SpringKind::table && table && !table->extrapolate();
+  double table_excess = -std::numeric_limits<double>::infinity(), table_time = 0.0;
   auto visit = [&](double t, const model::Vector& x) {
     const model::Vector u = control.at(t);
+    if (table_bounds) {
+      const double signed_phi = model.deflection(x);
+      const double out = std::max(signed_phi - table->last(), table->first() - signed_phi);
+      if (out > table_excess) {
+        table_excess = out;
+        table_time = t;
+      }
+    }
     const double phi = std::abs(model.deflection(x));
     max_phi = std::max(max_phi, phi);
     excess = std::max(excess, phi - model.deflection_limit(u));
@@ -161,14 +182,24 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
   auto note = [&](const std::string& what) {
     sol.message += (sol.message.empty() ? "" : "; ") + what;
   };
-  if (excess > kDeflectionTolerance)
-    note("the deflection limit is exceeded by " + std::to_string(excess) + " rad");
+  // Beyond 0.1 % of the table's width: the methods keep the table's range as a deflection limit
+  // to their own tolerances (collocation's simulated commands to ~1e-4 rad between points).
+  if (table_bounds && table_excess > 1e-3 * (table->last() - table->first())) {
+    // The run is not a motion of the joint past that point: a status, not only a note.
+    sol.status = Status::infeasible;
+    note("the deflection leaves the measured spring's table [" + short_number(table->first()) +
+         ", " + short_number(table->last()) + "] rad by " + short_number(table_excess) +
+         " rad (furthest at t = " + short_number(table_time) +
+         " s; extrapolation: error, so the spring is not known there)");
+  } else if (excess > kDeflectionTolerance) {
+    note("the deflection limit is exceeded by " + short_number(excess) + " rad");
+  }
   if (sol.range_excess > kRangeTolerance)
-    note("q leaves the joint range by " + std::to_string(sol.range_excess) + " rad");
+    note("q leaves the joint range by " + short_number(sol.range_excess) + " rad");
   if (const auto& lim = model.params().motor.velocity_limit;
       lim && sol.motor_velocity_excess > kMotorVelocityTolerance * *lim)
     note("|theta_dot| exceeds the motor velocity limit by " +
-         std::to_string(sol.motor_velocity_excess) + " rad/s");
+         short_number(sol.motor_velocity_excess) + " rad/s");
   return sol;
 }
 
