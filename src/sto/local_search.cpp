@@ -136,10 +136,13 @@ struct Context {
     std::sort(tau.begin(), tau.end());
     Candidate out;
     out.first = first;
-    // Arcs shorter than the search's resolution of switch times are none: a switch within it of
-    // 0 flips the first level (one 5.5e-14 s in was left on the QA throw, and its gradient
-    // against the bound at 0 made the KKT residual 0.5), of the end vanishes, a pair cancels.
-    const double resolution = options->x_tolerance;
+    // Arcs shorter than rounding (1e-12 s) are none: a switch within it of 0 flips the first
+    // level (one 5.5e-14 s in was left on the QA throw, and its gradient against the bound at 0
+    // made the KKT residual 0.5), of the end vanishes, a pair cancels. (Not the search's
+    // x_tolerance, 1e-10: dropping the 7e-11 s last arcs a torque-limited joint's search left
+    // lost its best command in the cross-check, case 56: 15.6 instead of 22.2 rad/s; why is not
+    // understood.)
+    constexpr double resolution = 1e-12;
     for (double t : tau) {
       if (t <= resolution) {
         out.first = other(out.first);
