@@ -1,6 +1,7 @@
 #include "vsaopt/model/joint_model.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -387,8 +388,21 @@ double JointModel::range_excess(const ConstVectorRef& x) const {
 }
 
 double JointModel::motor_velocity_excess(const ConstVectorRef& x) const {
-  if (!pd_motor() || !params_.motor.velocity_limit) return -std::numeric_limits<double>::infinity();
+  if (!bounds_motor_velocity()) return -std::numeric_limits<double>::infinity();
   return std::abs(x[i_theta_dot_]) - *params_.motor.velocity_limit;
+}
+
+double JointModel::motor_acceleration(const ConstVectorRef& x, const ConstVectorRef& u) const {
+  if (!pd_motor()) return 0.0;
+  // A watch function calls this at every integrator stage: the rates go to the stack when the
+  // state is as small as the joint's (it is; the heap serves any larger one).
+  constexpr int kOnStack = 8;
+  const int n = state_dim();
+  std::array<double, kOnStack> on_stack{};
+  Vector on_heap(n > kOnStack ? n : 0);
+  Eigen::Map<Vector> xdot(n > kOnStack ? on_heap.data() : on_stack.data(), n);
+  f(x, u, mode_at(x, u), xdot);
+  return xdot[i_theta_dot_];
 }
 
 double JointModel::link_load_torque(const ConstVectorRef& x) const {

@@ -56,8 +56,12 @@ double approach_sign(const Objective& objective, const model::JointModel& model)
 }
 
 double hit_margin(const Objective& objective, const model::JointModel& model,
-                  const model::Vector& x) {
+                  const model::ConstVectorRef& x) {
   return approach_sign(objective, model) * (x[model.q_index()] - objective.position);
+}
+
+double hit_reach(const Objective& objective, const model::JointModel& model) {
+  return std::abs(objective.position - model.initial_state()[model.q_index()]);
 }
 
 model::Vector end_gradient(const Objective& objective, const model::JointModel& model,

@@ -166,12 +166,9 @@ Solution evaluate(const Problem& problem, const model::JointModel& model,
     if (!zeros) return sol;
     for (const sim::Crossing& c : *zeros) visit(c.t, c.x);
   }
-  if (model.has_state_bounds() && model.params().motor.velocity_limit) {
-    const int it = model.theta_dot_index();
-    auto accel = [&model, it](const model::Vector& x, const model::Vector& u) {
-      model::Vector xdot(x.size());
-      model.f(x, u, model.mode_at(x, u), xdot);
-      return xdot[it];
+  if (model.bounds_motor_velocity()) {
+    auto accel = [&model](const model::Vector& x, const model::Vector& u) {
+      return model.motor_acceleration(x, u);
     };
     const auto zeros = zeros_of(model, control, options, accel, sol);
     if (!zeros) return sol;

@@ -19,42 +19,43 @@ using model::Vector;
 /// How many state-bound constraints per arc: a hit's approach (1), a joint range (2), a PD
 /// motor's velocity limit (2).
 int state_bounds_per_arc(const model::JointModel& m, bool hitting) {
-  const bool velocity_limit = std::isfinite(m.motor_velocity_excess(m.initial_state()));
-  return (hitting ? 1 : 0) + (m.params().link.range ? 2 : 0) + (velocity_limit ? 2 : 0);
+  return (hitting ? 1 : 0) + (m.params().link.range ? 2 : 0) + (m.bounds_motor_velocity() ? 2 : 0);
 }
 
-/// The state-bound constraints at an evaluation, each c ≤ 0, one row of `jac` (∂c/∂τ) each: for
+/// The state-bound constraints at an evaluation, each c ≤ 0, one row of `jac` each (∂c/∂τ_j in
+/// the first columns, ∂c/∂t_f in the last, which a free release uses): for
 /// a hit, every arc's approach a hair short of the position (a + clearance) [rad]; for a joint
 /// range, every arc's q_high − max and min − q_low [rad]; for a PD motor's velocity limit v,
 /// every arc's θ̇_high/v − 1 and −1 − θ̇_low/v (relative).
 void state_bound_constraints(const SwitchingEvaluation& e, const model::JointModel& m, bool hitting,
                              double hit_clearance, Vector& c, model::Matrix& jac) {
   const auto& range = m.params().link.range;
-  const bool velocity_limit = std::isfinite(m.motor_velocity_excess(m.initial_state()));
   const auto arcs = static_cast<Eigen::Index>(e.peaks.size());
   const Eigen::Index rows = arcs * state_bounds_per_arc(m, hitting);
   const auto cols = static_cast<Eigen::Index>(e.gradient.size());
   c.resize(rows);
-  jac.setZero(rows, cols);
+  jac.setZero(rows, cols + 1);
   Eigen::Index r = 0;
-  auto add = [&](double value, const Vector& gradient, double sign) {
+  auto add = [&](double value, const ArcExtreme& extreme, double sign) {
     c[r] = value;
-    if (gradient.size() == cols) jac.row(r) = sign * gradient.transpose();
+    if (extreme.gradient.size() == cols)
+      jac.row(r).head(cols) = sign * extreme.gradient.transpose();
+    jac(r, cols) = sign * extreme.d_final_time;
     ++r;
   };
   if (hitting)
-    for (const ArcExtreme& a : e.approach) add(a.value + hit_clearance, a.gradient, 1.0);
+    for (const ArcExtreme& a : e.approach) add(a.value + hit_clearance, a, 1.0);
   if (range)
     for (std::size_t k = 0; k < e.q_high.size(); ++k) {
-      add(e.q_high[k].value - range->max, e.q_high[k].gradient, 1.0);
-      add(range->min - e.q_low[k].value, e.q_low[k].gradient, -1.0);
+      add(e.q_high[k].value - range->max, e.q_high[k], 1.0);
+      add(range->min - e.q_low[k].value, e.q_low[k], -1.0);
     }
-  if (velocity_limit) {
+  if (m.bounds_motor_velocity()) {
     // Relative to the limit, so that one tolerance (and the KKT's "active") serves every row.
     const double v = *m.params().motor.velocity_limit;
     for (std::size_t k = 0; k < e.theta_dot_high.size(); ++k) {
-      add(e.theta_dot_high[k].value / v - 1.0, e.theta_dot_high[k].gradient, 1.0 / v);
-      add(-1.0 - e.theta_dot_low[k].value / v, e.theta_dot_low[k].gradient, -1.0 / v);
+      add(e.theta_dot_high[k].value / v - 1.0, e.theta_dot_high[k], 1.0 / v);
+      add(-1.0 - e.theta_dot_low[k].value / v, e.theta_dot_low[k], -1.0 / v);
     }
   }
 }
@@ -369,6 +370,7 @@ void state_bound_constraint(unsigned m, double* result, unsigned n, const double
     if (grad) {
       for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
       for (int j = 0; j < c.switches; ++j) grad[i * n + static_cast<unsigned>(j)] = jac(i, j);
+      if (c.free_final_time) grad[i * n + static_cast<unsigned>(c.switches)] = jac(i, c.switches);
     }
   }
 }
@@ -464,7 +466,10 @@ void kkt_at(const SwitchingEvaluation& e, double phi_max, bool free_final_time, 
       if (active[r] == -1) {
         jac.col(col).head(e.hit_time_gradient.size()) = e.hit_time_gradient;
       } else if (active[r] < -1) {
-        jac.col(col).head(bound_jac.cols()) = bound_jac.row(-2 - active[r]).transpose();
+        const auto row = bound_jac.row(-2 - active[r]);
+        const Eigen::Index switches = bound_jac.cols() - 1;  // the last column is ∂/∂t_f
+        jac.col(col).head(switches) = row.head(switches).transpose();
+        if (free_final_time) jac(n - 1, col) = row[switches];
       } else {
         const ArcPeak& pk = e.peaks[static_cast<std::size_t>(active[r])];
         jac.col(col).head(pk.gradient.size()) = pk.gradient;
@@ -674,15 +679,11 @@ bool rests(const ocp::Problem& problem, const Start& start) {
 }
 
 double hit_clearance(const ocp::Problem& problem, const model::JointModel& model) {
-  return kHitClearance *
-         std::abs(problem.objective.position - model.initial_state()[model.q_index()]);
+  return kHitClearance * ocp::hit_reach(problem.objective, model);
 }
 
 double hit_scale(const ocp::Problem& problem, const model::JointModel& model) {
-  const double omega = model.natural_frequency(problem.joint.spring.preset());
-  const double reach =
-      std::abs(problem.objective.position - model.initial_state()[model.q_index()]);
-  return std::isfinite(omega) && omega > 0.0 ? omega * reach : reach / horizon_of(problem);
+  return hit_frequency(model, horizon_of(problem)) * ocp::hit_reach(problem.objective, model);
 }
 
 Candidate search_from(const ocp::Problem& problem, const model::JointModel& model,

@@ -100,9 +100,7 @@ Watches watches_of(const model::JointModel& model, const ocp::Objective& objecti
   int next = 1;
   if (ocp::ends_at_hit(objective) || model.params().link.range)
     w.tracked.push_back({model.q_index(), next++});
-  // (−∞ without a limit, or for the velocity source, whose command bounds the loader narrowed.)
-  if (std::isfinite(model.motor_velocity_excess(model.initial_state())))
-    w.tracked.push_back({model.theta_dot_index(), next++});
+  if (model.bounds_motor_velocity()) w.tracked.push_back({model.theta_dot_index(), next++});
   if (ocp::ends_at_hit(objective)) w.hit = next++;
   return w;
 }
@@ -124,14 +122,16 @@ sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOption
   };
   o.more_watches.clear();
   const Watches w = watches_of(model, objective);
+  // The rates of the tracked components: q̇ is a state itself, θ̈ comes from f.
   for (const Tracked& t : w.tracked) {
-    const int i = t.state;
-    o.more_watches.push_back([&model, n, i](const Vector& z, const Vector& u) {
-      Vector x_dot(n);
-      const Vector x = z.head(n);
-      model.f(x, u, model.mode_at(x, u), x_dot);
-      return x_dot[i];
-    });
+    if (t.state == model.q_index()) {
+      const int iv = model.q_dot_index();
+      o.more_watches.push_back([iv](const Vector& z, const Vector&) { return z[iv]; });
+    } else {
+      o.more_watches.push_back([&model, n](const Vector& z, const Vector& u) {
+        return model.motor_acceleration(z.head(n), u);
+      });
+    }
   }
   if (w.hit >= 0)
     o.more_watches.push_back([&model, n, objective](const Vector& z, const Vector&) {
@@ -141,11 +141,6 @@ sim::SimOptions arc_options(const model::JointModel& model, const sim::SimOption
   return o;
 }
 
-/// |position − q(0)| [rad]: the scale of the hit margin.
-double reach_of(const ocp::Objective& objective, const model::JointModel& model) {
-  return std::abs(objective.position - model.initial_state()[model.q_index()]);
-}
-
 // Grid of the stored first arc: ~0.4 ms on the QA throw's horizon, about one integrator step at
 // the search tolerance, so an evaluation continues it for a few steps. It grows by at least an
 // eighth of the horizon at a time (each extension restarts the integrator).
@@ -153,6 +148,11 @@ constexpr int kFirstArcCells = 1024;
 constexpr int kFirstArcGrowth = kFirstArcCells / 8;
 
 }  // namespace
+
+double hit_frequency(const model::JointModel& model, double horizon) {
+  const double omega = model.natural_frequency(model.params().spring.preset());
+  return std::isfinite(omega) && omega > 0.0 ? omega : 1.0 / horizon;
+}
 
 std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Level first,
                                         double u_min, double u_max, double horizon,
@@ -225,7 +225,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
 
   const sim::SimOptions o = arc_options(model, options, t_f, objective);
   const bool hitting = ocp::ends_at_hit(objective);
-  const double reach = hitting ? reach_of(objective, model) : 0.0;
+  const double reach = hitting ? ocp::hit_reach(objective, model) : 0.0;
   const Watches watches = watches_of(model, objective);
   const std::size_t tracked = watches.tracked.size();
   // ∂x_i/∂τ_j at a point: S_j,i, plus the switch's own term ẋ_i where the point is the switch.
@@ -239,10 +239,11 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
   constexpr double kInf = std::numeric_limits<double>::infinity();
   std::vector<ArcExtreme> high(tracked), low(tracked);
   std::vector<Vector> start_state_gradient(tracked, Vector::Zero(count));
-  auto consider_state = [&](std::size_t c, double t, const Vector& zz, const Vector& grad) {
+  auto consider_state = [&](std::size_t c, double t, const Vector& zz, const Vector& grad,
+                            double d_final_time = 0.0) {
     const double v = zz[watches.tracked[c].state];
-    if (v > high[c].value) high[c] = ArcExtreme{t, v, grad};
-    if (v < low[c].value) low[c] = ArcExtreme{t, v, grad};
+    if (v > high[c].value) high[c] = ArcExtreme{t, v, grad, d_final_time};
+    if (v < low[c].value) low[c] = ArcExtreme{t, v, grad, d_final_time};
   };
   // The arc's extremes so far into `out`, per tracked component (q, θ̇).
   auto store_extremes = [&](const std::vector<ArcExtreme>& hi, const std::vector<ArcExtreme>& lo) {
@@ -415,8 +416,11 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
       final_rate = xdot_before;
       consider(peak, b[k + 1], z, phi_gradient(z, count, -1, 0.0),
                xdot_before[i_theta] - xdot_before[i_q]);
-      for (std::size_t c = 0; c < tracked; ++c)
-        consider_state(c, b[k + 1], z, state_gradient(z, watches.tracked[c].state, count, -1, 0.0));
+      // An extreme at t_f moves with it at the component's rate (a free release).
+      for (std::size_t c = 0; c < tracked; ++c) {
+        const int i = watches.tracked[c].state;
+        consider_state(c, b[k + 1], z, state_gradient(z, i, count, -1, 0.0), xdot_before[i]);
+      }
     }
     out.peaks.push_back(std::move(peak));
     store_extremes(high, low);
@@ -443,8 +447,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     // A miss: J = s q̇ − ω d and t_h = t_f + d / (ω reach), both continuous where the hit leaves.
     const double a = ocp::hit_margin(objective, model, x_end);
     const double s = ocp::approach_sign(objective, model);  // ∂a/∂q
-    double omega = model.natural_frequency(model.params().spring.preset());
-    if (!(omega > 0.0) || !std::isfinite(omega)) omega = 1.0 / t_f;
+    const double omega = hit_frequency(model, t_f);
     out.shortfall = -a;
     out.q_dot = ocp::terminal_value(objective, model, x_end, &grad_j) + omega * a;
     grad_j[i_q] += omega * s;

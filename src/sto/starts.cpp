@@ -38,6 +38,8 @@ class GridScan {
       options_.method = sim::fastest_adaptive_method(m, horizon_of(p));
     u0_ = rest_input(p, m);
     phi_max_ = m.deflection_limit(u0_);
+    if (const auto& r = m.params().link.range) range_width_ = r->max - r->min;
+    if (m.bounds_motor_velocity()) velocity_limit_ = *m.params().motor.velocity_limit;
     first_end_ = static_cast<int>(std::ceil(earliest_end(p, h_, o.rest) / h_ - 1e-9));
     first_end_ = std::clamp(first_end_, 1, cells_);
     coarse_step_ = std::max(1, cells_ / std::max(o.coarse_cells, 2));
@@ -99,12 +101,17 @@ class GridScan {
   /// |φ| − φ_max at sample k (−∞ without a limit); at a local maximum of |φ| on the samples,
   /// the vertex of the parabola through it and its neighbours: a peak between samples (12 ms
   /// apart on a 0.6 s horizon) can exceed both by more than the limit's width of interest.
+  /// How far sample k lies past the bounds, as a share of each bound's scale (φ_max, the
+  /// range's width, the velocity limit), so that one "just past" band serves them all (Best).
   double excess(const Matrix& x, int k) const {
-    // A joint range and a motor velocity limit count too: how far q [rad] or θ̇ [rad/s] leaves
-    // it, on the samples.
     const Vector xk = x.row(k).transpose();
-    return std::max({m_.range_excess(xk), m_.motor_velocity_excess(xk), deflection_excess(x, k)});
+    return std::max({m_.range_excess(xk) / range_width_,
+                     m_.motor_velocity_excess(xk) / velocity_limit_,
+                     std::isfinite(phi_max_) ? deflection_excess(x, k) / phi_max_
+                                             : -std::numeric_limits<double>::infinity()});
   }
+  /// Whether any bound is set: else nothing is ever past one.
+  bool bounded() const { return std::isfinite(phi_max_) || m_.has_state_bounds(); }
   double deflection_excess(const Matrix& x, int k) const {
     if (!std::isfinite(phi_max_)) return -std::numeric_limits<double>::infinity();
     auto abs_phi = [&](int j) { return std::abs(m_.deflection(x.row(j).transpose())); };
@@ -132,6 +139,7 @@ class GridScan {
   sim::SimOptions options_;
   Vector u0_;
   double phi_max_ = std::numeric_limits<double>::infinity();
+  double range_width_ = 1.0, velocity_limit_ = 1.0;  ///< scales of excess(); 1 where unset
   int first_end_ = 0;
   int coarse_step_ = 1;
 };
@@ -142,7 +150,8 @@ class GridScan {
 /// the best one just past the limit.
 struct Best {
   static constexpr int kKept = 6;
-  /// "Just past": within this share of φ_max (1.6 mrad for σ = 9°). The grid places a short arc
+  /// "Just past": within this share of the bound's scale (GridScan::excess; 1.6 mrad for a
+  /// QA spring's φ_max at σ = 9°). The grid places a short arc
   /// only to a cell, so the best command a little past the limit on the grid is often the best
   /// one just inside it after the search: the QA throw at 106°/s (one back-swing of 0.94 cells,
   /// rest first) reaches 3.76159 rad/s from there and 3.73717 from the best grid command inside
@@ -154,9 +163,9 @@ struct Best {
   double fallback_excess = 0.0;
   Start fallback;
   bool have_near = false;
-  Start near_limit;  ///< the highest value within kNearShare φ_max past the limit
+  Start near_limit;  ///< the highest value within kNearShare past the bounds
   double cell = 0.0;
-  double near_excess = 0.0;  ///< kNearShare φ_max (0 without a limit)
+  double near_excess = 0.0;  ///< kNearShare (0 without a bound)
 
   static bool near(const Start& a, const Start& b, double cell) {
     if (std::abs(a.end - b.end) >= 1.5 * cell) return false;
@@ -225,7 +234,7 @@ std::vector<Start> scan_starts(const ocp::Problem& problem, const model::JointMo
     Best best[3];
     for (Best& b : best) {
       b.cell = g.h();
-      if (std::isfinite(g.phi_max())) b.near_excess = Best::kNearShare * g.phi_max();
+      if (g.bounded()) b.near_excess = Best::kNearShare;
     }
     const Matrix a1 = g.arc(g.initial_state(), first, n);
     if (a1.size() == 0) continue;

@@ -102,11 +102,17 @@ class JointModel final : public Dynamics {
   /// |θ̇| − the motor velocity limit [rad/s] (≤ 0 within; −∞ without a limit or where θ̇ is the
   /// command itself, the velocity source, whose bounds the loader narrowed instead).
   double motor_velocity_excess(const ConstVectorRef& x) const;
-  /// Whether q or θ̇ is bounded along the motion (link.range, a PD motor's velocity_limit):
-  /// state constraints only collocation keeps.
-  bool has_state_bounds() const {
-    return params_.link.range || (pd_motor() && params_.motor.velocity_limit);
+  /// Whether the motor velocity limit bounds the state θ̇ (a PD motor's `velocity_limit`; the
+  /// velocity source's θ̇ is the command, whose bounds the loader narrowed instead).
+  bool bounds_motor_velocity() const {
+    return pd_motor() && params_.motor.velocity_limit.has_value();
   }
+  /// Whether q or θ̇ is bounded along the motion (link.range, bounds_motor_velocity): state
+  /// constraints, kept by collocation at its points and by the switching-time methods per arc.
+  bool has_state_bounds() const { return params_.link.range || bounds_motor_velocity(); }
+  /// θ̈ = f(x, u)_θ̇ on the branch in force at (x, u) [rad/s²]: the rate whose zeros are θ̇'s
+  /// extrema (a PD motor only). Exact at a torque clip's kinks, without a heap allocation.
+  double motor_acceleration(const ConstVectorRef& x, const ConstVectorRef& u) const;
   /// m g l sin q + d_l q̇: the link load's torque against the spring.
   double link_load_torque(const ConstVectorRef& x) const;
   /// The state at rest in static equilibrium with the link at angle q: the spring deflected to

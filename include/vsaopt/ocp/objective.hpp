@@ -63,7 +63,10 @@ inline bool ends_at_hit(const Objective& objective) {
 /// How far past the hitting position the link is: a(x) = s (q − position), negative until the
 /// hit, zero at it. Its gradient is s e_q.
 double hit_margin(const Objective& objective, const model::JointModel& model,
-                  const model::Vector& x);
+                  const model::ConstVectorRef& x);
+
+/// |position − q(0)| [rad]: how far the link travels to a hit, the scale of the hit margin.
+double hit_reach(const Objective& objective, const model::JointModel& model);
 
 /// ∂J/∂x at the end of the motion, with ẋ = `x_dot` there: ∇J for an end at a fixed instant;
 /// for a hit, whose instant moves with the state (a(x(t_h)) = 0, so dt_h = −∇aᵀdx / ∇aᵀẋ),

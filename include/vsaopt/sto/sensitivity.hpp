@@ -29,7 +29,8 @@ struct ArcPeak {
 struct ArcExtreme {
   double t = 0.0;
   double value = 0.0;
-  Vector gradient;  ///< ∂value/∂τ_j
+  Vector gradient;            ///< ∂value/∂τ_j
+  double d_final_time = 0.0;  ///< ∂value/∂t_f: the component's rate where the extreme is t_f
 };
 
 struct SwitchingEvaluation {
@@ -89,6 +90,10 @@ std::optional<FirstArc> start_first_arc(const model::JointModel& model, sim::Lev
 /// Simulates the stored arc on to at least `until` (at most its horizon); false if that
 /// simulation fails (the arc is then left as it was).
 bool extend_first_arc(const model::JointModel& model, FirstArc& arc, double until);
+
+/// ω of the joint at its preset stiffness, or 1/horizon where it has none at rest (MACCEPA at
+/// p = 0) [rad/s]: the rate that turns a hit's shortfall (rad) into speed and time.
+double hit_frequency(const model::JointModel& model, double horizon);
 
 /// Simulates the bang-bang command with switch times `tau` (ascending in [0, t_f]; equal times
 /// cancel) starting on `first`, and the forward sensitivities S_j = ∂x/∂τ_j:
