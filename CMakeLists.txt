@@ -23,6 +23,7 @@ find_package(SUNDIALS 6 REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sun
 find_package(Boost 1.74 REQUIRED)
 find_package(NLopt 2.7 REQUIRED)
 find_package(TBB REQUIRED)
+find_package(urdfdom REQUIRED)  # URDF chains (issue 16)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)  # Debian ships no CMake config for it
 

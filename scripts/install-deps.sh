@@ -13,6 +13,8 @@ packages=(
   libnlopt-cxx-dev       # NLopt: Nelder-Mead and SLSQP for switching-time optimization
   coinor-libipopt-dev    # IPOPT (with MUMPS): the sparse NLP solver of direct collocation
   libtbb-dev             # parallel sweeps
+  liburdfdom-dev         # URDF robots (issue 16)
+  liborocos-kdl-dev      # chain dynamics: the tests' independent oracle
   # input/output and the command line
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox            # figures

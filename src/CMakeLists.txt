@@ -36,6 +36,9 @@ add_library(vsaopt SHARED
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp
   sto/velocity_window.cpp
+  chain/rigid_chain.cpp
+  chain/rigid_body_dynamics.cpp
+  chain/urdf_chain.cpp
   collocation/mesh.cpp
   collocation/hermite_simpson.cpp
   collocation/ipopt_adapter.cpp
@@ -94,4 +97,4 @@ target_link_libraries(vsaopt
   PUBLIC Eigen3::Eigen
   PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
           NLopt::nlopt PkgConfig::IPOPT TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared)
+          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared urdfdom::urdfdom_model)

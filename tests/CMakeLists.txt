@@ -1,5 +1,6 @@
 find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
+find_package(orocos_kdl REQUIRED)  # the independent oracle of the chain dynamics
 include(GoogleTest)
 
 # vsaopt_test(NAME [ENVIRONMENT VAR=VALUE ...])
@@ -46,6 +47,8 @@ vsaopt_test(test_interior_point)
 # A fixed seed keeps CI reproducible; run the binary with RC_PARAMS="seed=..." to explore.
 vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200")
 target_link_libraries(test_properties PRIVATE rapidcheck)
+vsaopt_test(test_chain_dynamics)
+target_link_libraries(test_chain_dynamics PRIVATE ${orocos_kdl_LIBRARIES})
 vsaopt_test(test_certificate)
 vsaopt_test(test_budgets)
 vsaopt_test(test_crosscheck)

@@ -1,0 +1,194 @@
+#include "vsaopt/chain/rigid_body_dynamics.hpp"
+
+#include <Eigen/Cholesky>
+#include <cmath>
+#include <stdexcept>
+#include <unsupported/Eigen/AutoDiff>
+
+namespace vsaopt::chain {
+namespace {
+
+using AutoDiff = Eigen::AutoDiffScalar<Eigen::VectorXd>;
+template <typename S>
+using Vec3 = Eigen::Matrix<S, 3, 1>;
+template <typename S>
+using Mat3 = Eigen::Matrix<S, 3, 3>;
+template <typename S>
+using VecX = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+/// Rot(a, q) = I + sin q [a]× + (1 − cos q) [a]×² (Rodrigues), a unit: in the scalar type, so
+/// that AutoDiff carries ∂/∂q through it.
+template <typename S>
+Mat3<S> rotation_about(const Eigen::Vector3d& axis, const S& angle) {
+  using std::cos;
+  using std::sin;
+  Mat3<S> cross;
+  cross << S(0.0), S(-axis.z()), S(axis.y()), S(axis.z()), S(0.0), S(-axis.x()), S(-axis.y()),
+      S(axis.x()), S(0.0);
+  return Mat3<S>::Identity() + sin(angle) * cross + (S(1.0) - cos(angle)) * (cross * cross);
+}
+
+/// The rotation of body i's frame in its parent's (R_i) at q_i.
+template <typename S>
+Mat3<S> body_rotation(const Body& b, const S& q) {
+  return b.joint_origin.linear().cast<S>() * rotation_about<S>(b.axis, q);
+}
+
+void check_sizes(const RigidChain& chain, Eigen::Index q, Eigen::Index q_dot, Eigen::Index q_ddot) {
+  const auto n = static_cast<Eigen::Index>(chain.dof());
+  if (q != n || q_dot != n || q_ddot != n)
+    throw std::invalid_argument("chain::inverse_dynamics: vectors of " + std::to_string(n) +
+                                " joints expected");
+}
+
+}  // namespace
+
+template <typename S>
+VecX<S> inverse_dynamics(const RigidChain& chain, const VecX<S>& q, const VecX<S>& q_dot,
+                         const VecX<S>& q_ddot, bool with_gravity) {
+  check_sizes(chain, q.size(), q_dot.size(), q_ddot.size());
+  const int n = chain.dof();
+  std::vector<Mat3<S>> rotation(static_cast<std::size_t>(n));  // R_i: body i in its parent
+  std::vector<Vec3<S>> force(static_cast<std::size_t>(n)), moment(static_cast<std::size_t>(n));
+  // Forward: velocities and accelerations in each body's frame. The base accelerates at −g,
+  // which puts gravity on every body without a term of its own.
+  Vec3<S> omega = Vec3<S>::Zero(), omega_dot = Vec3<S>::Zero();
+  Vec3<S> accel = with_gravity ? Vec3<S>((-chain.gravity).cast<S>()) : Vec3<S>::Zero();
+  for (int i = 0; i < n; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body& b = chain.bodies[k];
+    const Vec3<S> a = b.axis.cast<S>(), p = b.joint_origin.translation().cast<S>();
+    rotation[k] = body_rotation<S>(b, q[i]);
+    const Mat3<S> to_body = rotation[k].transpose();
+    // The origin's acceleration, from the parent's motion at the joint's position p.
+    accel = to_body * (accel + omega_dot.cross(p) + omega.cross(omega.cross(p)));
+    const Vec3<S> carried = to_body * omega;  // the parent's rotation, in this frame
+    omega = carried + a * q_dot[i];
+    omega_dot = to_body * omega_dot + a * q_ddot[i] + carried.cross(a * q_dot[i]);
+    const Vec3<S> c = b.com.cast<S>();
+    const Mat3<S> inertia = b.inertia.cast<S>();
+    const Vec3<S> accel_com = accel + omega_dot.cross(c) + omega.cross(omega.cross(c));
+    force[k] = S(b.mass) * accel_com;                                // Newton
+    moment[k] = inertia * omega_dot + omega.cross(inertia * omega);  // Euler, about the com
+  }
+  // Backward: each body's joint carries its own force and moment and the ones of the bodies
+  // beyond it, moved to its origin.
+  VecX<S> tau(n);
+  Vec3<S> f_next = Vec3<S>::Zero(), n_next = Vec3<S>::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    const auto k = static_cast<std::size_t>(i);
+    const Body& b = chain.bodies[k];
+    Vec3<S> f = force[k], m = moment[k] + b.com.cast<S>().cross(force[k]);
+    if (i + 1 < n) {
+      const Body& next = chain.bodies[k + 1];
+      const Vec3<S> f_in = rotation[k + 1] * f_next;
+      f += f_in;
+      m += rotation[k + 1] * n_next + next.joint_origin.translation().cast<S>().cross(f_in);
+    }
+    tau[i] = b.axis.cast<S>().dot(m);
+    f_next = f;
+    n_next = m;
+  }
+  return tau;
+}
+
+template VecX<double> inverse_dynamics<double>(const RigidChain&, const VecX<double>&,
+                                               const VecX<double>&, const VecX<double>&, bool);
+template VecX<AutoDiff> inverse_dynamics<AutoDiff>(const RigidChain&, const VecX<AutoDiff>&,
+                                                   const VecX<AutoDiff>&, const VecX<AutoDiff>&,
+                                                   bool);
+
+Matrix mass_matrix(const RigidChain& chain, const Vector& q) {
+  const int n = chain.dof();
+  Matrix m(n, n);
+  const Vector zero = Vector::Zero(n);
+  for (int j = 0; j < n; ++j)
+    m.col(j) = inverse_dynamics<double>(chain, q, zero, Vector::Unit(n, j), false);
+  return 0.5 * (m + m.transpose());  // symmetric to rounding; exactly so for the Cholesky
+}
+
+Vector bias_torque(const RigidChain& chain, const Vector& q, const Vector& q_dot) {
+  return inverse_dynamics<double>(chain, q, q_dot, Vector::Zero(chain.dof()));
+}
+
+InverseDynamicsDerivatives inverse_dynamics_derivatives(const RigidChain& chain, const Vector& q,
+                                                        const Vector& q_dot, const Vector& q_ddot) {
+  const int n = chain.dof();
+  // Seeds: the 2n derivative directions (q, then q̇); q̈ is held fixed.
+  VecX<AutoDiff> qa(n), va(n), aa(n);
+  for (int i = 0; i < n; ++i) {
+    qa[i] = AutoDiff(q[i], 2 * n, i);
+    va[i] = AutoDiff(q_dot[i], 2 * n, n + i);
+    aa[i] = AutoDiff(q_ddot[i], Vector::Zero(2 * n));
+  }
+  const VecX<AutoDiff> tau = inverse_dynamics<AutoDiff>(chain, qa, va, aa);
+  InverseDynamicsDerivatives out;
+  out.tau.resize(n);
+  out.d_q.resize(n, n);
+  out.d_q_dot.resize(n, n);
+  for (int i = 0; i < n; ++i) {
+    out.tau[i] = tau[i].value();
+    // A torque that does not depend on the seeds keeps an empty derivative vector.
+    const Vector d =
+        tau[i].derivatives().size() == 2 * n ? tau[i].derivatives() : Vector::Zero(2 * n);
+    out.d_q.row(i) = d.head(n).transpose();
+    out.d_q_dot.row(i) = d.tail(n).transpose();
+  }
+  return out;
+}
+
+ForwardDynamics forward_dynamics(const RigidChain& chain, const Vector& q, const Vector& q_dot,
+                                 const Vector& tau, bool with_derivatives) {
+  const Eigen::LLT<Matrix> m(mass_matrix(chain, q));
+  ForwardDynamics out;
+  out.q_ddot = m.solve(tau - bias_torque(chain, q, q_dot));
+  if (!with_derivatives) return out;
+  const InverseDynamicsDerivatives id = inverse_dynamics_derivatives(chain, q, q_dot, out.q_ddot);
+  out.d_q = -m.solve(id.d_q);
+  out.d_q_dot = -m.solve(id.d_q_dot);
+  out.d_tau = m.solve(Matrix::Identity(chain.dof(), chain.dof()));
+  return out;
+}
+
+double kinetic_energy(const RigidChain& chain, const Vector& q, const Vector& q_dot) {
+  return 0.5 * q_dot.dot(mass_matrix(chain, q) * q_dot);
+}
+
+double gravity_potential(const RigidChain& chain, const Vector& q) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  double v = 0.0;
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    pose = pose * b.joint_origin * Eigen::AngleAxisd(q[i], b.axis);
+    v -= b.mass * chain.gravity.dot(pose * b.com);
+  }
+  return v;
+}
+
+Eigen::Isometry3d tip_pose(const RigidChain& chain, const Vector& q) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    pose = pose * b.joint_origin * Eigen::AngleAxisd(q[i], b.axis);
+  }
+  return pose * chain.tip_offset;
+}
+
+PointMotion tip_point_motion(const RigidChain& chain, const Vector& q, const Vector& q_dot,
+                             const Eigen::Vector3d& point) {
+  const int n = chain.dof();
+  PointMotion out;
+  out.position = tip_pose(chain, q) * point;
+  out.jacobian.resize(3, n);
+  // Column i: the joint's axis in the base frame crossed with the arm from its origin.
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < n; ++i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    pose = pose * b.joint_origin * Eigen::AngleAxisd(q[i], b.axis);
+    out.jacobian.col(i) = (pose.linear() * b.axis).cross(out.position - pose.translation());
+  }
+  out.velocity = out.jacobian * q_dot;
+  return out;
+}
+
+}  // namespace vsaopt::chain
