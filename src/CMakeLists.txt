@@ -39,6 +39,7 @@ add_library(vsaopt SHARED
   chain/rigid_chain.cpp
   chain/rigid_body_dynamics.cpp
   chain/urdf_chain.cpp
+  chain/arm_model.cpp
   collocation/mesh.cpp
   collocation/hermite_simpson.cpp
   collocation/ipopt_adapter.cpp

@@ -49,6 +49,7 @@ vsaopt_test(test_properties ENVIRONMENT "RC_PARAMS=seed=20261212 max_success=200
 target_link_libraries(test_properties PRIVATE rapidcheck)
 vsaopt_test(test_chain_dynamics)
 target_link_libraries(test_chain_dynamics PRIVATE ${orocos_kdl_LIBRARIES})
+vsaopt_test(test_arm_model)
 vsaopt_test(test_certificate)
 vsaopt_test(test_budgets)
 vsaopt_test(test_crosscheck)

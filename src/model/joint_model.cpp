@@ -420,7 +420,10 @@ double JointModel::natural_frequency(double s) const {
 }
 
 Vector JointModel::rest_state(double q, double s) const {
-  const double hold = params_.link.gravity_torque * std::sin(q);  // τ_J(φ) = m g l sin q
+  return rest_state_holding(q, params_.link.gravity_torque * std::sin(q), s);  // m g l sin q
+}
+
+Vector JointModel::rest_state_holding(double q, double hold, double s) const {
   const double phi = spring_deflection_for(params_.spring, hold, s);
   if (phi != 0.0 && std::abs(phi) > params_.deflection_limit.at(s))
     throw std::invalid_argument("holding the link there needs a deflection of " +

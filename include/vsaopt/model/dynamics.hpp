@@ -23,9 +23,12 @@ using ConstMatrixRef = Eigen::Ref<const Matrix>;
 /// Which smooth piece of a piecewise-smooth model applies (for example: motor torque saturated
 /// at +limit, 0 = unsaturated, -1 = at -limit). Each model gives its branches their meaning.
 /// Within one branch f is smooth, so an adaptive integrator keeps the branch fixed and switches
-/// it only at a located event.
+/// it only at a located event. A joint uses the first kJointBranches; an arm of several joints
+/// gives each its own kJointBranches in turn (chain::ArmModel), up to kModeBranches in all.
+inline constexpr int kJointBranches = 4;
+inline constexpr int kModeBranches = 16;
 struct Mode {
-  std::array<std::int8_t, 4> branch{};
+  std::array<std::int8_t, kModeBranches> branch{};
   friend bool operator==(const Mode&, const Mode&) = default;
 };
 

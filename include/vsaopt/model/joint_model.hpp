@@ -119,6 +119,10 @@ class JointModel final : public Dynamics {
   /// hold gravity, τ_J(φ, s) = m g l sin q, and the motor (and its set point) to hold the spring.
   /// Throws std::invalid_argument if the spring cannot hold the link there.
   Vector rest_state(double q, double s) const;
+  /// The state at rest with the link at angle q and the spring holding the torque `hold` on it
+  /// [N m] (rest_state's, with the link load of an arm instead of this joint's own). Throws
+  /// std::invalid_argument as rest_state does.
+  Vector rest_state_holding(double q, double hold, double s) const;
   /// x(0): rest_state at the joint's initial position and the preset stiffness (zero for a link
   /// hanging at q = 0 with an unloaded spring, the paper's x(0) = 0). Computed once.
   const Vector& initial_state() const { return initial_state_; }
