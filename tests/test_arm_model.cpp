@@ -136,6 +136,86 @@ TEST(ArmModel, ABangBangCommandMovesTheOneLinkArmAsTheSingleJoint) {
   EXPECT_GT(std::abs(a.x_final[single.q_dot_index()]), 0.5);  // it moved
 }
 
+/// Joint 1's bang-bang command (switches at 0.2 and 0.45 s, then t_f = 0.7 s) with joint 2's
+/// motor held (u_2 = 0) or, for a one-joint model, alone.
+sim::ControlSchedule shoulder_throw(bool two_inputs) {
+  std::vector<Vector> levels;
+  for (double level : {1.0, -1.0, 1.0}) {
+    Vector u = Vector::Zero(two_inputs ? 2 : 1);
+    u[0] = level;
+    levels.push_back(u);
+  }
+  return sim::ControlSchedule::piecewise_constant({0.0, 0.2, 0.45, 0.7}, levels);
+}
+
+/// A two-link planar arm, no gravity: link 1 of inertia M about its joint (I_c + m l_c²) with
+/// the linear velocity-source joint's actuation, link 2 as given with a velocity-source joint of
+/// stiffness `k2` (a spring on a link of its own).
+chain::ArmParams arm_with_second_link(double m, chain::PlanarLink second, double k2) {
+  const model::JointParams a = testing::linear_joint(model::MotorKind::velocity_source);
+  const double mass = 0.5, com = 0.1;
+  chain::ArmParams arm;
+  arm.chain = chain::planar_chain({{"shoulder", 0.25, mass, com, m - mass * com * com}, second},
+                                  Eigen::Vector3d::Zero());
+  model::JointParams elbow = a;
+  elbow.spring.stiffness = k2;
+  arm.joints = {a, elbow};
+  return arm;
+}
+
+TEST(ArmModel, ANegligibleSecondLinkLeavesTheFirstJointsAnswer) {
+  // Link 2 of 1 mg and 1 mm (3.5e-13 kg m² about its joint) on a spring of 3.5e-11 N m/rad (its
+  // own frequency 10 rad/s): what it puts back on joint 1 (its spring torque, its inertia and
+  // Coriolis terms, m_2 l_1² ~ 6e-8 of M) leaves q̇_1(t_f) the single joint's to ~1e-7.
+  const model::JointParams a = testing::linear_joint(model::MotorKind::velocity_source);
+  const model::JointModel single(a);
+  const chain::ArmModel arm(
+      arm_with_second_link(a.link_inertia, {"elbow", 1e-3, 1e-6, 5e-4, 1e-13}, 3.5e-11));
+  sim::SimOptions o;
+  o.rel_tol = 1e-10;
+  o.abs_tol = 1e-12;
+  const sim::SimResult one =
+      sim::simulate(single, single.initial_state(), shoulder_throw(false), o);
+  const sim::SimResult two = sim::simulate(arm, arm.initial_state(), shoulder_throw(true), o);
+  ASSERT_TRUE(one.ok && two.ok) << one.message << two.message;
+  const double expected = one.x_final[single.q_dot_index()];
+  EXPECT_GT(std::abs(expected), 1.0);
+  // Measured: 2.3e-7 relative.
+  EXPECT_NEAR(two.x_final[arm.q_dot_index(0)], expected, 1e-6 * std::abs(expected));
+}
+
+TEST(ArmModel, AStiffHeldSecondJointMakesAOneJointArmOfTheCombinedInertia) {
+  // Joint 2 held (u_2 = 0) on a stiff spring: the arm turns as one body about joint 1, of
+  // inertia I_1 + m_1 l_c1² + I_2 + m_2 (l_1 + l_c2)². The residual compliance of joint 2 moves
+  // q̇_1 by O(1/k_2) or less: ten times stiffer, more than three times closer.
+  const model::JointParams a = testing::linear_joint(model::MotorKind::velocity_source);
+  const chain::PlanarLink second{"elbow", 0.25, 0.23, 0.098, 1.78e-3};
+  const double m = a.link_inertia;
+  model::JointParams combined = a;
+  combined.link_inertia = m + second.inertia + second.mass * std::pow(0.25 + second.com, 2);
+  const model::JointModel single(combined);
+  sim::SimOptions o;
+  o.rel_tol = 1e-10;
+  o.abs_tol = 1e-12;
+  const sim::SimResult one =
+      sim::simulate(single, single.initial_state(), shoulder_throw(false), o);
+  ASSERT_TRUE(one.ok) << one.message;
+  const double expected = one.x_final[single.q_dot_index()];
+  double previous = 0.0;
+  for (double k2 : {1e4, 1e5}) {
+    const chain::ArmModel arm(arm_with_second_link(m, second, k2));
+    const sim::SimResult two = sim::simulate(arm, arm.initial_state(), shoulder_throw(true), o);
+    ASSERT_TRUE(two.ok) << two.message;
+    const double error = std::abs(two.x_final[arm.q_dot_index(0)] - expected);
+    // Measured: 4.1e-6 and 2.3e-7 of q̇_1 (2.17 rad/s) at k_2 = 1e4 and 1e5 N m/rad.
+    EXPECT_LT(error, 0.1 / k2 * std::abs(expected)) << "k2 " << k2;
+    if (previous > 0.0) {
+      EXPECT_LT(error, 0.3 * previous) << "k2 " << k2;
+    }
+    previous = error;
+  }
+}
+
 /// A two-link arm (the link sizes) actuated by `joint` at both joints, gravity along −y,
 /// starting at rest at (0.3, −0.5) rad.
 chain::ArmModel two_link_arm(const model::JointParams& joint) {
