@@ -322,9 +322,8 @@ TEST(ArmModel, StoredEnergyChangesAtTheRateOfThePowerPutIn) {
 TEST(ArmModel, TheStartIsAtRestHoldingGravity) {
   for (const testing::Variant& v : arm_variants()) {
     SCOPED_TRACE(v.name);
-    // Coulomb friction at a standstill takes a sign (the model has no sticking), as for the
-    // single joint: no rest there.
-    if (v.params.spring.friction.coulomb != 0.0) continue;
+    // (With Coulomb friction too: at a standstill the arm judges the friction's sign from its own
+    // accelerations, which balance there, so the friction holds.)
     const chain::ArmModel arm = two_link_arm(v.params);
     Vector u(arm.input_dim());
     for (int i = 0; i < arm.dof(); ++i)
@@ -332,8 +331,22 @@ TEST(ArmModel, TheStartIsAtRestHoldingGravity) {
     Vector xdot(arm.state_dim());
     arm.f(arm.initial_state(), u, arm.mode_at(arm.initial_state(), u), xdot);
     EXPECT_LT(xdot.cwiseAbs().maxCoeff(), 1e-9);
-    EXPECT_NEAR(arm.initial_state()[arm.q_index(1)], -0.5, 1e-15);
   }
+}
+
+TEST(ArmModel, ARangeAwayFromZeroHoldsTheStartAndOneWithoutItIsRefused) {
+  model::JointParams elbow = testing::linear_joint(model::MotorKind::velocity_source);
+  elbow.link.range = model::Range{0.2, 1.0};  // an elbow that bends one way only
+  chain::ArmParams arm;
+  arm.chain = chain::planar_chain(
+      {{"shoulder", 0.25, 0.42, 0.135, 2.18e-3}, {"elbow", 0.25, 0.23, 0.098, 1.78e-3}},
+      Eigen::Vector3d::Zero());
+  arm.joints = {testing::linear_joint(model::MotorKind::velocity_source), elbow};
+  arm.joints[1].initial_position = 0.5;
+  const chain::ArmModel inside(arm);
+  EXPECT_NEAR(inside.initial_state()[inside.q_index(1)], 0.5, 1e-15);
+  arm.joints[1].initial_position = 1.5;
+  EXPECT_THROW(chain::ArmModel{arm}, std::invalid_argument);
 }
 
 }  // namespace

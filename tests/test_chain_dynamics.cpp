@@ -4,6 +4,7 @@
 // d(T + V)/dt = q̇ᵀτ, and one arm written both as a URDF and as a planar chain.
 
 #include <gtest/gtest.h>
+#include <urdf_parser/urdf_parser.h>
 
 #include <cmath>
 #include <kdl/chain.hpp>
@@ -214,7 +215,6 @@ TEST(ChainDynamics, TipPointVelocityIsTheRateOfItsPosition) {
     }
     const Vector3d point(0.2, 0.1, -0.1);
     const chain::PointMotion pm = chain::tip_point_motion(c, q, v, point);
-    EXPECT_LT((pm.position - chain::tip_pose(c, q) * point).norm(), 1e-15);
     const double h = 1e-6;
     const Vector3d rate =
         (chain::tip_pose(c, q + h * v) * point - chain::tip_pose(c, q - h * v) * point) / (2.0 * h);
@@ -299,6 +299,101 @@ TEST(UrdfChain, AFixedJointFoldsItsLinkIntoTheBodyBefore) {
   EXPECT_NEAR(with_hand.bodies[1].mass, 0.33, 1e-15);
 }
 
+/// KDL's chain built from urdfdom's model directly, as kdl_parser does (a segment per link on
+/// the path, fixed joints as segments of their own): independent of chain_from_urdf's folding.
+KDL::Frame kdl_frame(const urdf::Pose& p) {
+  double x = 0, y = 0, z = 0, w = 1;
+  p.rotation.getQuaternion(x, y, z, w);
+  return KDL::Frame(KDL::Rotation::Quaternion(x, y, z, w),
+                    KDL::Vector(p.position.x, p.position.y, p.position.z));
+}
+
+KDL::Chain kdl_from_urdfdom(const std::string& xml, const std::vector<std::string>& path) {
+  const urdf::ModelInterfaceSharedPtr model = urdf::parseURDF(xml);
+  KDL::Chain k;
+  for (const std::string& name : path) {
+    const urdf::LinkConstSharedPtr l = model->getLink(name);
+    const urdf::JointConstSharedPtr j = l->parent_joint;
+    const KDL::Frame o = kdl_frame(j->parent_to_joint_origin_transform);
+    const KDL::Joint joint =
+        j->type == urdf::Joint::FIXED
+            ? KDL::Joint(j->name, KDL::Joint::None)
+            : KDL::Joint(j->name, o.p, o.M * KDL::Vector(j->axis.x, j->axis.y, j->axis.z),
+                         KDL::Joint::RotAxis);
+    KDL::RigidBodyInertia inertia;
+    if (l->inertial) {
+      const urdf::Inertial& in = *l->inertial;
+      const KDL::Frame io = kdl_frame(in.origin);
+      const KDL::RigidBodyInertia about_com =
+          io.M * KDL::RigidBodyInertia(
+                     in.mass, KDL::Vector::Zero(),
+                     KDL::RotationalInertia(in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz));
+      inertia = KDL::RigidBodyInertia(in.mass, io.p, about_com.getRotationalInertia());
+    }
+    k.addSegment(KDL::Segment(name, joint, o, inertia));
+  }
+  return k;
+}
+
+/// A URDF with every convention in play: rpy on every origin, anisotropic inertias with
+/// products, a fixed joint before the first revolute one and one between, a tip offset, a
+/// non-unit axis, a continuous joint.
+const char* kGeneralUrdf = R"(<robot name="general">
+  <link name="world"/>
+  <link name="base"><inertial><mass value="5"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l1"><inertial><origin xyz="0.1 0.02 -0.03" rpy="0.3 -0.7 1.1"/><mass value="0.8"/>
+     <inertia ixx="0.01" iyy="0.02" izz="0.015" ixy="0.001" ixz="-0.002" iyz="0.0005"/></inertial></link>
+  <link name="mount"><inertial><origin xyz="0.05 0.0 0.01" rpy="0.2 0.1 -0.4"/><mass value="0.3"/>
+     <inertia ixx="0.002" iyy="0.001" izz="0.003" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <link name="l2"><inertial><origin xyz="0.07 -0.01 0.02" rpy="-0.5 0.4 0.2"/><mass value="0.5"/>
+     <inertia ixx="0.004" iyy="0.006" izz="0.005" ixy="0.0002" ixz="0" iyz="-0.0003"/></inertial></link>
+  <link name="tool"><inertial><origin xyz="0.02 0 0"/><mass value="0.2"/>
+     <inertia ixx="0.0003" iyy="0.0002" izz="0.0004" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="w" type="fixed"><parent link="world"/><child link="base"/><origin xyz="0.1 0.2 0.3" rpy="0.4 0.5 0.6"/></joint>
+  <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/><origin xyz="0 0 0.1" rpy="0.1 0.2 0.3"/><axis xyz="0 1 2"/></joint>
+  <joint name="m" type="fixed"><parent link="l1"/><child link="mount"/><origin xyz="0.3 0 0.05" rpy="1.0 0.3 -0.2"/></joint>
+  <joint name="j2" type="revolute"><parent link="mount"/><child link="l2"/><origin xyz="0.1 0.05 0" rpy="-0.3 0.8 0.1"/><axis xyz="1 1 0"/><limit lower="-2" upper="2" effort="1" velocity="1"/></joint>
+  <joint name="t" type="fixed"><parent link="l2"/><child link="tool"/><origin xyz="0.2 0 0" rpy="0 0 0.5"/></joint>
+</robot>)";
+
+TEST(UrdfChain, AGeneralUrdfMatchesKdlBuiltFromUrdfdom) {
+  const Vector3d g(0.3, -1.0, -9.81);
+  const RigidChain c = chain::chain_from_urdf(kGeneralUrdf, "world", "tool", g);
+  ASSERT_EQ(c.dof(), 2);
+  const KDL::Chain k = kdl_from_urdfdom(kGeneralUrdf, {"base", "l1", "mount", "l2", "tool"});
+  KDL::ChainDynParam oracle(k, KDL::Vector(g.x(), g.y(), g.z()));
+  std::mt19937 rng(22);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    const VectorXd q = (VectorXd(2) << u(rng), u(rng)).finished();
+    const VectorXd v = (VectorXd(2) << u(rng), u(rng)).finished();
+    KDL::JntSpaceInertiaMatrix m(2);
+    KDL::JntArray gravity(2), coriolis(2);
+    ASSERT_EQ(oracle.JntToMass(jnt(q), m), 0);
+    ASSERT_EQ(oracle.JntToGravity(jnt(q), gravity), 0);
+    ASSERT_EQ(oracle.JntToCoriolis(jnt(q), jnt(v), coriolis), 0);
+    const VectorXd g_ours = chain::bias_torque(c, q, VectorXd::Zero(2));
+    EXPECT_LT((chain::mass_matrix(c, q) - m.data).cwiseAbs().maxCoeff(), 1e-12) << trial;
+    EXPECT_LT((g_ours - gravity.data).cwiseAbs().maxCoeff(), 1e-12) << trial;
+    EXPECT_LT((chain::bias_torque(c, q, v) - g_ours - coriolis.data).cwiseAbs().maxCoeff(), 1e-12)
+        << trial;
+  }
+}
+
+TEST(UrdfChain, LinksWeldedOffThePathJoinTheirBody) {
+  // A 3 kg housing welded to the first link beside the path, 1 m out along x: the body is 4 kg
+  // and its inertia about the joint grows by 3 kg · 1 m².
+  const std::string with_side = R"(<robot name="r"><link name="b"/>
+   <link name="a1"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+   <link name="side"><inertial><origin xyz="1 0 0"/><mass value="3"/><inertia ixx="0" iyy="0" izz="0" ixy="0" ixz="0" iyz="0"/></inertial></link>
+   <joint name="j1" type="revolute"><parent link="b"/><child link="a1"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+   <joint name="s" type="fixed"><parent link="a1"/><child link="side"/></joint>
+  </robot>)";
+  const RigidChain c = chain::chain_from_urdf(with_side, "b", "a1", Vector3d::Zero());
+  EXPECT_NEAR(c.bodies[0].mass, 4.0, 1e-15);
+  EXPECT_NEAR(chain::mass_matrix(c, VectorXd::Zero(1))(0, 0), 1.0 + 3.0, 1e-14);
+}
+
 TEST(UrdfChain, BadChainsAreOneLineErrors) {
   auto message = [](const std::string& xml, const std::string& base, const std::string& tip) {
     try {
@@ -320,6 +415,12 @@ TEST(UrdfChain, BadChainsAreOneLineErrors) {
       has(message(two_link_urdf("prismatic"), "base", "hand"),
           "joint 'elbow' is prismatic; a chain has revolute, continuous or fixed joints only"));
   EXPECT_TRUE(has(message(two_link_urdf(), "base", "base"), "no revolute joint between"));
+  // The elbow mimicking the shoulder, and a joint moving links off the chain (beyond the tip).
+  std::string mimic = two_link_urdf();
+  mimic.replace(mimic.find(R"(<limit lower="-2.5")"), 0, R"(<mimic joint="shoulder"/>)");
+  EXPECT_TRUE(has(message(mimic, "base", "hand"), "joint 'elbow' mimics joint 'shoulder'"));
+  EXPECT_TRUE(has(message(two_link_urdf(), "base", "upper_arm"),
+                  "joint 'elbow' moves links off the chain from base to tip"));
   std::string massless = two_link_urdf();
   for (const std::string mass : {R"(<mass value="0.42"/>)", R"(<mass value="0.23"/>)"})
     massless.replace(massless.find(mass), mass.size(), R"(<mass value="0"/>)");

@@ -1,5 +1,7 @@
 #include "vsaopt/chain/arm_model.hpp"
 
+#include <Eigen/Cholesky>
+#include <cmath>
 #include <stdexcept>
 #include <string>
 
@@ -21,8 +23,7 @@ model::JointParams actuation_of(const ArmJoint& joint) {
   model::JointParams p = joint;
   p.link_inertia = 1.0;
   p.link.gravity_torque = 0.0;
-  p.initial_position = 0.0;  // the arm places its joints at rest itself
-  return p;
+  return p;  // (its initial position stays: the joint checks it against its range)
 }
 
 }  // namespace
@@ -51,9 +52,17 @@ ArmModel::ArmModel(ArmParams params) : params_(std::move(params)) {
       names.push_back(params_.chain.bodies[static_cast<std::size_t>(i)].joint + "." + s);
   }
   layout_ = model::StateLayout(std::move(names));
+  for (const Body& b : params_.chain.bodies)
+    if (!(std::abs(b.axis.norm() - 1.0) < 1e-12))
+      throw std::invalid_argument("joint '" + b.joint + "': the axis is not a unit vector");
   // At rest at q0 the springs hold gravity: τ_J,i = g_i(q0) (C q̇ vanishes at rest).
   Vector q0(n);
   for (int i = 0; i < n; ++i) q0[i] = params_.joints[static_cast<std::size_t>(i)].initial_position;
+  // Every joint must move some inertia, or q̈ is undetermined.
+  if (Eigen::LLT<Matrix> m(mass_matrix(params_.chain, q0)); m.info() != Eigen::Success)
+    throw std::invalid_argument(
+        "the chain's mass matrix at the start is singular: a joint moves "
+        "no mass or inertia");
   const Vector hold = bias_torque(params_.chain, q0, Vector::Zero(n));
   initial_state_ = Vector::Zero(states);
   for (int i = 0; i < n; ++i) {
@@ -197,15 +206,33 @@ int ArmModel::event_sign(int event, const Mode& mode) const {
 
 Mode ArmModel::mode_at(const ConstVectorRef& x, const ConstVectorRef& u) const {
   Mode mode;
+  std::vector<int> standing;  // joints with Coulomb friction whose deflection does not move
   for (int i = 0; i < dof(); ++i) {
     const model::JointModel& j = joint(i);
-    // (Coulomb friction at an exact standstill takes the joint's own sticking direction, from
-    // its unit-inertia link: not the arm's. Only a start at rest with friction is affected.)
-    const Mode mi = j.mode_at(x.segment(state_offset(i), j.state_dim()),
-                              u.segment(input_offset(i), j.input_dim()));
+    const auto xi = x.segment(state_offset(i), j.state_dim());
+    const auto ui = u.segment(input_offset(i), j.input_dim());
+    const Mode mi = j.mode_at(xi, ui);
     for (int b = 0; b < model::kJointBranches; ++b)
       mode.branch[static_cast<std::size_t>(i * model::kJointBranches + b)] =
           mi.branch[static_cast<std::size_t>(b)];
+    if (j.params().spring.friction.coulomb != 0.0 && j.deflection_rate(xi, ui) == 0.0)
+      standing.push_back(i);
+  }
+  if (standing.empty()) return mode;
+  // At a standstill the joint's own mode_at judges the way the deflection starts from its unit
+  // link, not the arm's: judge it from the arm's accelerations without those joints' Coulomb
+  // torque, and let the friction hold where they are (near) zero, as at a start at rest.
+  constexpr double kStill = 1e-9;  // rad/s²: rounding of an acceleration that balances
+  for (int i : standing) mode.branch[static_cast<std::size_t>(i * model::kJointBranches + 1)] = 0;
+  Vector xdot(state_dim());
+  f(x, u, mode, xdot);
+  for (int i : standing) {
+    const model::JointModel& j = joint(i);
+    const double q_ddot = xdot[q_dot_index(i)];
+    const double accel =
+        j.theta_dot_index() >= 0 ? xdot[state_offset(i) + j.theta_dot_index()] - q_ddot : -q_ddot;
+    mode.branch[static_cast<std::size_t>(i * model::kJointBranches + 1)] =
+        static_cast<std::int8_t>(accel > kStill ? 1 : (accel < -kStill ? -1 : 0));
   }
   return mode;
 }

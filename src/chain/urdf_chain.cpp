@@ -49,7 +49,10 @@ MassProperties mass_of(const urdf::Link& link, const Eigen::Isometry3d& link_in_
 MassProperties lumped(const MassProperties& a, const MassProperties& b) {
   MassProperties out;
   out.mass = a.mass + b.mass;
-  if (out.mass <= 0.0) return out;
+  if (out.mass <= 0.0) {
+    out.inertia = a.inertia + b.inertia;  // massless: no centre of mass to move them to
+    return out;
+  }
   out.com = (a.mass * a.com + b.mass * b.com) / out.mass;
   auto shifted = [&](const MassProperties& p) {
     const Eigen::Vector3d d = p.com - out.com;
@@ -58,6 +61,26 @@ MassProperties lumped(const MassProperties& a, const MassProperties& b) {
   };
   out.inertia = shifted(a) + shifted(b);
   return out;
+}
+
+/// Lumps into `mass` every link welded by fixed joints to `link` off the chain (`link_in_body`:
+/// its frame in the body's), not following `next`, the chain's own next joint. A moving joint
+/// there would carry mass the chain cannot represent: an error rather than a lost link.
+void lump_welded(const urdf::ModelInterface& model, const urdf::Link& link,
+                 const Eigen::Isometry3d& link_in_body, const std::string& next,
+                 MassProperties& mass) {
+  for (const urdf::JointSharedPtr& j : link.child_joints) {
+    if (j->name == next) continue;
+    if (j->type != urdf::Joint::FIXED)
+      throw UrdfError("joint '" + j->name +
+                      "' moves links off the chain from base to tip (a "
+                      "branch, or links beyond the tip): cut them from the URDF or fix the joint");
+    const urdf::LinkConstSharedPtr child = model.getLink(j->child_link_name);
+    if (!child) throw UrdfError("joint '" + j->name + "' has no child link");
+    const Eigen::Isometry3d t = link_in_body * isometry_of(j->parent_to_joint_origin_transform);
+    mass = lumped(mass, mass_of(*child, t));
+    lump_welded(model, *child, t, "", mass);
+  }
 }
 
 std::string joint_kind(int type) {
@@ -112,13 +135,21 @@ RigidChain chain_from_urdf(const std::string& xml, const std::string& base_link,
     b.com = body_mass.com;
     b.inertia = body_mass.inertia;
   };
-  for (const urdf::JointConstSharedPtr& j : path) {
+  for (std::size_t k = 0; k < path.size(); ++k) {
+    const urdf::JointConstSharedPtr& j = path[k];
+    const std::string next = k + 1 < path.size() ? path[k + 1]->name : std::string();
     const urdf::LinkConstSharedPtr child = model->getLink(j->child_link_name);
     const Eigen::Isometry3d origin = isometry_of(j->parent_to_joint_origin_transform);
+    if (j->mimic)
+      throw UrdfError("joint '" + j->name + "' mimics joint '" + j->mimic->joint_name +
+                      "': a chain's joints move independently");
     if (j->type == urdf::Joint::FIXED) {
       pending = pending * origin;
-      // Welded to the current body (or to the base, where it moves nothing).
-      if (!chain.bodies.empty()) body_mass = lumped(body_mass, mass_of(*child, pending));
+      // Welded to the current body, with what is welded to it (on the base side nothing moves).
+      if (!chain.bodies.empty()) {
+        body_mass = lumped(body_mass, mass_of(*child, pending));
+        lump_welded(*model, *child, pending, next, body_mass);
+      }
       continue;
     }
     if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS)
@@ -138,6 +169,7 @@ RigidChain chain_from_urdf(const std::string& xml, const std::string& base_link,
     chain.bodies.push_back(b);
     pending = Eigen::Isometry3d::Identity();
     body_mass = mass_of(*child, pending);
+    lump_welded(*model, *child, pending, next, body_mass);
   }
   close_body();
   chain.tip_offset = pending;

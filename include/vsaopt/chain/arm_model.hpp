@@ -4,9 +4,10 @@
 /// spring as in the single-joint family (Table 1, eq. (37)–(38)), the links one rigid chain,
 ///   M(q) q̈ + C(q, q̇) q̇ + g(q) + D q̇ = τ_J(φ, s),
 /// with every motor seeing its own spring torque. Built by composition: joint i's actuation is a
-/// model::JointModel of unit link inertia and no link load, whose q̇ row is then exactly its
-/// τ_J (and whose Jacobian row is ∂τ_J/∂x); the arm keeps each joint's motor rows and replaces
-/// the link rows by the chain's forward dynamics. No copy of the elastic-joint equations.
+/// model::JointModel of unit link inertia and no gravity, whose q̈ row is then exactly
+/// τ_J − d q̇, the torque it puts on the chain (and whose Jacobian row is that torque's
+/// derivative); the arm keeps each joint's motor rows and replaces the link rows by the chain's
+/// forward dynamics. No copy of the elastic-joint equations.
 
 #include <vector>
 
