@@ -57,6 +57,7 @@ add_library(vsaopt SHARED
   io/units.cpp
   io/yaml_reader.cpp
   io/problem_loader.cpp
+  io/arm_loader.cpp
   io/outputs.cpp
   io/atomic_files.cpp
   io/plots.cpp

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <numbers>
 
+#include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/model/presets.hpp"
@@ -21,7 +22,11 @@ TEST(ProblemLoader, EveryExampleLoads) {
   int count = 0;
   for (const auto& entry : std::filesystem::directory_iterator(VSAOPT_SOURCE_DIR "/examples")) {
     if (entry.path().extension() != ".yaml") continue;
-    EXPECT_NO_THROW(load_problem(entry.path().string())) << entry.path();
+    // A multi-joint arm (robot:) has its own loader (tests/test_arm_loader.cpp).
+    if (describes_arm(read_problem_text(entry.path().string())))
+      EXPECT_NO_THROW(load_arm_problem(entry.path().string())) << entry.path();
+    else
+      EXPECT_NO_THROW(load_problem(entry.path().string())) << entry.path();
     ++count;
   }
   EXPECT_GE(count, 9);  // case_a … case_h and qa_joint

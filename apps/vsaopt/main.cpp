@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <limits>
@@ -17,6 +18,7 @@
 
 #include "picture_commands.hpp"
 #include "progress_line.hpp"
+#include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/atomic_files.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
@@ -125,8 +127,16 @@ std::vector<double> parse_switch_times(const std::string& text) {
 }
 
 int run_check(const std::string& file) {
-  const ocp::Problem problem = io::load_problem(file);
-  std::cout << io::problem_report(problem);
+  // A multi-joint arm (robot:) or a single joint (joint:); standard input is read once.
+  const std::string text = io::read_problem_text(file);
+  if (io::describes_arm(text)) {
+    const std::string folder =
+        file == "-" ? std::string(".") : std::filesystem::path(file).parent_path().string();
+    std::cout << io::arm_problem_report(
+        io::parse_arm_problem(text, io::source_name(file), folder.empty() ? "." : folder));
+    return 0;
+  }
+  std::cout << io::problem_report(io::parse_problem(text, io::source_name(file)));
   return 0;
 }
 
@@ -479,6 +489,9 @@ int main(int argc, char** argv) {
   } catch (const io::InputError& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;
+  } catch (const io::UnsupportedProblem& e) {
+    std::cerr << "vsaopt: " << e.what() << '\n';
+    return kExitUnsupported;
   } catch (const std::exception& e) {
     std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitFailed;

@@ -20,6 +20,7 @@ RigidChain planar_chain(const std::vector<PlanarLink>& links, const Eigen::Vecto
     chain.bodies.push_back(b);
     previous_length = l.length;
   }
+  if (!links.empty()) chain.tip_link = links.back().name;
   return chain;
 }
 

@@ -173,6 +173,7 @@ RigidChain chain_from_urdf(const std::string& xml, const std::string& base_link,
   }
   close_body();
   chain.tip_offset = pending;
+  chain.tip_link = tip_link;
   if (chain.bodies.empty())
     throw UrdfError("no revolute joint between '" + base_link + "' and '" + tip_link + "'");
   for (const Body& b : chain.bodies) {

@@ -1,12 +1,15 @@
 #include "vsaopt/io/outputs.hpp"
 
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
 
+#include "vsaopt/chain/rigid_body_dynamics.hpp"
 #include "vsaopt/model/spring.hpp"
 #include "vsaopt/model/time_scale.hpp"
 
@@ -261,16 +264,12 @@ std::string solution_report(const ocp::Problem& p, const ocp::Solution& s) {
   return out.str();
 }
 
-std::string problem_report(const ocp::Problem& p) {
-  const model::JointParams& j = p.joint;
-  std::ostringstream out;
-  auto row = [&](const char* label, const std::string& value) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "  %-18s ", label);
-    out << buf << value << '\n';
-  };
-  out << problem_name(p) << " (" << p.source << ")\n";
-  row("link inertia M", fmt("%.6g kg m^2", j.link_inertia));
+namespace {
+
+using Row = std::function<void(const char*, const std::string&)>;
+
+/// The rows of a joint's motor and spring (with its adjustable range and friction).
+void motor_and_spring_rows(const model::JointParams& j, const Row& row) {
   row("motor", std::string(model::to_string(j.motor.kind)));
   if (j.motor.kind != model::MotorKind::velocity_source) {
     row("  inertia B", fmt("%.6g kg m^2", j.motor.inertia));
@@ -325,13 +324,10 @@ std::string problem_report(const ocp::Problem& p) {
   if (s.friction.active())
     row("  friction", fmt("viscous %.6g N m s/rad, ", s.friction.viscous) +
                           fmt("Coulomb %.6g N m", s.friction.coulomb));
-  const model::JointModel m(j);
-  row("  omega (phi = 0)",
-      fmt("%.6g rad/s", m.natural_frequency(s.preset())) +
-          fmt("  (period %.6g s)", 2 * std::numbers::pi / m.natural_frequency(s.preset())));
-  if (j.link.active())
-    row("link load", fmt("gravity m g l = %.6g N m, ", j.link.gravity_torque) +
-                         fmt("damping %.6g N m s/rad", j.link.damping));
+}
+
+/// The rows of a joint's bounds: its range, its motor's velocity limit, its deflection limit.
+void limit_rows(const model::JointParams& j, const Row& row) {
   if (j.link.range)
     row("joint range", fmt("q in [%.6g, ", j.link.range->min) +
                            fmt("%.6g] rad", j.link.range->max) +
@@ -342,10 +338,8 @@ std::string problem_report(const ocp::Problem& p) {
         fmt("|theta_dot| <= %.6g rad/s", *j.motor.velocity_limit) +
             (j.motor.kind == model::MotorKind::velocity_source ? " (narrows the command bounds)"
                                                                : " (a path constraint)"));
-  if (j.initial_position != 0.0)
-    row("initial state", fmt("at rest in equilibrium at q = %.6g rad", j.initial_position) +
-                             fmt("  (%.4g deg)", j.initial_position * kDeg));
-  const model::DeflectionLimit& d = m.params().deflection_limit;
+  // (The model's: a measured spring's table range joins it there.)
+  const model::DeflectionLimit d = model::JointModel(j).params().deflection_limit;
   switch (d.kind) {
     case model::DeflectionLimit::Kind::none:
       row("deflection limit", "none");
@@ -365,6 +359,33 @@ std::string problem_report(const ocp::Problem& p) {
   if (std::isfinite(d.cap))
     row("  spring table's range",
         fmt("|phi| <= %.6g rad", d.cap) + fmt("  (%.4g deg)", d.cap * kDeg));
+}
+
+}  // namespace
+
+std::string problem_report(const ocp::Problem& p) {
+  const model::JointParams& j = p.joint;
+  std::ostringstream out;
+  auto row = [&](const char* label, const std::string& value) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "  %-18s ", label);
+    out << buf << value << '\n';
+  };
+  out << problem_name(p) << " (" << p.source << ")\n";
+  row("link inertia M", fmt("%.6g kg m^2", j.link_inertia));
+  motor_and_spring_rows(j, row);
+  const model::SpringParams& s = j.spring;
+  const model::JointModel m(j);
+  row("  omega (phi = 0)",
+      fmt("%.6g rad/s", m.natural_frequency(s.preset())) +
+          fmt("  (period %.6g s)", 2 * std::numbers::pi / m.natural_frequency(s.preset())));
+  if (j.link.active())
+    row("link load", fmt("gravity m g l = %.6g N m, ", j.link.gravity_torque) +
+                         fmt("damping %.6g N m s/rad", j.link.damping));
+  if (j.initial_position != 0.0)
+    row("initial state", fmt("at rest in equilibrium at q = %.6g rad", j.initial_position) +
+                             fmt("  (%.4g deg)", j.initial_position * kDeg));
+  limit_rows(j, row);
   row("motor velocity", fmt("u in [%.6g, ", p.motor_velocity.min) +
                             fmt("%.6g] rad/s", p.motor_velocity.max) +
                             fmt("  ([%.4g, ", p.motor_velocity.min * kDeg) +
@@ -393,6 +414,94 @@ std::string problem_report(const ocp::Problem& p) {
                     (p.solver.switches ? std::to_string(*p.solver.switches) : "auto") +
                     fmt(", budget %.6g s", p.solver.max_time));
   row("model", m.is_linear() ? "linear (exact propagation)" : "nonlinear (adaptive, CVODES)");
+  return out.str();
+}
+
+namespace {
+
+std::string vector_text(const Eigen::Vector3d& v, const char* unit) {
+  const std::string u = unit;
+  return fmt("(%.6g, ", v.x()) + fmt("%.6g, ", v.y()) + fmt("%.6g)", v.z()) +
+         (u.empty() ? "" : " " + u);
+}
+
+/// ω_k² = eig(M⁻¹ (K + ∂g/∂q)) of the arm linearized at its start with the motors held (K the
+/// springs' stiffnesses at rest) [rad/s], ascending; NaN where a mode is unstable.
+std::vector<double> natural_frequencies(const chain::ArmModel& arm) {
+  const int n = arm.dof();
+  const model::Vector q0 = arm.link_angles(arm.initial_state());
+  const chain::InverseDynamicsDerivatives id = chain::inverse_dynamics_derivatives(
+      arm.params().chain, q0, model::Vector::Zero(n), model::Vector::Zero(n));
+  model::Matrix k = id.d_q;  // ∂g/∂q at rest
+  for (int i = 0; i < n; ++i) {
+    const model::JointParams& j = arm.params().joints[static_cast<std::size_t>(i)];
+    const double phi = arm.joint(i).deflection(
+        arm.initial_state().segment(arm.state_offset(i), arm.joint(i).state_dim()));
+    k(i, i) += model::spring_torque(j.spring, phi, j.spring.preset()).d_phi;
+  }
+  const Eigen::GeneralizedSelfAdjointEigenSolver<model::Matrix> eig(
+      0.5 * (k + k.transpose()), chain::mass_matrix(arm.params().chain, q0));
+  std::vector<double> omega;
+  for (int i = 0; i < n; ++i) {
+    const double w2 = eig.eigenvalues()[i];
+    omega.push_back(w2 >= 0.0 ? std::sqrt(w2) : std::nan(""));
+  }
+  return omega;
+}
+
+}  // namespace
+
+std::string arm_problem_report(const ocp::ArmProblem& p) {
+  std::ostringstream out;
+  std::string indent;  // a joint's rows sit below its name
+  auto row = [&](const char* label, const std::string& value) {
+    char buf[48];
+    std::snprintf(buf, sizeof buf, "  %-20s ", (indent + label).c_str());
+    out << buf << value << '\n';
+  };
+  const chain::RigidChain& c = p.arm.chain;
+  out << (p.name.empty() ? std::string("arm") : p.name) << " (" << p.source << ")\n";
+  row("chain",
+      std::to_string(c.dof()) + " elastic joints, gravity " + vector_text(c.gravity, "m/s^2"));
+  const chain::ArmModel arm = p.model();
+  for (int i = 0; i < c.dof(); ++i) {
+    const chain::Body& b = c.bodies[static_cast<std::size_t>(i)];
+    const model::JointParams& j = p.arm.joints[static_cast<std::size_t>(i)];
+    out << "  joint " << b.joint << " (carries link " << b.link << ")\n";
+    indent = "  ";
+    row("axis", vector_text(b.axis, "") + " at " + vector_text(b.joint_origin.translation(), "m") +
+                    " in the previous frame");
+    row("link mass", fmt("%.6g kg, ", b.mass) + "centre of mass " + vector_text(b.com, "m"));
+    row("link inertia", fmt("diag (%.6g, ", b.inertia(0, 0)) + fmt("%.6g, ", b.inertia(1, 1)) +
+                            fmt("%.6g) kg m^2 about the centre of mass", b.inertia(2, 2)));
+    motor_and_spring_rows(j, row);
+    if (j.link.damping > 0.0) row("link damping", fmt("%.6g N m s/rad", j.link.damping));
+    if (j.initial_position != 0.0)
+      row("initial angle", fmt("q = %.6g rad, at rest", j.initial_position));
+    limit_rows(j, row);
+    const model::Range& u = p.motor_velocity[static_cast<std::size_t>(i)];
+    row("motor velocity", fmt("u in [%.6g, ", u.min) + fmt("%.6g] rad/s", u.max));
+    indent.clear();
+  }
+  std::string omega;
+  for (double w : natural_frequencies(arm))
+    omega += (omega.empty() ? "" : ", ") + (std::isfinite(w) ? fmt("%.6g", w) : "unstable");
+  row("omega at rest", omega + " rad/s (linearized, motors held)");
+  row("final time t_f", fmt("%.6g s", p.final_time));
+  switch (p.objective.kind) {
+    case ocp::ArmObjectiveKind::tip_speed:
+      row("objective", "maximize the speed of the point " + vector_text(p.objective.point, "m") +
+                           " of " + c.tip_link +
+                           (p.objective.direction
+                                ? " along " + vector_text(*p.objective.direction, "") + " at t_f"
+                                : std::string(" at t_f (its norm)")));
+      break;
+    case ocp::ArmObjectiveKind::joint_velocity:
+      row("objective", "maximize q_dot of " +
+                           c.bodies[static_cast<std::size_t>(p.objective.joint)].joint + " at t_f");
+      break;
+  }
+  row("model", "nonlinear (adaptive integration); simulate and solve of arms: not yet");
   return out.str();
 }
 

@@ -6,6 +6,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "problem_parts.hpp"
+#include "vsaopt/io/input_error.hpp"
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/model/time_scale.hpp"
 #include "yaml_reader.hpp"
@@ -310,8 +312,13 @@ void read_link(MapReader l, JointParams& joint) {
   l.finish();
 }
 
-JointParams read_joint(MapReader j) {
-  j.expect_keys({"preset", "link_inertia", "motor", "spring", "deflection_limit", "link"});
+/// A joint's keys. In an arm (`in_arm`) the chain is the link: no link_inertia, no
+/// link.gravity_torque (robot.gravity acts on the chain), and link_inertia 1 as
+/// chain::ArmModel's actuations have.
+JointParams read_joint(MapReader j, bool in_arm = false) {
+  std::vector<std::string> keys = {"preset", "motor", "spring", "deflection_limit", "link"};
+  if (!in_arm) keys.push_back("link_inertia");
+  j.expect_keys(keys);
   JointParams joint;
   bool from_preset = false;
   if (j.has("preset")) {
@@ -320,7 +327,9 @@ JointParams read_joint(MapReader j) {
     joint = *model::preset_by_name(j.word("preset", names));
     from_preset = true;
   }
-  if (j.has("link_inertia") || !from_preset)
+  if (in_arm)
+    joint.link_inertia = 1.0;
+  else if (j.has("link_inertia") || !from_preset)
     joint.link_inertia = j.number("link_inertia", kInertia);
   if (j.has("motor") || !from_preset) read_motor(j.map("motor"), joint, from_preset);
   if (j.has("spring") || !from_preset) read_spring(j.map("spring"), joint, from_preset);
@@ -328,13 +337,17 @@ JointParams read_joint(MapReader j) {
       joint.spring.kind != SpringKind::qa_exponential && !j.has("deflection_limit"))
     joint.deflection_limit = DeflectionLimit{};  // a preset's φ ≤ σ means nothing for K_J
   if (j.has("deflection_limit")) read_deflection_limit(j, joint);
-  if (j.has("link")) read_link(j.map("link"), joint);
+  if (j.has("link")) {
+    if (in_arm)
+      j.map("link").forbid("gravity_torque",
+                           "in an arm gravity acts on the chain: give robot.gravity instead");
+    read_link(j.map("link"), joint);
+  }
   j.finish();
   return joint;
 }
 
-model::Range read_motor_velocity(MapReader& c) {
-  const std::string key = "motor_velocity";
+model::Range read_motor_velocity(MapReader& c, const std::string& key = "motor_velocity") {
   const YAML::Node n = c.get(key);
   const Quantity q{Dimension::angular_velocity, "rad/s", Sign::any};
   if (n.IsSequence()) {
@@ -533,7 +546,10 @@ void check_raw_text(const std::string& text, const std::string& source) {
 
 }  // namespace
 
-ocp::Problem parse_problem(const std::string& text, const std::string& source) {
+namespace detail {
+
+YAML::Node parse_yaml(const std::string& text, const std::string& source,
+                      const std::string& expected_keys) {
   check_raw_text(text, source);
   YAML::Node root;
   try {
@@ -543,8 +559,39 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
                      "not valid YAML: " + e.msg);
   }
   if (!root.IsDefined() || root.IsNull())
-    throw InputError(source, 0, "", "empty file; expected the keys joint, control, horizon");
+    throw InputError(source, 0, "", "empty file; expected the keys " + expected_keys);
+  return root;
+}
+
+JointParams read_arm_joint(MapReader j) { return read_joint(std::move(j), true); }
+
+model::Range read_command_bounds(MapReader& c, const std::string& key) {
+  return read_motor_velocity(c, key);
+}
+
+void read_simulation_options(MapReader s, sim::SimOptions& o, bool linear) {
+  read_simulation(std::move(s), o, linear);
+}
+
+}  // namespace detail
+
+bool describes_arm(const std::string& text) {
+  try {
+    const YAML::Node root = YAML::Load(text);
+    return root.IsMap() && root["robot"].IsDefined();
+  } catch (const YAML::Exception&) {
+    return false;  // parse_problem says what is wrong with it
+  }
+}
+
+ocp::Problem parse_problem(const std::string& text, const std::string& source) {
+  const YAML::Node root = detail::parse_yaml(text, source, "joint, control, horizon");
   MapReader top(source, root, "");
+  if (top.has("robot"))
+    throw UnsupportedProblem(
+        source +
+        ": a multi-joint arm (robot:): `vsaopt check` reads it; simulate, solve, sweep "
+        "and window take single joints only so far");
   top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation",
                    "initial_state"});
   ocp::Problem p;

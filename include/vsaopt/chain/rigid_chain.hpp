@@ -37,6 +37,7 @@ struct RigidChain {
   std::vector<Body> bodies;
   /// The tip link's frame in the last body's frame (fixed joints after the last revolute one).
   Eigen::Isometry3d tip_offset = Eigen::Isometry3d::Identity();
+  std::string tip_link;  ///< its name (a planar chain's: its last link's)
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< in the base frame [m/s²]
 
   int dof() const { return static_cast<int>(bodies.size()); }

@@ -23,4 +23,10 @@ class InputError : public std::runtime_error {
   int line_;
 };
 
+/// A valid problem that a command cannot take yet (the CLI exits 3 with what()).
+class UnsupportedProblem : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 }  // namespace vsaopt::io

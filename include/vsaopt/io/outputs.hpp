@@ -6,6 +6,7 @@
 #include <string>
 
 #include "vsaopt/model/joint_model.hpp"
+#include "vsaopt/ocp/arm_problem.hpp"
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/ocp/solution.hpp"
 
@@ -24,5 +25,8 @@ std::string solution_report(const ocp::Problem& problem, const ocp::Solution& so
 
 /// The parsed problem with units, as `vsaopt check` prints it.
 std::string problem_report(const ocp::Problem& problem);
+/// What `vsaopt check` prints for an arm: the chain, every joint's actuation and bounds, the
+/// arm's linearized natural frequencies at rest, the horizon and the objective, with units.
+std::string arm_problem_report(const ocp::ArmProblem& problem);
 
 }  // namespace vsaopt::io

@@ -34,4 +34,8 @@ std::string source_name(const std::string& path);
 /// The same for text already in memory; `source` names it in messages.
 ocp::Problem parse_problem(const std::string& text, const std::string& source);
 
+/// Whether a problem text describes a multi-joint arm (a `robot:` key at the top): then
+/// io::parse_arm_problem reads it, and parse_problem refuses it with UnsupportedProblem.
+bool describes_arm(const std::string& text);
+
 }  // namespace vsaopt::io

@@ -1,0 +1,41 @@
+#pragma once
+/// \file
+/// A multi-joint arm's problem (issue 16): the arm, each joint's command bounds, the horizon and
+/// what the throw maximizes. What a `robot:` problem file holds (docs/file-format.md, "Arms").
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "vsaopt/chain/arm_model.hpp"
+#include "vsaopt/sim/simulate.hpp"
+
+namespace vsaopt::ocp {
+
+enum class ArmObjectiveKind {
+  tip_speed,       ///< the speed of a point of the tip link at t_f (along a direction, or |v|)
+  joint_velocity,  ///< q̇_i(t_f) of one joint
+};
+
+struct ArmObjective {
+  ArmObjectiveKind kind = ArmObjectiveKind::tip_speed;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< in the tip link's frame [m]
+  std::optional<Eigen::Vector3d> direction;         ///< unit, in the base frame; none: |v|
+  int joint = 0;                                    ///< for joint_velocity: its index
+};
+
+struct ArmProblem {
+  std::string name;
+  std::string source;
+  chain::ArmParams arm;
+  std::vector<model::Range> motor_velocity;  ///< per joint: bounds on θ̇_d,i [rad/s]
+  double final_time = 0.0;                   ///< [s]; with a range, its upper end
+  std::optional<model::Range> final_time_range;
+  ArmObjective objective;
+  sim::SimOptions simulation;
+
+  chain::ArmModel model() const { return chain::ArmModel(arm); }
+};
+
+}  // namespace vsaopt::ocp

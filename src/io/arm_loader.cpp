@@ -1,0 +1,216 @@
+#include "vsaopt/io/arm_loader.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "problem_parts.hpp"
+#include "vsaopt/chain/urdf_chain.hpp"
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/problem_loader.hpp"
+
+namespace vsaopt::io {
+namespace {
+
+using detail::MapReader;
+using detail::Quantity;
+using detail::Sign;
+
+const Quantity kLength{Dimension::plain, "m", Sign::positive};
+const Quantity kOffset{Dimension::plain, "m", Sign::any};
+const Quantity kMass{Dimension::plain, "kg", Sign::positive};
+const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
+const Quantity kAcceleration{Dimension::plain, "m/s^2", Sign::any};
+const Quantity kTime{Dimension::time, "s", Sign::positive};
+
+/// A list of three numbers under `key` (a point, a direction, gravity).
+Eigen::Vector3d read_vector3(MapReader& m, const std::string& key, const Quantity& q) {
+  const YAML::Node n = m.get(key);
+  if (!n.IsSequence() || n.size() != 3)
+    m.fail(n, key, "expected three numbers [x, y, z] [" + q.unit + "], got " + detail::describe(n));
+  return {m.number_at(n[0], key + "[0]", q), m.number_at(n[1], key + "[1]", q),
+          m.number_at(n[2], key + "[2]", q)};
+}
+
+chain::RigidChain read_planar_chain(MapReader& robot, const Eigen::Vector3d& gravity) {
+  const YAML::Node list = robot.get("planar_chain");
+  if (!list.IsSequence() || list.size() == 0)
+    robot.fail(list, "planar_chain",
+               "expected a list of links {name, length, mass, com, inertia}, got " +
+                   detail::describe(list));
+  std::vector<chain::PlanarLink> links;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader l(robot.file(), list[i],
+                robot.key_path("planar_chain") + "[" + std::to_string(i) + "]");
+    l.expect_keys({"name", "length", "mass", "com", "inertia"});
+    chain::PlanarLink link;
+    link.name = l.text("name");
+    for (const chain::PlanarLink& before : links)
+      if (before.name == link.name)
+        l.fail(l.node()["name"], "name", "a second link named '" + link.name + "'");
+    link.length = l.number("length", kLength);
+    link.mass = l.number("mass", kMass);
+    link.com = l.number("com", kOffset);
+    link.inertia = l.number("inertia", kInertia);
+    l.finish();
+    links.push_back(link);
+  }
+  return chain::planar_chain(links, gravity);
+}
+
+chain::RigidChain read_urdf_chain(MapReader& robot, const std::string& folder,
+                                  const Eigen::Vector3d& gravity) {
+  const YAML::Node at = robot.node()["urdf"];
+  const std::string name = robot.text("urdf");
+  const std::filesystem::path path = std::filesystem::path(name).is_absolute()
+                                         ? std::filesystem::path(name)
+                                         : std::filesystem::path(folder) / name;
+  std::ifstream file(path, std::ios::binary);
+  if (!file) robot.fail(at, "urdf", "cannot read the URDF file " + path.string());
+  std::stringstream text;
+  text << file.rdbuf();
+  const std::string base = robot.text("base_link"), tip = robot.text("tip_link");
+  try {
+    return chain::chain_from_urdf(text.str(), base, tip, gravity);
+  } catch (const chain::UrdfError& e) {
+    robot.fail(at, "urdf", path.string() + ": " + e.what());
+  }
+}
+
+/// robot.joints: each joint of the chain by name, nothing else.
+std::vector<chain::ArmJoint> read_joints(MapReader& robot, const chain::RigidChain& c,
+                                         bool use_urdf_limits) {
+  MapReader joints = robot.map("joints");
+  std::vector<std::string> names;
+  for (const chain::Body& b : c.bodies) names.push_back(b.joint);
+  joints.expect_keys(names);
+  std::vector<chain::ArmJoint> out;
+  for (const chain::Body& b : c.bodies) {
+    if (!joints.has(b.joint))
+      joints.fail_missing(
+          b.joint, "the actuation of the chain's joint '" + b.joint + "' (motor, spring, ...)");
+    MapReader j = joints.map(b.joint);
+    const bool has_range = j.has("link") && j.node()["link"]["range"].IsDefined();
+    chain::ArmJoint joint = detail::read_arm_joint(j);
+    if (use_urdf_limits && b.limits && !has_range) joint.link.range = b.limits;
+    out.push_back(joint);
+  }
+  joints.finish();
+  return out;
+}
+
+std::vector<model::Range> read_control(MapReader c, const chain::RigidChain& chain) {
+  c.expect_keys({"motor_velocity"});
+  std::vector<model::Range> bounds;
+  const YAML::Node n = c.node()["motor_velocity"];
+  if (n.IsMap()) {
+    MapReader per = c.map("motor_velocity");
+    std::vector<std::string> names;
+    for (const chain::Body& b : chain.bodies) names.push_back(b.joint);
+    per.expect_keys(names);
+    for (const chain::Body& b : chain.bodies) {
+      if (!per.has(b.joint))
+        per.fail_missing(b.joint, "the bound on joint '" + b.joint + "''s command [rad/s]");
+      bounds.push_back(detail::read_command_bounds(per, b.joint));
+    }
+    per.finish();
+  } else {
+    bounds.assign(static_cast<std::size_t>(chain.dof()),
+                  detail::read_command_bounds(c, "motor_velocity"));
+  }
+  c.finish();
+  return bounds;
+}
+
+ocp::ArmObjective read_objective(MapReader& top, const chain::RigidChain& chain) {
+  ocp::ArmObjective o;
+  if (!top.has("objective")) return o;  // the speed of the tip link's origin
+  MapReader m = top.map("objective");
+  m.expect_keys({"tip_speed", "joint_velocity"});
+  if (!m.has("tip_speed") && !m.has("joint_velocity"))
+    m.fail_missing("tip_speed", "one of tip_speed: {point, direction} or joint_velocity: NAME");
+  if (m.has("tip_speed") && m.has("joint_velocity"))
+    m.fail(m.node()["joint_velocity"], "joint_velocity",
+           "expected tip_speed or joint_velocity, not both");
+  if (m.has("joint_velocity")) {
+    std::vector<std::string> names;
+    for (const chain::Body& b : chain.bodies) names.push_back(b.joint);
+    const std::string name = m.word("joint_velocity", names);
+    o.kind = ocp::ArmObjectiveKind::joint_velocity;
+    o.joint = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
+  } else {
+    MapReader t = m.map("tip_speed");
+    t.expect_keys({"point", "direction"});
+    if (t.has("point")) o.point = read_vector3(t, "point", kOffset);
+    if (t.has("direction")) {
+      const Eigen::Vector3d d = read_vector3(t, "direction", {Dimension::plain, "", Sign::any});
+      if (!(d.norm() > 0.0))
+        t.fail(t.node()["direction"], "direction", "expected a non-zero direction");
+      o.direction = d.normalized();
+    }
+    t.finish();
+  }
+  m.finish();
+  return o;
+}
+
+}  // namespace
+
+ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& source,
+                                  const std::string& folder) {
+  const YAML::Node root = detail::parse_yaml(text, source, "robot, control, horizon");
+  MapReader top(source, root, "");
+  top.expect_keys({"name", "robot", "control", "horizon", "objective", "simulation"});
+  ocp::ArmProblem p;
+  p.source = source;
+  if (top.has("name")) p.name = top.text("name");
+  MapReader robot = top.map("robot");
+  robot.expect_keys(
+      {"urdf", "base_link", "tip_link", "gravity", "use_urdf_limits", "planar_chain", "joints"});
+  const Eigen::Vector3d gravity = robot.has("gravity")
+                                      ? read_vector3(robot, "gravity", kAcceleration)
+                                      : Eigen::Vector3d::Zero();
+  if (!robot.has("urdf") && !robot.has("planar_chain"))
+    robot.fail_missing("urdf", "one of urdf (with base_link and tip_link) or planar_chain");
+  if (robot.has("urdf") && robot.has("planar_chain"))
+    robot.fail(robot.node()["planar_chain"], "planar_chain",
+               "expected urdf or planar_chain, not both");
+  if (robot.has("planar_chain")) {
+    robot.forbid("base_link", "a planar chain starts at its first link's joint");
+    robot.forbid("tip_link", "a planar chain ends at its last link");
+    robot.forbid("use_urdf_limits", "a planar chain has no URDF");
+    p.arm.chain = read_planar_chain(robot, gravity);
+  } else {
+    p.arm.chain = read_urdf_chain(robot, folder, gravity);
+  }
+  const bool use_limits =
+      robot.has("use_urdf_limits") && robot.word("use_urdf_limits", {"true", "false"}) == "true";
+  p.arm.joints = read_joints(robot, p.arm.chain, use_limits);
+  robot.finish();
+  try {
+    (void)p.model();  // the start at rest must be one the springs can hold
+  } catch (const std::invalid_argument& e) {
+    throw InputError(source, detail::line_of(root["robot"]["joints"]), "robot.joints", e.what());
+  }
+  p.motor_velocity = read_control(top.map("control"), p.arm.chain);
+  {
+    MapReader h = top.map("horizon");
+    h.expect_keys({"final_time"});
+    p.final_time = h.number("final_time", kTime);
+    h.finish();
+  }
+  p.objective = read_objective(top, p.arm.chain);
+  if (top.has("simulation"))
+    detail::read_simulation_options(top.map("simulation"), p.simulation, false);
+  top.finish();
+  return p;
+}
+
+ocp::ArmProblem load_arm_problem(const std::string& path) {
+  const std::string folder =
+      path == "-" ? std::string(".") : std::filesystem::path(path).parent_path().string();
+  return parse_arm_problem(read_problem_text(path), source_name(path),
+                           folder.empty() ? "." : folder);
+}
+
+}  // namespace vsaopt::io

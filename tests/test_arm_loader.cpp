@@ -1,0 +1,164 @@
+// Problem files of multi-joint arms (issue 16): the examples load, the URDF arm and the planar
+// chain are the same arm, every wrong form is a one-line error naming file, line and key, and the
+// CLI's check reads arms while simulate refuses them with exit 3.
+
+#include <gtest/gtest.h>
+
+#include <random>
+#include <string>
+
+#include "support/cli_run.hpp"
+#include "vsaopt/chain/rigid_body_dynamics.hpp"
+#include "vsaopt/io/arm_loader.hpp"
+#include "vsaopt/io/input_error.hpp"
+
+namespace vsaopt {
+namespace {
+
+const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
+
+TEST(ArmLoader, TheUrdfArmAndThePlanarChainAreOneArm) {
+  const ocp::ArmProblem urdf = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  const ocp::ArmProblem planar = io::load_arm_problem(kExamples + "two_link_planar.yaml");
+  ASSERT_EQ(urdf.arm.chain.dof(), 2);
+  ASSERT_EQ(planar.arm.chain.dof(), 2);
+  EXPECT_EQ(urdf.arm.chain.bodies[1].joint, "elbow");
+  EXPECT_EQ(urdf.arm.chain.tip_link, "hand");
+  EXPECT_EQ(urdf.motor_velocity[1].max, 8.0);
+  EXPECT_EQ(planar.motor_velocity[0].min, -8.0);
+  EXPECT_EQ(urdf.arm.joints[0].motor.torque_limit, 10.0);
+  EXPECT_EQ(urdf.arm.joints[1].spring.stiffness, 20.0);
+  EXPECT_EQ(urdf.final_time, 0.5);
+  // The same chain, and the objectives' points the same point: the hand's origin is the
+  // forearm's end.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> u(-2.0, 2.0);
+  for (int trial = 0; trial < 5; ++trial) {
+    const Eigen::VectorXd q = (Eigen::VectorXd(2) << u(rng), u(rng)).finished();
+    const Eigen::VectorXd v = (Eigen::VectorXd(2) << u(rng), u(rng)).finished();
+    EXPECT_LT((chain::mass_matrix(urdf.arm.chain, q) - chain::mass_matrix(planar.arm.chain, q))
+                  .cwiseAbs()
+                  .maxCoeff(),
+              1e-15);
+    EXPECT_LT(
+        (chain::bias_torque(urdf.arm.chain, q, v) - chain::bias_torque(planar.arm.chain, q, v))
+            .cwiseAbs()
+            .maxCoeff(),
+        1e-14);
+    const auto a = chain::tip_point_motion(urdf.arm.chain, q, v, urdf.objective.point);
+    const auto b = chain::tip_point_motion(planar.arm.chain, q, v, planar.objective.point);
+    EXPECT_LT((a.velocity - b.velocity).norm(), 1e-14);
+  }
+  ASSERT_TRUE(urdf.objective.direction.has_value());
+  EXPECT_EQ(*urdf.objective.direction, Eigen::Vector3d::UnitY());
+}
+
+/// The planar example's text with `from` replaced by `to` (which must occur in it).
+std::string planar_with(const std::string& from, const std::string& to) {
+  std::string text = R"(robot:
+  planar_chain:
+    - {name: shoulder, length: 0.25, mass: 0.42, com: 0.135, inertia: 2.18e-3}
+    - {name: elbow, length: 0.25, mass: 0.23, com: 0.098, inertia: 1.78e-3}
+  gravity: [0, -9.81, 0]
+  joints:
+    shoulder:
+      motor: {model: velocity_source}
+      spring: {model: linear, stiffness: 40}
+    elbow:
+      motor: {model: velocity_source}
+      spring: {model: linear, stiffness: 20}
+control:
+  motor_velocity: 8 rad/s
+horizon:
+  final_time: 0.5
+)";
+  if (from.empty()) return text;
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+/// The one-line message parse_arm_problem gives for `text` ("no error" if it gives none).
+std::string error_of(const std::string& text) {
+  try {
+    io::parse_arm_problem(text, "arm.yaml", kExamples);
+  } catch (const io::InputError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(ArmLoader, EveryWrongFormIsOneLineNamingTheKey) {
+  EXPECT_EQ(error_of(planar_with("", "")), "no error");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // a joint of the chain without its actuation, and one that is not in the chain
+      {planar_with(
+           "    elbow:\n      motor: {model: velocity_source}\n      spring: {model: linear, "
+           "stiffness: 20}\n",
+           ""),
+       "robot.joints.elbow: missing; expected the actuation of the chain's joint 'elbow'"},
+      {planar_with("    elbow:", "    wrist:"), "robot.joints.wrist: unknown key"},
+      // the chain is the link: its keys are refused on a joint
+      {planar_with("spring: {model: linear, stiffness: 40}",
+                   "spring: {model: linear, stiffness: 40}\n      link_inertia: 1"),
+       "robot.joints.shoulder.link_inertia: unknown key"},
+      {planar_with("spring: {model: linear, stiffness: 40}",
+                   "spring: {model: linear, stiffness: 40}\n      link: {gravity_torque: 1}"),
+       "robot.joints.shoulder.link.gravity_torque: in an arm gravity acts on the chain"},
+      // the chain itself
+      {planar_with("  gravity: [0, -9.81, 0]", "  gravity: [0, -9.81]"),
+       "robot.gravity: expected three numbers [x, y, z] [m/s^2]"},
+      {planar_with("length: 0.25, mass: 0.42", "length: -0.25, mass: 0.42"),
+       "robot.planar_chain[0].length"},
+      {planar_with("{name: elbow,", "{name: shoulder,"),
+       "robot.planar_chain[1].name: a second link named 'shoulder'"},
+      {planar_with("  planar_chain:", "  urdf: two_link_throw.urdf\n  planar_chain:"),
+       "robot.planar_chain: expected urdf or planar_chain, not both"},
+      // URDF files: missing, and with a wrong link
+      {planar_with("  planar_chain:\n    - {name: shoulder, length: 0.25, mass: 0.42, com: 0.135, "
+                   "inertia: 2.18e-3}\n    - {name: elbow, length: 0.25, mass: 0.23, com: 0.098, "
+                   "inertia: 1.78e-3}\n",
+                   "  urdf: no_such.urdf\n  base_link: base\n  tip_link: hand\n"),
+       "robot.urdf: cannot read the URDF file"},
+      {planar_with("  planar_chain:\n    - {name: shoulder, length: 0.25, mass: 0.42, com: 0.135, "
+                   "inertia: 2.18e-3}\n    - {name: elbow, length: 0.25, mass: 0.23, com: 0.098, "
+                   "inertia: 1.78e-3}\n",
+                   "  urdf: two_link_throw.urdf\n  base_link: bass\n  tip_link: hand\n"),
+       "no link named 'bass' (base_link)"},
+      // commands and objectives
+      {planar_with("  motor_velocity: 8 rad/s", "  motor_velocity: {shoulder: 8 rad/s}"),
+       "control.motor_velocity.elbow: missing"},
+      {planar_with("  final_time: 0.5\n",
+                   "  final_time: 0.5\nobjective: {joint_velocity: wrist}\n"),
+       "objective.joint_velocity"},
+      {planar_with("  final_time: 0.5\n",
+                   "  final_time: 0.5\nobjective: {tip_speed: {direction: [0, 0, 0]}}\n"),
+       "objective.tip_speed.direction: expected a non-zero direction"},
+      // a spring that cannot hold the arm where it starts, under gravity
+      {planar_with("stiffness: 40}\n    elbow:",
+                   "stiffness: 40}\n      deflection_limit: 0.01\n    elbow:"),
+       "robot.joints: joint 'shoulder': holding the link there needs a deflection"},
+  };
+  for (const auto& [text, fragment] : cases) {
+    const std::string message = error_of(text);
+    EXPECT_NE(message.find(fragment), std::string::npos)
+        << "expected '" << fragment << "', got '" << message << "'";
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+    EXPECT_EQ(message.rfind("arm.yaml:", 0), 0u) << message;
+  }
+}
+
+TEST(ArmLoader, CheckReadsAnArmAndSimulateRefusesItWithExitThree) {
+  const testing::CliRun check = testing::run("check " + kExamples + "two_link_throw.yaml");
+  EXPECT_EQ(check.status, 0) << check.err;
+  EXPECT_NE(check.out.find("joint elbow (carries link forearm)"), std::string::npos) << check.out;
+  EXPECT_NE(check.out.find("omega at rest"), std::string::npos) << check.out;
+  const testing::CliRun simulate = testing::run("simulate " + kExamples + "two_link_throw.yaml");
+  EXPECT_EQ(simulate.status, 3) << simulate.err;
+  EXPECT_NE(simulate.err.find("multi-joint arm"), std::string::npos) << simulate.err;
+  EXPECT_TRUE(simulate.out.empty());
+}
+
+}  // namespace
+}  // namespace vsaopt
