@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <string>
 
@@ -11,6 +12,7 @@
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/outputs.hpp"
 
 namespace vsaopt {
 namespace {
@@ -147,6 +149,26 @@ TEST(ArmLoader, EveryWrongFormIsOneLineNamingTheKey) {
     EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     EXPECT_EQ(message.rfind("arm.yaml:", 0), 0u) << message;
   }
+}
+
+TEST(ArmLoader, TheReportsFrequencyOfAOneLinkArmIsTheSingleJoints) {
+  // One link hanging along +x (gravity along +x): ω² = (K_J + m g l_c) / (I_c + m l_c²), as
+  // JointModel::natural_frequency gives the single joint with m g l = m g l_c.
+  const std::string text = R"(robot:
+  planar_chain:
+    - {name: only, length: 0.3, mass: 0.5, com: 0.12, inertia: 2.0e-3}
+  gravity: [9.81, 0, 0]
+  joints:
+    only: {motor: {model: velocity_source}, spring: {model: linear, stiffness: 3}}
+control: {motor_velocity: 1}
+horizon: {final_time: 1}
+)";
+  const std::string report = io::arm_problem_report(io::parse_arm_problem(text, "one.yaml", "."));
+  const auto at = report.find("omega at rest");
+  ASSERT_NE(at, std::string::npos) << report;
+  const double printed = std::stod(report.substr(report.find_first_of("0123456789", at)));
+  const double expected = std::sqrt((3.0 + 0.5 * 9.81 * 0.12) / (2.0e-3 + 0.5 * 0.12 * 0.12));
+  EXPECT_NEAR(printed, expected, 1e-5 * expected);  // printed to six digits
 }
 
 TEST(ArmLoader, CheckReadsAnArmAndSimulateRefusesItWithExitThree) {
