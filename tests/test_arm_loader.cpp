@@ -171,6 +171,18 @@ horizon: {final_time: 1}
   EXPECT_NEAR(printed, expected, 1e-5 * expected);  // printed to six digits
 }
 
+TEST(ArmLoader, AVelocitySourcesLimitNarrowsItsCommand) {
+  std::string text = planar_with(
+      "      motor: {model: velocity_source}\n      spring: {model: linear, "
+      "stiffness: 20}",
+      "      motor: {model: velocity_source, velocity_limit: 5}\n      "
+      "spring: {model: linear, stiffness: 20}");
+  const ocp::ArmProblem p = io::parse_arm_problem(text, "arm.yaml", kExamples);
+  EXPECT_EQ(p.motor_velocity[0].max, 8.0);
+  EXPECT_EQ(p.motor_velocity[1].max, 5.0);
+  EXPECT_EQ(p.motor_velocity[1].min, -5.0);
+}
+
 TEST(ArmLoader, CheckReadsAnArmAndSimulateRefusesItWithExitThree) {
   const testing::CliRun check = testing::run("check " + kExamples + "two_link_throw.yaml");
   EXPECT_EQ(check.status, 0) << check.err;

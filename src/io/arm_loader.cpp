@@ -1,5 +1,6 @@
 #include "vsaopt/io/arm_loader.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -193,6 +194,19 @@ ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& so
     throw InputError(source, detail::line_of(root["robot"]["joints"]), "robot.joints", e.what());
   }
   p.motor_velocity = read_control(top.map("control"), p.arm.chain);
+  // A velocity source's θ̇ is its command: its velocity limit narrows the command's bounds, as
+  // for a single joint.
+  for (std::size_t i = 0; i < p.motor_velocity.size(); ++i) {
+    const model::MotorParams& m = p.arm.joints[i].motor;
+    if (m.kind != model::MotorKind::velocity_source || !m.velocity_limit) continue;
+    model::Range& u = p.motor_velocity[i];
+    u.min = std::max(u.min, -*m.velocity_limit);
+    u.max = std::min(u.max, *m.velocity_limit);
+    if (!(u.min < u.max))
+      throw InputError(source, detail::line_of(root["control"]), "control.motor_velocity",
+                       "no command of joint '" + p.arm.chain.bodies[i].joint +
+                           "' within its motor.velocity_limit");
+  }
   {
     MapReader h = top.map("horizon");
     h.expect_keys({"final_time"});
