@@ -23,6 +23,7 @@ add_library(vsaopt SHARED
   ocp/problem.cpp
   ocp/run_control.cpp
   ocp/solution.cpp
+  ocp/arm_evaluate.cpp
   pmp/resonant_law.cpp
   pmp/modal_switching.cpp
   pmp/linear_costates.cpp
@@ -58,6 +59,7 @@ add_library(vsaopt SHARED
   io/yaml_reader.cpp
   io/problem_loader.cpp
   io/arm_loader.cpp
+  io/arm_outputs.cpp
   io/outputs.cpp
   io/atomic_files.cpp
   io/plots.cpp

@@ -16,6 +16,7 @@
 #include <optional>
 #include <sstream>
 
+#include "arm_commands.hpp"
 #include "picture_commands.hpp"
 #include "progress_line.hpp"
 #include "vsaopt/io/arm_loader.hpp"
@@ -54,15 +55,21 @@ void add_max_time_flag(CLI::App* cmd, std::string& max_time, const char* what) {
 
 /// The problem in `file` (`-`: standard input) with `--set KEY=VALUE` settings (validated by the
 /// loader like the file) and `--max-time` applied.
-ocp::Problem load_with_flags(
-    const std::string& file, const std::string& max_time,
+/// The problem of `file` whose text is `text` (read once: `-` is standard input).
+ocp::Problem parse_with_flags(
+    const std::string& text, const std::string& file, const std::string& max_time,
     const std::vector<std::pair<std::string, std::string>>& settings = {}) {
-  const std::string text = io::read_problem_text(file);
   const std::string source = io::source_name(file);
   ocp::Problem problem = io::parse_problem(text, source);  // the file itself must be valid
   if (!settings.empty()) problem = sweep::with_settings(text, source, settings);
   if (!max_time.empty()) problem.solver.max_time = cli::parse_max_time(max_time);
   return problem;
+}
+
+ocp::Problem load_with_flags(
+    const std::string& file, const std::string& max_time,
+    const std::vector<std::pair<std::string, std::string>>& settings = {}) {
+  return parse_with_flags(io::read_problem_text(file), file, max_time, settings);
 }
 
 /// `--set KEY=VALUE` (one value each) and `--method NAME` as settings for load_with_flags.
@@ -129,13 +136,7 @@ std::vector<double> parse_switch_times(const std::string& text) {
 int run_check(const std::string& file) {
   // A multi-joint arm (robot:) or a single joint (joint:); standard input is read once.
   const std::string text = io::read_problem_text(file);
-  if (io::describes_arm(text)) {
-    const std::string folder =
-        file == "-" ? std::string(".") : std::filesystem::path(file).parent_path().string();
-    std::cout << io::arm_problem_report(
-        io::parse_arm_problem(text, io::source_name(file), folder.empty() ? "." : folder));
-    return 0;
-  }
+  if (io::describes_arm(text)) return cli::run_check_arm(text, file);
   std::cout << io::problem_report(io::parse_problem(text, io::source_name(file)));
   return 0;
 }
@@ -149,7 +150,17 @@ struct SimulateFlags {
 
 int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFlags& out,
                  const std::string& max_time) {
-  const ocp::Problem problem = load_with_flags(file, max_time);
+  // A multi-joint arm (robot:) or a single joint; standard input is read once.
+  const std::string text = io::read_problem_text(file);
+  if (io::describes_arm(text)) {
+    if (!f.stiffness.empty() || !f.rest_until.empty())
+      throw io::InputError(f.stiffness.empty() ? "--rest-until" : "--stiffness", 0, "",
+                           "not for a multi-joint arm (its command: --switch-times "
+                           "NAME=T1,T2;NAME=T3 and --first-level)");
+    return cli::run_simulate_arm(text, file, f.switch_times, f.first_level, out.json, out.out_dir,
+                                 max_time);
+  }
+  const ocp::Problem problem = parse_with_flags(text, file, max_time);
   check_out(out.out_dir);
   const model::JointModel model = problem.model();
   const double t_f = problem.final_time;
@@ -165,6 +176,9 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
   } else {
     switches = parse_switch_times(f.switch_times);
   }
+  if (!f.first_level.empty() && f.first_level != "upper" && f.first_level != "lower")
+    throw io::InputError("--first-level", 0, "",
+                         "expected upper or lower, got '" + f.first_level + "'");
   if (!f.first_level.empty())
     first = f.first_level == "upper" ? sim::Level::upper : sim::Level::lower;
   double rest = 0.0;
@@ -380,8 +394,8 @@ int main(int argc, char** argv) {
       ->add_option("--switch-times", sim_flags.switch_times,
                    "Switch times, e.g. 0.1,0.25 or 100ms,250ms; 'resonant' for eq. (10)")
       ->type_name("T1,T2,...|resonant");
-  simulate->add_option("--first-level", sim_flags.first_level, "Bound of the first arc")
-      ->check(CLI::IsMember({"upper", "lower"}));
+  // (upper or lower; for an arm also NAME=upper;NAME=lower, checked where it is read)
+  simulate->add_option("--first-level", sim_flags.first_level, "Bound of the first arc");
   simulate
       ->add_option("--rest-until", sim_flags.rest_until,
                    "Hold u = 0 on [0, T) before the first arc (as solve's rest_until)")

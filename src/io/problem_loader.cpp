@@ -590,8 +590,8 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   if (top.has("robot"))
     throw UnsupportedProblem(
         source +
-        ": a multi-joint arm (robot:): `vsaopt check` reads it; simulate, solve, sweep "
-        "and window take single joints only so far");
+        ": a multi-joint arm (robot:): `vsaopt check` and `vsaopt simulate` take it; "
+        "solve, sweep and window take single joints only so far");
   top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation",
                    "initial_state"});
   ocp::Problem p;

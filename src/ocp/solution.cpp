@@ -14,14 +14,13 @@ double Solution::speed_gain(const Problem& problem) const {
   return objective / v;
 }
 
-namespace {
-
-/// Six significant digits: an excess of 1.3e-9 rad reads as that, not as 0.000000.
 std::string short_number(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.6g", v);
   return buf;
 }
+
+namespace {
 
 /// The located zeros of `watch` along the command (a simulation of its own, two samples), or
 /// nullopt with the failed run's status in `sol` if it fails.

@@ -64,6 +64,9 @@ struct Solution {
 /// Deflection tolerance [rad] below which |φ| − φ_max counts as within the limit: far below any
 /// physical meaning, far above the simulation's error.
 inline constexpr double kDeflectionTolerance = 1e-9;
+
+/// Six significant digits, for messages: an excess of 1.3e-9 rad reads as that, not 0.000000.
+std::string short_number(double v);
 /// How far a returned motion may leave the joint range [rad]: 1e-6 rad (issue 15's bound),
 /// three orders below an encoder count of a typical joint.
 inline constexpr double kRangeTolerance = 1e-6;

@@ -1,0 +1,121 @@
+#include "arm_commands.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+#include "progress_line.hpp"
+#include "vsaopt/io/arm_loader.hpp"
+#include "vsaopt/io/arm_outputs.hpp"
+#include "vsaopt/io/atomic_files.hpp"
+#include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/outputs.hpp"
+#include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/io/units.hpp"
+
+namespace vsaopt::cli {
+namespace {
+
+constexpr int kExitFailed = 1;
+
+ocp::ArmProblem parse_arm(const std::string& text, const std::string& file) {
+  const std::string folder =
+      file == "-" ? std::string(".") : std::filesystem::path(file).parent_path().string();
+  return io::parse_arm_problem(text, io::source_name(file), folder.empty() ? "." : folder);
+}
+
+/// "NAME=VALUE;NAME=VALUE" into a map, every NAME a joint of the arm.
+std::map<std::string, std::string> per_joint(const std::string& text, const char* flag,
+                                             const chain::RigidChain& chain) {
+  std::map<std::string, std::string> out;
+  std::stringstream in(text);
+  std::string item;
+  while (std::getline(in, item, ';')) {
+    if (item.empty()) continue;
+    const auto eq = item.find('=');
+    const std::string name = item.substr(0, eq);
+    bool known = false;
+    for (const chain::Body& b : chain.bodies) known = known || b.joint == name;
+    if (eq == std::string::npos || !known)
+      throw io::InputError(
+          flag, 0, "",
+          "expected NAME=VALUE;NAME=VALUE with NAME a joint of the arm, got '" + item + "'");
+    out[name] = item.substr(eq + 1);
+  }
+  return out;
+}
+
+ocp::ArmCommand command_of(const ocp::ArmProblem& p, const std::string& switch_times,
+                           const std::string& first_level) {
+  const chain::RigidChain& chain = p.arm.chain;
+  const auto times = per_joint(switch_times, "--switch-times", chain);
+  const bool one_level = first_level.empty() || first_level == "upper" || first_level == "lower";
+  const auto levels = one_level ? std::map<std::string, std::string>{}
+                                : per_joint(first_level, "--first-level", chain);
+  ocp::ArmCommand c;
+  for (const chain::Body& b : chain.bodies) {
+    std::vector<double> tau;
+    if (const auto it = times.find(b.joint); it != times.end()) {
+      std::stringstream in(it->second);
+      std::string item;
+      while (std::getline(in, item, ',')) {
+        const auto t = io::parse_quantity(item, io::Dimension::time);
+        if (!t || !(*t > 0.0 && *t < p.final_time) || (!tau.empty() && !(*t > tau.back())))
+          throw io::InputError(
+              "--switch-times", 0, "",
+              "joint '" + b.joint + "': expected increasing times inside (0, t_f = " +
+                  ocp::short_number(p.final_time) + " s" + "), got '" + item + "'");
+        tau.push_back(*t);
+      }
+    }
+    c.switch_times.push_back(tau);
+    std::string level = one_level ? first_level : "";
+    if (const auto it = levels.find(b.joint); it != levels.end()) level = it->second;
+    if (!level.empty() && level != "upper" && level != "lower")
+      throw io::InputError("--first-level", 0, "",
+                           "joint '" + b.joint + "': expected upper or lower, got '" + level + "'");
+    c.first.push_back(level == "lower" ? sim::Level::lower : sim::Level::upper);
+  }
+  return c;
+}
+
+}  // namespace
+
+int run_check_arm(const std::string& text, const std::string& file) {
+  std::cout << io::arm_problem_report(parse_arm(text, file));
+  return 0;
+}
+
+int run_simulate_arm(const std::string& text, const std::string& file,
+                     const std::string& switch_times, const std::string& first_level, bool json,
+                     const std::string& out_dir, const std::string& max_time) {
+  ocp::ArmProblem problem = parse_arm(text, file);
+  if (!max_time.empty())
+    problem.simulation.deadline = sim::Deadline::after(parse_max_time(max_time));
+  if (!out_dir.empty()) io::check_output_folder(out_dir);
+  const chain::ArmModel arm = problem.model();
+  const ocp::ArmCommand command = command_of(problem, switch_times, first_level);
+  const auto start = std::chrono::steady_clock::now();
+  ocp::ArmSolution sol = ocp::evaluate_arm(
+      problem, arm, ocp::arm_bang_bang(problem, arm, command, problem.final_time));
+  sol.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sol.command = command;
+  const std::string summary = io::arm_summary_json(problem, sol);
+  if (!out_dir.empty())
+    io::write_files_atomically(
+        out_dir,
+        {{"summary.json", summary}, {"trajectory.csv", io::arm_trajectory_csv(problem, arm, sol)}});
+  if (json) {
+    std::cout << summary;
+  } else {
+    std::cout << io::arm_solution_report(problem, sol);
+    if (!out_dir.empty())
+      std::cout << "  wrote          " << out_dir << "/summary.json, trajectory.csv\n";
+  }
+  return sol.status == ocp::Status::failed ? kExitFailed : 0;
+}
+
+}  // namespace vsaopt::cli

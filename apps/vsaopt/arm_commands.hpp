@@ -1,0 +1,19 @@
+#pragma once
+// `vsaopt check` and `vsaopt simulate` of a multi-joint arm (issue 16).
+
+#include <string>
+
+namespace vsaopt::cli {
+
+/// Prints the arm of the problem text `text` (read from `file`). Returns the exit status.
+int run_check_arm(const std::string& text, const std::string& file);
+
+/// Simulates one bang-bang command per joint: `switch_times` "NAME=T1,T2;NAME=T3" (a joint
+/// left out does not switch), `first_level` "upper", "lower" or "NAME=upper;NAME=lower"
+/// (default upper). Prints the report (or the JSON with `json`), writes summary.json and
+/// trajectory.csv into `out_dir` if given. Returns the exit status.
+int run_simulate_arm(const std::string& text, const std::string& file,
+                     const std::string& switch_times, const std::string& first_level, bool json,
+                     const std::string& out_dir, const std::string& max_time);
+
+}  // namespace vsaopt::cli

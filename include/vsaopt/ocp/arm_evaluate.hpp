@@ -1,0 +1,51 @@
+#pragma once
+/// \file
+/// Simulating a command of a multi-joint arm and summarizing it (issue 16): the arm's
+/// counterpart of ocp::evaluate, so that every method's arm answers will be reported alike.
+
+#include <string>
+#include <vector>
+
+#include "vsaopt/ocp/arm_problem.hpp"
+#include "vsaopt/ocp/status.hpp"
+#include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/sim/trajectory.hpp"
+
+namespace vsaopt::ocp {
+
+/// A bang-bang command per joint: its switch times (ascending, inside (0, t_f)) and its first
+/// level; every adjustable spring held at its preset.
+struct ArmCommand {
+  std::vector<std::vector<double>> switch_times;  ///< per joint [s]
+  std::vector<sim::Level> first;                  ///< per joint
+};
+
+/// The command as one schedule over the arm's inputs, its breakpoints the union of the joints'.
+/// Throws std::invalid_argument for switch times outside (0, t_f) or not increasing.
+sim::ControlSchedule arm_bang_bang(const ArmProblem& problem, const chain::ArmModel& arm,
+                                   const ArmCommand& command, double t_f);
+
+/// The objective at the state x [m/s for a tip speed, rad/s for a joint velocity].
+double arm_objective(const ArmProblem& problem, const chain::ArmModel& arm, const model::Vector& x);
+
+struct ArmSolution {
+  Status status = Status::failed;
+  std::string message;
+  double objective = 0.0;
+  double final_time = 0.0;
+  ArmCommand command;
+  std::vector<double> max_abs_deflection;  ///< per joint, exact (its φ̇ watched) [rad]
+  std::vector<double> deflection_excess;  ///< per joint, max |φ| − φ_max (−∞ without) [rad]
+  Eigen::Vector3d tip_position = Eigen::Vector3d::Zero();  ///< of the objective's point at t_f [m]
+  Eigen::Vector3d tip_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  sim::Trajectory trajectory;
+  double solve_time_s = 0.0;
+};
+
+/// Simulates `control` from the arm's start (the problem's simulation options) and summarizes
+/// it: status converged, or failed with the simulator's message; a deflection limit exceeded
+/// (beyond ocp::kDeflectionTolerance) is said in the message, as for one joint.
+ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
+                         const sim::ControlSchedule& control);
+
+}  // namespace vsaopt::ocp

@@ -1,0 +1,133 @@
+#include "vsaopt/io/arm_outputs.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "vsaopt/chain/rigid_body_dynamics.hpp"
+
+namespace vsaopt::io {
+namespace {
+
+const char* unit_of(const ocp::ArmObjective& o) {
+  return o.kind == ocp::ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
+}
+
+std::string level_name(sim::Level l) { return l == sim::Level::upper ? "upper" : "lower"; }
+
+}  // namespace
+
+std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s) {
+  nlohmann::json j;
+  j["problem"] = p.name;
+  j["source"] = p.source;
+  j["status"] = std::string(ocp::to_string(s.status));
+  j["method"] = "simulate";
+  j["message"] = s.message;
+  j["objective"] = s.objective;
+  j["objective_kind"] =
+      p.objective.kind == ocp::ArmObjectiveKind::tip_speed ? "tip_speed" : "joint_velocity";
+  j["objective_unit"] = unit_of(p.objective);
+  j["final_time"] = s.final_time;
+  nlohmann::json joints = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.arm.chain.bodies.size(); ++i) {
+    nlohmann::json joint;
+    joint["name"] = p.arm.chain.bodies[i].joint;
+    if (i < s.command.switch_times.size()) {
+      joint["switch_times"] = s.command.switch_times[i];
+      joint["first_level"] = level_name(s.command.first[i]);
+    }
+    if (i < s.max_abs_deflection.size()) {
+      joint["max_abs_deflection"] = s.max_abs_deflection[i];
+      const double e = s.deflection_excess[i];
+      joint["deflection_excess"] = std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(nullptr);
+    }
+    joints.push_back(joint);
+  }
+  j["joints"] = joints;
+  if (p.objective.kind == ocp::ArmObjectiveKind::tip_speed) {
+    const Eigen::Vector3d& x = s.tip_position;
+    const Eigen::Vector3d& v = s.tip_velocity;
+    j["tip"] = {{"position", {x.x(), x.y(), x.z()}}, {"velocity", {v.x(), v.y(), v.z()}}};
+  }
+  j["solve_time_s"] = s.solve_time_s;
+  j["units"] = {{"objective", unit_of(p.objective)},
+                {"final_time", "s"},
+                {"switch_times", "s"},
+                {"max_abs_deflection", "rad"},
+                {"deflection_excess", "rad"},
+                {"tip.position", "m"},
+                {"tip.velocity", "m/s"},
+                {"solve_time_s", "s"}};
+  return j.dump(2) + "\n";
+}
+
+std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& arm,
+                               const ocp::ArmSolution& s) {
+  const sim::Trajectory& tr = s.trajectory;
+  const bool tip = p.objective.kind == ocp::ArmObjectiveKind::tip_speed;
+  std::ostringstream out;
+  out << "t";
+  for (int i = 0; i < arm.dof(); ++i) {
+    const std::string& name = p.arm.chain.bodies[static_cast<std::size_t>(i)].joint;
+    out << ",u_" << name;
+    if (arm.joint(i).input_dim() > 1) out << ",s_" << name;
+  }
+  for (const std::string& name : arm.layout().names()) out << ',' << name;
+  for (const chain::Body& b : p.arm.chain.bodies) out << ",phi_" << b.joint << ",tau_j_" << b.joint;
+  if (tip) out << ",tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz";
+  out << '\n';
+  char buf[32];
+  auto put = [&](double v) {
+    std::snprintf(buf, sizeof buf, ",%.17g", v);
+    out << buf;
+  };
+  for (int r = 0; r < tr.size(); ++r) {
+    const model::Vector x = tr.x.row(r).transpose();
+    const model::Vector u = tr.u.row(r).transpose();
+    std::snprintf(buf, sizeof buf, "%.17g", tr.t[static_cast<std::size_t>(r)]);
+    out << buf;
+    for (Eigen::Index k = 0; k < u.size(); ++k) put(u[k]);
+    for (Eigen::Index k = 0; k < x.size(); ++k) put(x[k]);
+    const model::Vector tau = arm.joint_torques(x, u, arm.mode_at(x, u));
+    for (int i = 0; i < arm.dof(); ++i) {
+      const model::JointModel& j = arm.joint(i);
+      put(j.deflection(x.segment(arm.state_offset(i), j.state_dim())));
+      put(tau[i]);
+    }
+    if (tip) {
+      const chain::PointMotion pm = chain::tip_point_motion(
+          p.arm.chain, arm.link_angles(x), arm.link_velocities(x), p.objective.point);
+      for (int k = 0; k < 3; ++k) put(pm.position[k]);
+      for (int k = 0; k < 3; ++k) put(pm.velocity[k]);
+    }
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution& s) {
+  std::ostringstream out;
+  char buf[160];
+  auto row = [&](const char* label, const std::string& value) {
+    std::snprintf(buf, sizeof buf, "  %-14s ", label);
+    out << buf << value << '\n';
+  };
+  row("problem", (p.name.empty() ? std::string("arm") : p.name) + " (" + p.source + ")");
+  row("method", "simulate");
+  row("status", std::string(ocp::to_string(s.status)));
+  std::snprintf(buf, sizeof buf, "%.6g %s", s.objective, unit_of(p.objective));
+  row(p.objective.kind == ocp::ArmObjectiveKind::tip_speed ? "tip speed" : "q_dot(t_f)", buf);
+  for (std::size_t i = 0; i < s.max_abs_deflection.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%s: max |phi| %.6g rad", p.arm.chain.bodies[i].joint.c_str(),
+                  s.max_abs_deflection[i]);
+    row(i == 0 ? "deflection" : "", buf);
+  }
+  std::snprintf(buf, sizeof buf, "%.6g s", s.final_time);
+  row("t_f", buf);
+  if (!s.message.empty()) row("message", s.message);
+  return out.str();
+}
+
+}  // namespace vsaopt::io

@@ -1,0 +1,145 @@
+// Simulating a multi-joint arm's command (issue 16, ocp::evaluate_arm and `vsaopt simulate`):
+// a one-link arm's answer is the single joint's (ocp::evaluate, an independent code path), the
+// per-joint bang-bang levels are where the switch times put them, the tip speed is the planar
+// arm's closed-form velocity, and the CLI writes what file-format.md says.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+
+#include "support/cli_run.hpp"
+#include "support/joint_variants.hpp"
+#include "vsaopt/io/arm_loader.hpp"
+#include "vsaopt/ocp/arm_evaluate.hpp"
+#include "vsaopt/ocp/solution.hpp"
+
+namespace vsaopt {
+namespace {
+
+const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
+
+/// The single joint `joint` (no gravity) as a one-link planar arm of the same inertia.
+ocp::ArmProblem one_link(const model::JointParams& joint, double t_f) {
+  ocp::ArmProblem p;
+  p.arm.chain = chain::planar_chain({{"only", 0.3, 0.5, 0.1, joint.link_inertia - 0.5 * 0.1 * 0.1}},
+                                    Eigen::Vector3d::Zero());
+  p.arm.joints = {joint};
+  p.motor_velocity = {{-1.0, 1.0}};
+  p.final_time = t_f;
+  p.objective.kind = ocp::ArmObjectiveKind::joint_velocity;
+  return p;
+}
+
+TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
+  for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
+    model::JointParams joint = testing::linear_joint(motor);
+    joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
+    joint.deflection_limit.value = 0.05;  // exceeded: the excess is compared too
+    ocp::Problem single;
+    single.source = "test";
+    single.joint = joint;
+    single.motor_velocity = {-1.0, 1.0};
+    single.final_time = 0.9;
+    single.simulation.rel_tol = 1e-11;
+    single.simulation.abs_tol = 1e-13;
+    const std::vector<double> tau = {0.2, 0.5};
+    const ocp::Solution a = ocp::evaluate(single, single.model(),
+                                          sim::bang_bang(tau, sim::Level::lower, -1.0, 1.0, 0.9));
+    ocp::ArmProblem arm_problem = one_link(joint, 0.9);
+    arm_problem.simulation = single.simulation;
+    const chain::ArmModel arm = arm_problem.model();
+    const ocp::ArmSolution b = ocp::evaluate_arm(
+        arm_problem, arm, ocp::arm_bang_bang(arm_problem, arm, {{tau}, {sim::Level::lower}}, 0.9));
+    ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
+    // Exact propagation against an adaptive integration, both to 1e-11: ~1e-9 of the values.
+    EXPECT_NEAR(b.objective, a.objective, 1e-8 * std::abs(a.objective));
+    EXPECT_NEAR(b.max_abs_deflection[0], a.max_abs_deflection, 1e-8);
+    EXPECT_NEAR(b.deflection_excess[0], a.deflection_excess, 1e-8);
+    EXPECT_GT(b.deflection_excess[0], 0.0);
+    EXPECT_NE(b.message.find("joint 'only' exceeds its deflection limit"), std::string::npos);
+  }
+}
+
+TEST(ArmSimulate, EachJointSwitchesWhereItsTimesSay) {
+  const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_planar.yaml");
+  const chain::ArmModel arm = p.model();
+  const ocp::ArmCommand c{{{0.1, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}};
+  const sim::ControlSchedule u = ocp::arm_bang_bang(p, arm, c, p.final_time);
+  // shoulder: lower, upper at 0.1, lower at 0.3; elbow: upper, lower at 0.2.
+  const std::vector<std::tuple<double, double, double>> expected = {
+      {0.05, -8, 8}, {0.15, 8, 8}, {0.25, 8, -8}, {0.4, -8, -8}};
+  for (const auto& [t, shoulder, elbow] : expected) {
+    EXPECT_EQ(u.at(t)[arm.input_offset(0)], shoulder) << "t " << t;
+    EXPECT_EQ(u.at(t)[arm.input_offset(1)], elbow) << "t " << t;
+  }
+  EXPECT_THROW(
+      ocp::arm_bang_bang(p, arm, {{{0.3, 0.1}, {}}, {sim::Level::upper, sim::Level::upper}},
+                         p.final_time),
+      std::invalid_argument);
+}
+
+TEST(ArmSimulate, TheTipSpeedIsThePlanarArmsClosedFormVelocity) {
+  ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_planar.yaml");
+  const chain::ArmModel arm = p.model();
+  const ocp::ArmSolution s = ocp::evaluate_arm(
+      p, arm,
+      ocp::arm_bang_bang(p, arm, {{{0.15}, {0.25}}, {sim::Level::lower, sim::Level::lower}},
+                         p.final_time));
+  ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
+  const model::Vector x = s.trajectory.x.row(s.trajectory.size() - 1).transpose();
+  const double q1 = x[arm.q_index(0)], q2 = x[arm.q_index(1)];
+  const double v1 = x[arm.q_dot_index(0)], v2 = x[arm.q_dot_index(1)], l = 0.25;
+  // The end of the forearm: v = (−l s1 q̇1 − l s12 (q̇1 + q̇2), l c1 q̇1 + l c12 (q̇1 + q̇2)).
+  const double vy = l * std::cos(q1) * v1 + l * std::cos(q1 + q2) * (v1 + v2);
+  const double vx = -l * std::sin(q1) * v1 - l * std::sin(q1 + q2) * (v1 + v2);
+  EXPECT_NEAR(s.objective, vy, 1e-12 * std::max(1.0, std::abs(vy)));  // direction +y
+  EXPECT_NEAR(s.tip_velocity.x(), vx, 1e-12 * std::max(1.0, std::abs(vx)));
+  EXPECT_NEAR(s.tip_position.x(), l * std::cos(q1) + l * std::cos(q1 + q2), 1e-12);
+  EXPECT_GT(std::abs(vy), 0.1);  // it moved
+}
+
+TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::path(::testing::TempDir()) / "vsaopt_arm_simulate";
+  fs::remove_all(out);
+  const testing::CliRun r =
+      testing::run("simulate " + kExamples +
+                   "two_link_throw.yaml --switch-times 'shoulder=0.1,0.25;elbow=0.3' "
+                   "--first-level 'shoulder=lower' --out " +
+                   out.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream summary_file(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(summary_file);
+  EXPECT_EQ(j["objective_unit"], "m/s");
+  ASSERT_EQ(j["joints"].size(), 2u);
+  EXPECT_EQ(j["joints"][0]["name"], "shoulder");
+  EXPECT_EQ(j["joints"][0]["first_level"], "lower");
+  EXPECT_EQ(j["joints"][1]["first_level"], "upper");
+  EXPECT_EQ(j["joints"][0]["switch_times"].size(), 2u);
+  EXPECT_EQ(j["tip"]["velocity"].size(), 3u);
+  EXPECT_DOUBLE_EQ(j["objective"].get<double>(), j["tip"]["velocity"][1].get<double>());
+  std::ifstream csv(out / "trajectory.csv");
+  std::string header;
+  std::getline(csv, header);
+  for (const char* column :
+       {"t,u_shoulder,u_elbow,", ",shoulder.q_dot,", ",phi_elbow,tau_j_elbow", ",tip_vy,tip_vz"})
+    EXPECT_NE(header.find(column), std::string::npos) << header;
+  // Wrong forms of the per-joint flags: one line, exit 2, nothing written.
+  for (const std::string flags : {"--switch-times 'wrist=0.1'", "--switch-times 'elbow=0.7'",
+                                  "--first-level 'elbow=middle'", "--stiffness 9deg"}) {
+    const testing::CliRun bad =
+        testing::run("simulate " + kExamples + "two_link_throw.yaml " + flags);
+    EXPECT_EQ(bad.status, 2) << flags << ": " << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_TRUE(bad.out.empty()) << bad.out;
+  }
+  // solve still refuses an arm, with exit 3.
+  EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml").status, 3);
+}
+
+}  // namespace
+}  // namespace vsaopt
