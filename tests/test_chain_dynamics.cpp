@@ -46,6 +46,13 @@ RigidChain random_chain(std::mt19937& rng, int n) {
   return c;
 }
 
+/// n draws of `u`, one vector.
+VectorXd random_vector(std::mt19937& rng, std::uniform_real_distribution<double>& u, int n) {
+  VectorXd x(n);
+  for (int i = 0; i < n; ++i) x[i] = u(rng);
+  return x;
+}
+
 /// The same chain as KDL builds it from a URDF (kdl_parser's construction): a segment per body,
 /// its joint's origin and axis in the parent frame, its tip the body frame, its inertia there.
 KDL::Chain kdl_chain(const RigidChain& c) {
@@ -114,12 +121,8 @@ TEST(ChainDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
   for (int trial = 0; trial < 12; ++trial) {
     const int n = 1 + trial % 4;
     const RigidChain c = random_chain(rng, n);
-    VectorXd q(n), v(n), tau(n);
-    for (int i = 0; i < n; ++i) {
-      q[i] = u(rng);
-      v[i] = u(rng);
-      tau[i] = u(rng);
-    }
+    const VectorXd q = random_vector(rng, u, n), v = random_vector(rng, u, n),
+                   tau = random_vector(rng, u, n);
     const chain::ForwardDynamics fd = chain::forward_dynamics(c, q, v, tau);
     // τ(q, q̇, q̈) = inverse_dynamics, so the forward dynamics must invert it.
     EXPECT_LT((chain::inverse_dynamics<double>(c, q, v, fd.q_ddot) - tau).norm(), 1e-10);
@@ -143,12 +146,8 @@ TEST(ChainDynamics, PowerOfTheTorquesIsTheRateOfKineticPlusPotentialEnergy) {
   for (int trial = 0; trial < 8; ++trial) {
     const int n = 1 + trial % 4;
     const RigidChain c = random_chain(rng, n);
-    VectorXd q(n), v(n), tau(n);
-    for (int i = 0; i < n; ++i) {
-      q[i] = u(rng);
-      v[i] = u(rng);
-      tau[i] = u(rng);
-    }
+    const VectorXd q = random_vector(rng, u, n), v = random_vector(rng, u, n),
+                   tau = random_vector(rng, u, n);
     const VectorXd a = chain::forward_dynamics(c, q, v, tau, false).q_ddot;
     // E along the motion through (q, q̇) with q̈ = a, by central differences in time: the
     // second-order Taylor path agrees with the motion to O(h³), so dE/dt to O(h²).

@@ -1,5 +1,6 @@
 #include "arm_commands.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -36,9 +37,8 @@ std::map<std::string, std::string> per_joint(const std::string& text, const char
     if (item.empty()) continue;
     const auto eq = item.find('=');
     const std::string name = item.substr(0, eq);
-    bool known = false;
-    for (const chain::Body& b : chain.bodies) known = known || b.joint == name;
-    if (eq == std::string::npos || !known)
+    const std::vector<std::string> names = chain.joint_names();
+    if (eq == std::string::npos || std::find(names.begin(), names.end(), name) == names.end())
       throw io::InputError(
           flag, 0, "",
           "expected NAME=VALUE;NAME=VALUE with NAME a joint of the arm, got '" + item + "'");

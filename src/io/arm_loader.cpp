@@ -17,12 +17,19 @@ using detail::MapReader;
 using detail::Quantity;
 using detail::Sign;
 
-const Quantity kLength{Dimension::plain, "m", Sign::positive};
+using detail::kInertia;
+using detail::kLength;
+using detail::kTime;
 const Quantity kOffset{Dimension::plain, "m", Sign::any};
 const Quantity kMass{Dimension::plain, "kg", Sign::positive};
-const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
 const Quantity kAcceleration{Dimension::plain, "m/s^2", Sign::any};
-const Quantity kTime{Dimension::time, "s", Sign::positive};
+
+/// Fails unless exactly one of keys `a` and `b` is present (`expected` names the forms).
+void exactly_one_of(const MapReader& m, const std::string& a, const std::string& b,
+                    const std::string& expected) {
+  if (!m.has(a) && !m.has(b)) m.fail_missing(a, expected);
+  if (m.has(a) && m.has(b)) m.fail(m.node()[b], b, "expected " + a + " or " + b + ", not both");
+}
 
 /// A list of three numbers under `key` (a point, a direction, gravity).
 Eigen::Vector3d read_vector3(MapReader& m, const std::string& key, const Quantity& q) {
@@ -82,9 +89,7 @@ chain::RigidChain read_urdf_chain(MapReader& robot, const std::string& folder,
 std::vector<chain::ArmJoint> read_joints(MapReader& robot, const chain::RigidChain& c,
                                          bool use_urdf_limits) {
   MapReader joints = robot.map("joints");
-  std::vector<std::string> names;
-  for (const chain::Body& b : c.bodies) names.push_back(b.joint);
-  joints.expect_keys(names);
+  joints.expect_keys(c.joint_names());
   std::vector<chain::ArmJoint> out;
   for (const chain::Body& b : c.bodies) {
     if (!joints.has(b.joint))
@@ -106,9 +111,7 @@ std::vector<model::Range> read_control(MapReader c, const chain::RigidChain& cha
   const YAML::Node n = c.node()["motor_velocity"];
   if (n.IsMap()) {
     MapReader per = c.map("motor_velocity");
-    std::vector<std::string> names;
-    for (const chain::Body& b : chain.bodies) names.push_back(b.joint);
-    per.expect_keys(names);
+    per.expect_keys(chain.joint_names());
     for (const chain::Body& b : chain.bodies) {
       if (!per.has(b.joint))
         per.fail_missing(b.joint, "the bound on joint '" + b.joint + "''s command [rad/s]");
@@ -128,14 +131,10 @@ ocp::ArmObjective read_objective(MapReader& top, const chain::RigidChain& chain)
   if (!top.has("objective")) return o;  // the speed of the tip link's origin
   MapReader m = top.map("objective");
   m.expect_keys({"tip_speed", "joint_velocity"});
-  if (!m.has("tip_speed") && !m.has("joint_velocity"))
-    m.fail_missing("tip_speed", "one of tip_speed: {point, direction} or joint_velocity: NAME");
-  if (m.has("tip_speed") && m.has("joint_velocity"))
-    m.fail(m.node()["joint_velocity"], "joint_velocity",
-           "expected tip_speed or joint_velocity, not both");
+  exactly_one_of(m, "tip_speed", "joint_velocity",
+                 "one of tip_speed: {point, direction} or joint_velocity: NAME");
   if (m.has("joint_velocity")) {
-    std::vector<std::string> names;
-    for (const chain::Body& b : chain.bodies) names.push_back(b.joint);
+    const std::vector<std::string> names = chain.joint_names();
     const std::string name = m.word("joint_velocity", names);
     o.kind = ocp::ArmObjectiveKind::joint_velocity;
     o.joint = static_cast<int>(std::find(names.begin(), names.end(), name) - names.begin());
@@ -171,11 +170,8 @@ ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& so
   const Eigen::Vector3d gravity = robot.has("gravity")
                                       ? read_vector3(robot, "gravity", kAcceleration)
                                       : Eigen::Vector3d::Zero();
-  if (!robot.has("urdf") && !robot.has("planar_chain"))
-    robot.fail_missing("urdf", "one of urdf (with base_link and tip_link) or planar_chain");
-  if (robot.has("urdf") && robot.has("planar_chain"))
-    robot.fail(robot.node()["planar_chain"], "planar_chain",
-               "expected urdf or planar_chain, not both");
+  exactly_one_of(robot, "urdf", "planar_chain",
+                 "one of urdf (with base_link and tip_link) or planar_chain");
   if (robot.has("planar_chain")) {
     robot.forbid("base_link", "a planar chain starts at its first link's joint");
     robot.forbid("tip_link", "a planar chain ends at its last link");

@@ -1,12 +1,14 @@
 #include "vsaopt/io/problem_loader.hpp"
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <numbers>
 #include <sstream>
 
 #include "problem_parts.hpp"
+#include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/model/time_scale.hpp"
@@ -23,12 +25,12 @@ using model::JointParams;
 using model::MotorKind;
 using model::SpringKind;
 
-const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
+using detail::kInertia;
+using detail::kLength;
+using detail::kTime;
 const Quantity kAngle{Dimension::angle, "rad", Sign::positive};
 const Quantity kAnyAngle{Dimension::angle, "rad", Sign::any};
-const Quantity kTime{Dimension::time, "s", Sign::positive};
 const Quantity kAngle0{Dimension::angle, "rad", Sign::non_negative};
-const Quantity kLength{Dimension::plain, "m", Sign::positive};
 const Quantity kTorque{Dimension::plain, "N m", Sign::any};
 
 /// The keys of each spring model; a key of another model is reported as belonging there.
@@ -587,11 +589,16 @@ bool describes_arm(const std::string& text) {
 ocp::Problem parse_problem(const std::string& text, const std::string& source) {
   const YAML::Node root = detail::parse_yaml(text, source, "joint, control, horizon");
   MapReader top(source, root, "");
-  if (top.has("robot"))
+  if (top.has("robot")) {
+    // Bad input first (exit 2, as for `check`), then what cannot be done with a good arm.
+    const std::string folder =
+        source == kStdinSource ? "." : std::filesystem::path(source).parent_path().string();
+    (void)parse_arm_problem(text, source, folder.empty() ? "." : folder);
     throw UnsupportedProblem(
         source +
         ": a multi-joint arm (robot:): `vsaopt check` and `vsaopt simulate` take it; "
         "solve, sweep and window take single joints only so far");
+  }
   top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation",
                    "initial_state"});
   ocp::Problem p;

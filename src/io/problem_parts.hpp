@@ -11,6 +11,11 @@
 
 namespace vsaopt::io::detail {
 
+// Quantities both loaders read.
+inline const Quantity kInertia{Dimension::plain, "kg m^2", Sign::positive};
+inline const Quantity kLength{Dimension::plain, "m", Sign::positive};
+inline const Quantity kTime{Dimension::time, "s", Sign::positive};
+
 /// The file's YAML root after the raw-text checks (NUL bytes, nesting); InputError if it is no
 /// YAML or empty (`expected_keys` named in the message).
 YAML::Node parse_yaml(const std::string& text, const std::string& source,

@@ -10,20 +10,6 @@
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::ocp {
-namespace {
-
-/// Joint i's slice of the arm's state and inputs.
-struct Slice {
-  model::Vector x, u;
-};
-
-Slice slice_of(const chain::ArmModel& arm, int i, const model::Vector& x, const model::Vector& u) {
-  const model::JointModel& j = arm.joint(i);
-  return {x.segment(arm.state_offset(i), j.state_dim()),
-          u.segment(arm.input_offset(i), j.input_dim())};
-}
-
-}  // namespace
 
 sim::ControlSchedule arm_bang_bang(const ArmProblem& problem, const chain::ArmModel& arm,
                                    const ArmCommand& command, double t_f) {
@@ -81,8 +67,9 @@ ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
   options.more_watches.clear();
   for (int i = 0; i < n; ++i) {
     sim::WatchFunction rate = [&arm, i](const model::Vector& x, const model::Vector& u) {
-      const Slice s = slice_of(arm, i, x, u);
-      return arm.joint(i).deflection_rate(s.x, s.u);
+      const model::JointModel& j = arm.joint(i);
+      return j.deflection_rate(x.segment(arm.state_offset(i), j.state_dim()),
+                               u.segment(arm.input_offset(i), j.input_dim()));
     };
     if (i == 0)
       options.watch = rate;
@@ -113,12 +100,12 @@ ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
   auto visit = [&](double t, const model::Vector& x) {
     const model::Vector u = control.at(t);
     for (int i = 0; i < n; ++i) {
-      const Slice s = slice_of(arm, i, x, u);
       const model::JointModel& j = arm.joint(i);
-      const double phi = std::abs(j.deflection(s.x));
+      const double phi = std::abs(j.deflection(x.segment(arm.state_offset(i), j.state_dim())));
+      const double limit = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
       const auto k = static_cast<std::size_t>(i);
       sol.max_abs_deflection[k] = std::max(sol.max_abs_deflection[k], phi);
-      sol.deflection_excess[k] = std::max(sol.deflection_excess[k], phi - j.deflection_limit(s.u));
+      sol.deflection_excess[k] = std::max(sol.deflection_excess[k], phi - limit);
     }
   };
   for (const sim::Crossing& c : run.watch_crossings) visit(c.t, c.x);

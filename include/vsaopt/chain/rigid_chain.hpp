@@ -41,6 +41,12 @@ struct RigidChain {
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  ///< in the base frame [m/s²]
 
   int dof() const { return static_cast<int>(bodies.size()); }
+  /// The joints' names, base to tip (the keys of `robot.joints`).
+  std::vector<std::string> joint_names() const {
+    std::vector<std::string> names;
+    for (const Body& b : bodies) names.push_back(b.joint);
+    return names;
+  }
 };
 
 /// One link of a planar chain: its joint axis is z, the link lies along its x axis at q = 0 and
