@@ -218,6 +218,16 @@ TEST(ChainDynamics, TipPointVelocityIsTheRateOfItsPosition) {
     const Vector3d rate =
         (chain::tip_pose(c, q + h * v) * point - chain::tip_pose(c, q - h * v) * point) / (2.0 * h);
     EXPECT_LT((pm.velocity - rate).norm(), 1e-8 * std::max(1.0, rate.norm())) << "trial " << trial;
+    // dv/dq at fixed q-dot (the tip-speed objective's gradient) against central differences of
+    // v: truncation h^2 |d3v| ~ 1e-12 and rounding 1e-16/h ~ 1e-10 (h = 1e-6).
+    for (int k = 0; k < n; ++k) {
+      const VectorXd e = VectorXd::Unit(n, k);
+      const Vector3d dv = (chain::tip_point_motion(c, q + h * e, v, point).velocity -
+                           chain::tip_point_motion(c, q - h * e, v, point).velocity) /
+                          (2.0 * h);
+      EXPECT_LT((pm.velocity_d_q.col(k) - dv).norm(), 1e-8 * std::max(1.0, dv.norm()))
+          << "trial " << trial << ", joint " << k;
+    }
   }
   // The planar arm stretched along x: its end at (0.5, 0, 0), moving along y at l q̇.
   const RigidChain arm = chain::planar_chain(two_links(), Vector3d::Zero());

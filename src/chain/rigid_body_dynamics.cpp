@@ -8,6 +8,12 @@
 namespace vsaopt::chain {
 namespace {
 
+/// Derivatives in the 2n directions (q, q̇): of a compile-time size for the arms of up to
+/// kFixedChain joints (unrolled, on the stack: a two-link arm's f and Jacobians went from 22.6 µs
+/// with heap-allocated derivatives to 2.8 µs, bench_arm), of run-time size beyond.
+constexpr int kFixedChain = 4;
+template <int N>
+using FixedAutoDiff = Eigen::AutoDiffScalar<Eigen::Matrix<double, 2 * N, 1>>;
 using AutoDiff = Eigen::AutoDiffScalar<Eigen::VectorXd>;
 template <typename S>
 using Vec3 = Eigen::Matrix<S, 3, 1>;
@@ -97,6 +103,26 @@ template VecX<double> inverse_dynamics<double>(const RigidChain&, const VecX<dou
 template VecX<AutoDiff> inverse_dynamics<AutoDiff>(const RigidChain&, const VecX<AutoDiff>&,
                                                    const VecX<AutoDiff>&, const VecX<AutoDiff>&,
                                                    bool);
+template VecX<FixedAutoDiff<1>> inverse_dynamics<FixedAutoDiff<1>>(const RigidChain&,
+                                                                   const VecX<FixedAutoDiff<1>>&,
+                                                                   const VecX<FixedAutoDiff<1>>&,
+                                                                   const VecX<FixedAutoDiff<1>>&,
+                                                                   bool);
+template VecX<FixedAutoDiff<2>> inverse_dynamics<FixedAutoDiff<2>>(const RigidChain&,
+                                                                   const VecX<FixedAutoDiff<2>>&,
+                                                                   const VecX<FixedAutoDiff<2>>&,
+                                                                   const VecX<FixedAutoDiff<2>>&,
+                                                                   bool);
+template VecX<FixedAutoDiff<3>> inverse_dynamics<FixedAutoDiff<3>>(const RigidChain&,
+                                                                   const VecX<FixedAutoDiff<3>>&,
+                                                                   const VecX<FixedAutoDiff<3>>&,
+                                                                   const VecX<FixedAutoDiff<3>>&,
+                                                                   bool);
+template VecX<FixedAutoDiff<4>> inverse_dynamics<FixedAutoDiff<4>>(const RigidChain&,
+                                                                   const VecX<FixedAutoDiff<4>>&,
+                                                                   const VecX<FixedAutoDiff<4>>&,
+                                                                   const VecX<FixedAutoDiff<4>>&,
+                                                                   bool);
 
 Matrix mass_matrix(const RigidChain& chain, const Vector& q) {
   const int n = chain.dof();
@@ -111,17 +137,22 @@ Vector bias_torque(const RigidChain& chain, const Vector& q, const Vector& q_dot
   return inverse_dynamics<double>(chain, q, q_dot, Vector::Zero(chain.dof()));
 }
 
-InverseDynamicsDerivatives inverse_dynamics_derivatives(const RigidChain& chain, const Vector& q,
-                                                        const Vector& q_dot, const Vector& q_ddot) {
+namespace {
+
+/// inverse_dynamics_derivatives in the AutoDiff type `A`.
+template <typename A>
+InverseDynamicsDerivatives derivatives_with(const RigidChain& chain, const Vector& q,
+                                            const Vector& q_dot, const Vector& q_ddot) {
+  using Seeds = typename A::DerType;
   const int n = chain.dof();
   // Seeds: the 2n derivative directions (q, then q̇); q̈ is held fixed.
-  VecX<AutoDiff> qa(n), va(n), aa(n);
+  VecX<A> qa(n), va(n), aa(n);
   for (int i = 0; i < n; ++i) {
-    qa[i] = AutoDiff(q[i], 2 * n, i);
-    va[i] = AutoDiff(q_dot[i], 2 * n, n + i);
-    aa[i] = AutoDiff(q_ddot[i], Vector::Zero(2 * n));
+    qa[i] = A(q[i], 2 * n, i);
+    va[i] = A(q_dot[i], 2 * n, n + i);
+    aa[i] = A(q_ddot[i], Seeds::Zero(2 * n));
   }
-  const VecX<AutoDiff> tau = inverse_dynamics<AutoDiff>(chain, qa, va, aa);
+  const VecX<A> tau = inverse_dynamics<A>(chain, qa, va, aa);
   InverseDynamicsDerivatives out;
   out.tau.resize(n);
   out.d_q.resize(n, n);
@@ -129,12 +160,34 @@ InverseDynamicsDerivatives inverse_dynamics_derivatives(const RigidChain& chain,
   for (int i = 0; i < n; ++i) {
     out.tau[i] = tau[i].value();
     // A torque that does not depend on the seeds keeps an empty derivative vector.
-    const Vector d =
-        tau[i].derivatives().size() == 2 * n ? tau[i].derivatives() : Vector::Zero(2 * n);
-    out.d_q.row(i) = d.head(n).transpose();
-    out.d_q_dot.row(i) = d.tail(n).transpose();
+    if (tau[i].derivatives().size() != 2 * n) {
+      out.d_q.row(i).setZero();
+      out.d_q_dot.row(i).setZero();
+      continue;
+    }
+    out.d_q.row(i) = tau[i].derivatives().head(n).transpose();
+    out.d_q_dot.row(i) = tau[i].derivatives().tail(n).transpose();
   }
   return out;
+}
+
+}  // namespace
+
+InverseDynamicsDerivatives inverse_dynamics_derivatives(const RigidChain& chain, const Vector& q,
+                                                        const Vector& q_dot, const Vector& q_ddot) {
+  static_assert(kFixedChain == 4, "one case per fixed size");
+  switch (chain.dof()) {
+    case 1:
+      return derivatives_with<FixedAutoDiff<1>>(chain, q, q_dot, q_ddot);
+    case 2:
+      return derivatives_with<FixedAutoDiff<2>>(chain, q, q_dot, q_ddot);
+    case 3:
+      return derivatives_with<FixedAutoDiff<3>>(chain, q, q_dot, q_ddot);
+    case 4:
+      return derivatives_with<FixedAutoDiff<4>>(chain, q, q_dot, q_ddot);
+    default:
+      return derivatives_with<AutoDiff>(chain, q, q_dot, q_ddot);
+  }
 }
 
 ForwardDynamics forward_dynamics(const RigidChain& chain, const Vector& q, const Vector& q_dot,
@@ -180,14 +233,24 @@ PointMotion tip_point_motion(const RigidChain& chain, const Vector& q, const Vec
   PointMotion out;
   out.position = tip_pose(chain, q) * point;
   out.jacobian.resize(3, n);
-  // Column i: the joint's axis in the base frame crossed with the arm from its origin.
+  // Column i: the joint's axis a_i in the base frame crossed with the arm r_i from its origin.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> axes(3, n);
   Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
   for (int i = 0; i < n; ++i) {
     const Body& b = chain.bodies[static_cast<std::size_t>(i)];
     pose = pose * b.joint_origin * Eigen::AngleAxisd(q[i], b.axis);
-    out.jacobian.col(i) = (pose.linear() * b.axis).cross(out.position - pose.translation());
+    axes.col(i) = pose.linear() * b.axis;
+    out.jacobian.col(i) = axes.col(i).cross(out.position - pose.translation());
   }
   out.velocity = out.jacobian * q_dot;
+  out.velocity_d_q.resize(3, n);
+  Eigen::Vector3d before = Eigen::Vector3d::Zero();  // Σ_{i<k} q̇_i a_i
+  Eigen::Vector3d beyond = out.velocity;             // Σ_{i≥k} q̇_i J_i
+  for (int k = 0; k < n; ++k) {
+    out.velocity_d_q.col(k) = before.cross(out.jacobian.col(k)) + axes.col(k).cross(beyond);
+    before += q_dot[k] * axes.col(k);
+    beyond -= q_dot[k] * out.jacobian.col(k);
+  }
   return out;
 }
 

@@ -64,11 +64,14 @@ double gravity_potential(const RigidChain& chain, const Vector& q);
 Eigen::Isometry3d tip_pose(const RigidChain& chain, const Vector& q);
 
 /// Position [m] and velocity [m/s] in the base frame of a point fixed in the tip link's frame,
-/// and the Jacobian ∂v/∂q̇ (3 × n), with v = J(q) q̇.
+/// and the Jacobian ∂v/∂q̇ (3 × n), with v = J(q) q̇, and ∂v/∂q at fixed q̇ (3 × n): rotating
+/// joint k turns everything beyond it about its axis a_k, so with r_i = p − o_i,
+///   ∂v/∂q_k = (Σ_{i<k} q̇_i a_i) × (a_k × r_k) + a_k × Σ_{i≥k} q̇_i (a_i × r_i).
 struct PointMotion {
   Eigen::Vector3d position;
   Eigen::Vector3d velocity;
   Eigen::Matrix<double, 3, Eigen::Dynamic> jacobian;
+  Eigen::Matrix<double, 3, Eigen::Dynamic> velocity_d_q;
 };
 PointMotion tip_point_motion(const RigidChain& chain, const Vector& q, const Vector& q_dot,
                              const Eigen::Vector3d& point);
