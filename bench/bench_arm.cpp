@@ -6,8 +6,10 @@
 #include <benchmark/benchmark.h>
 
 #include "vsaopt/chain/arm_model.hpp"
+#include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/model/presets.hpp"
 #include "vsaopt/sim/simulate.hpp"
+#include "vsaopt/sto/arm_sensitivity.hpp"
 
 namespace {
 
@@ -69,3 +71,32 @@ void BM_ArmTwoLinkThrowSimulation(benchmark::State& state) {
 BENCHMARK(BM_ArmTwoLinkThrowSimulation)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace vsaopt {
+namespace {
+
+// One evaluation of the arm's switching-time search on the example throw (two switches per
+// joint): values only at the scan's tolerance, and with the sensitivities at the search's.
+void arm_switching_evaluation(benchmark::State& state, bool gradients, double rel_tol) {
+  const ocp::ArmProblem p = io::load_arm_problem(VSAOPT_SOURCE_DIR "/examples/two_link_throw.yaml");
+  const chain::ArmModel arm = p.model();
+  sim::SimOptions o = p.simulation;
+  o.rel_tol = rel_tol;
+  o.method = sim::fastest_adaptive_method(arm, p.final_time);
+  const ocp::ArmCommand c{{{0.08, 0.2}, {0.15, 0.3}}, {sim::Level::lower, sim::Level::lower}};
+  for (auto _ : state) {
+    const sto::ArmSwitchingEvaluation e = sto::evaluate_arm_switching(p, arm, c, o, gradients);
+    benchmark::DoNotOptimize(e.objective);
+  }
+}
+void BM_ArmSwitchingScanEvaluation(benchmark::State& state) {
+  arm_switching_evaluation(state, false, 1e-6);
+}
+void BM_ArmSwitchingGradientEvaluation(benchmark::State& state) {
+  arm_switching_evaluation(state, true, 1e-9);
+}
+BENCHMARK(BM_ArmSwitchingScanEvaluation)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ArmSwitchingGradientEvaluation)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace vsaopt

@@ -32,6 +32,8 @@ add_library(vsaopt SHARED
   pmp/costates_along.cpp
   pmp/certificate.cpp
   sto/sensitivity.cpp
+  sto/arm_sensitivity.cpp
+  sto/arm_switching_time.cpp
   sto/starts.cpp
   sto/local_search.cpp
   sto/switching_time.cpp

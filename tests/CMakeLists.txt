@@ -13,6 +13,10 @@ function(vsaopt_test name)
   target_compile_definitions(${name} PRIVATE
     VSAOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     VSAOPT_CLI="$<TARGET_FILE:vsaopt_cli>")
+  # ASan runs ~20x slower: tests with long seeded sets run fewer cases there.
+  if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
+    target_compile_definitions(${name} PRIVATE VSAOPT_SANITIZER_BUILD)
+  endif()
   if(arg_ENVIRONMENT)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ENVIRONMENT "${arg_ENVIRONMENT}")
   else()
@@ -52,6 +56,7 @@ target_link_libraries(test_chain_dynamics PRIVATE ${orocos_kdl_LIBRARIES} urdfdo
 vsaopt_test(test_arm_model)
 vsaopt_test(test_arm_loader)
 vsaopt_test(test_arm_simulate)
+vsaopt_test(test_arm_switching)
 vsaopt_test(test_certificate)
 vsaopt_test(test_budgets)
 vsaopt_test(test_crosscheck)
@@ -74,9 +79,6 @@ vsaopt_test(test_cli)
 add_dependencies(test_cli vsaopt_cli)
 vsaopt_test(test_reproduce)
 add_dependencies(test_reproduce vsaopt_cli)
-if(CMAKE_CXX_FLAGS MATCHES "sanitize=address")
-  target_compile_definitions(test_reproduce PRIVATE VSAOPT_SANITIZER_BUILD)
-endif()
 
 # find_package(vsaopt) from an installed tree, built by a tiny consumer project.
 add_test(NAME install_and_consume

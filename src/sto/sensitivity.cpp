@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sensitivity_dynamics.hpp"
 #include "vsaopt/pmp/costates_along.hpp"
 
 namespace vsaopt::sto {
@@ -14,64 +15,6 @@ using model::Matrix;
 using model::MatrixRef;
 using model::Mode;
 using model::VectorRef;
-
-/// z = [x; S_0; …; S_{N−1}] with ż = [f(x, u); (∂f/∂x) S_j]. Its Jacobian is block-diagonal in
-/// ∂f/∂x: exact for linear models (so the exact propagator applies), and for nonlinear ones it
-/// omits ∂²f/∂x² S — enough for CVODES' Newton iteration, which only needs an approximation.
-class SensitivityDynamics final : public model::Dynamics {
- public:
-  SensitivityDynamics(const model::JointModel& base, int count)
-      : base_(base), n_(base.state_dim()), count_(count), fx_(n_, n_), fu_(n_, base.input_dim()) {
-    std::vector<std::string> names = base.layout().names();
-    for (int j = 0; j < count; ++j)
-      for (const std::string& s : base.layout().names()) {
-        std::string name = "S";
-        name.append(std::to_string(j)).append("_").append(s);
-        names.push_back(std::move(name));
-      }
-    layout_ = model::StateLayout(std::move(names));
-  }
-
-  const model::StateLayout& layout() const override { return layout_; }
-  int input_dim() const override { return base_.input_dim(); }
-  bool is_linear() const override { return base_.is_linear(); }
-
-  void f(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode,
-         VectorRef zdot) const override {
-    if (count_ == 0) {
-      base_.f(z.head(n_), u, mode, zdot.head(n_));
-      return;
-    }
-    const Eigen::Map<const Matrix> s(z.data() + n_, n_, count_);
-    Eigen::Map<Matrix> s_dot(zdot.data() + n_, n_, count_);
-    base_.f_and_state_derivatives(z.head(n_), u, mode, s, zdot.head(n_), s_dot);
-  }
-  void jacobians(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode, MatrixRef fx,
-                 MatrixRef fu) const override {
-    fx.setZero();
-    fu.setZero();
-    base_.jacobians(z.head(n_), u, mode, fx_, fu_);
-    for (int j = 0; j <= count_; ++j) fx.block(n_ * j, n_ * j, n_, n_) = fx_;
-    fu.topRows(n_) = fu_;
-  }
-  int event_count() const override { return base_.event_count(); }
-  void events(const ConstVectorRef& z, const ConstVectorRef& u, const Mode& mode,
-              VectorRef g) const override {
-    base_.events(z.head(n_), u, mode, g);
-  }
-  Mode mode_at(const ConstVectorRef& z, const ConstVectorRef& u) const override {
-    return base_.mode_at(z.head(n_), u);
-  }
-  void on_event(int i, int direction, Mode& mode) const override {
-    base_.on_event(i, direction, mode);
-  }
-
- private:
-  const model::JointModel& base_;
-  int n_, count_;
-  model::StateLayout layout_;
-  mutable Matrix fx_, fu_;  // scratch, sized once
-};
 
 Vector level_input(const model::JointModel& m, double u) {
   Vector v(m.input_dim());
@@ -337,7 +280,7 @@ SwitchingEvaluation evaluate_switching(const model::JointModel& model,
     if (!hit && b[k + 1] > start) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, b[k + 1] - start}, {u});
       const int carried = n * (carried_switches + 1);
-      const SensitivityDynamics aug(model, carried_switches);
+      const SensitivityDynamics<model::JointModel> aug(model, carried_switches);
       const sim::SimResult r = sim::simulate(aug, z.head(carried), control, o);
       if (!r.ok) {
         out.timed_out = r.timed_out;

@@ -27,7 +27,7 @@ struct ArmParams {
   std::vector<ArmJoint> joints;  ///< one per body of the chain, in its order
 };
 
-class ArmModel : public model::Dynamics {
+class ArmModel final : public model::Dynamics {
  public:
   /// Throws std::invalid_argument if the joints do not match the chain's bodies, if there are
   /// more than kModeBranches / kJointBranches of them, or if the start cannot be held at rest.

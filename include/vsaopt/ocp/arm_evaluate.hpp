@@ -3,6 +3,7 @@
 /// Simulating a command of a multi-joint arm and summarizing it (issue 16): the arm's
 /// counterpart of ocp::evaluate, so that every method's arm answers will be reported alike.
 
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,11 @@ struct ArmSolution {
   Eigen::Vector3d tip_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
   sim::Trajectory trajectory;
   double solve_time_s = 0.0;
+  std::string method = "simulate";  ///< or "switching_time"
+  int evaluations = 0;              ///< simulations of the arm in all
+  /// ‖∇J − Σ μ_i ∇c_i‖∞ at the answer, over the constraints active there [units of J per s];
+  /// NaN where no search ran.
+  double kkt_residual = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Simulates `control` from the arm's start (the problem's simulation options) and summarizes

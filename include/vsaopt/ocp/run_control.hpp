@@ -20,7 +20,8 @@ struct Progress {
   std::string stage;    ///< "switching-time global phase, 3 switches", "collocation", …
   int starts_done = 0;  ///< local searches finished (global phase)
   int evaluations = 0;  ///< model evaluations, or NLP iterations, so far
-  double best = std::numeric_limits<double>::quiet_NaN();  ///< best q̇(t_f) so far [rad/s]
+  double best = std::numeric_limits<double>::quiet_NaN();  ///< best objective so far [unit]
+  std::string unit = "rad/s";  ///< of `best`: an arm's tip speed is in m/s
   bool best_feasible = false;  ///< whether that best keeps the deflection limit
   double remaining_s = std::numeric_limits<double>::infinity();  ///< of the budget [s]
 };

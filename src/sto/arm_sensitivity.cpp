@@ -1,0 +1,231 @@
+#include "vsaopt/sto/arm_sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "sensitivity_dynamics.hpp"
+#include "vsaopt/chain/rigid_body_dynamics.hpp"
+
+namespace vsaopt::sto {
+namespace {
+
+using model::Vector;
+
+/// One switch of the command: when, whose, and its place among the flat switch times.
+struct Switch {
+  double t = 0.0;
+  int joint = 0;
+  int flat = 0;
+};
+
+/// The command's switches in time order (ties: chain order), clamped into [0, t_f].
+std::vector<Switch> switches_in_time_order(const ocp::ArmCommand& command, double t_f) {
+  std::vector<Switch> out;
+  int flat = 0;
+  for (std::size_t i = 0; i < command.switch_times.size(); ++i)
+    for (double t : command.switch_times[i])
+      out.push_back({std::clamp(t, 0.0, t_f), static_cast<int>(i), flat++});
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Switch& a, const Switch& b) { return a.t < b.t; });
+  return out;
+}
+
+/// Joint i's input on its level (upper or lower), its adjustable spring at its preset.
+void set_level(const ocp::ArmProblem& problem, const chain::ArmModel& arm, int i, bool upper,
+               Vector& u) {
+  const auto k = static_cast<std::size_t>(i);
+  const int at = arm.input_offset(i);
+  u[at] = upper ? problem.motor_velocity[k].max : problem.motor_velocity[k].min;
+  if (arm.joint(i).input_dim() > 1) u[at + 1] = arm.joint(i).params().spring.preset();
+}
+
+}  // namespace
+
+std::vector<double> flat_switch_times(const ocp::ArmCommand& command) {
+  std::vector<double> out;
+  for (const std::vector<double>& tau : command.switch_times)
+    out.insert(out.end(), tau.begin(), tau.end());
+  return out;
+}
+
+ocp::ArmCommand with_flat_switch_times(const ocp::ArmCommand& shape,
+                                       const std::vector<double>& flat) {
+  ocp::ArmCommand out = shape;
+  std::size_t at = 0;
+  for (std::vector<double>& tau : out.switch_times)
+    for (double& t : tau) t = flat.at(at++);
+  return out;
+}
+
+Vector arm_objective_gradient(const ocp::ArmProblem& problem, const chain::ArmModel& arm,
+                              const Vector& x) {
+  Vector g = Vector::Zero(x.size());
+  const ocp::ArmObjective& o = problem.objective;
+  if (o.kind == ocp::ArmObjectiveKind::joint_velocity) {
+    g[arm.q_dot_index(o.joint)] = 1.0;
+    return g;
+  }
+  const chain::PointMotion pm = chain::tip_point_motion(problem.arm.chain, arm.link_angles(x),
+                                                        arm.link_velocities(x), o.point);
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  if (o.direction)
+    d = *o.direction;
+  else if (pm.velocity.norm() > 0.0)
+    d = pm.velocity.normalized();  // |v| has no gradient at v = 0; 0 there
+  for (int i = 0; i < arm.dof(); ++i) {
+    g[arm.q_index(i)] = d.dot(pm.velocity_d_q.col(i));
+    g[arm.q_dot_index(i)] = d.dot(pm.jacobian.col(i));
+  }
+  return g;
+}
+
+ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
+                                              const chain::ArmModel& arm,
+                                              const ocp::ArmCommand& command,
+                                              const sim::SimOptions& options, bool with_gradients) {
+  ArmSwitchingEvaluation out;
+  const int dof = arm.dof();
+  for (int i = 0; i < dof; ++i)
+    if (arm.joint(i).params().spring.friction.coulomb != 0.0) {
+      out.message =
+          "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
+      return out;
+    }
+  const double t_f = problem.final_time;
+  const std::vector<Switch> order = switches_in_time_order(command, t_f);
+  const int total = static_cast<int>(order.size());
+  const int count = with_gradients ? total : 0;
+  const int n = arm.state_dim();
+
+  // The starting input: every joint on its first level.
+  Vector u(arm.input_dim());
+  std::vector<bool> upper(static_cast<std::size_t>(dof));
+  for (int i = 0; i < dof; ++i) {
+    upper[static_cast<std::size_t>(i)] =
+        command.first.at(static_cast<std::size_t>(i)) == sim::Level::upper;
+    set_level(problem, arm, i, upper[static_cast<std::size_t>(i)], u);
+  }
+  // The limited joints, their φ_max at the preset stiffness, and a φ̇ watch each.
+  std::vector<int> limited;
+  std::vector<double> phi_max;
+  sim::SimOptions o = options;
+  o.samples = 2;
+  o.error_controlled_states = n;  // the state steers the steps; the sensitivities follow them
+  o.quadrature = {};
+  o.watch = nullptr;
+  o.more_watches.clear();
+  for (int i = 0; i < dof; ++i) {
+    const model::JointModel& j = arm.joint(i);
+    const double limit = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
+    if (!std::isfinite(limit)) continue;
+    limited.push_back(i);
+    phi_max.push_back(limit);
+    sim::WatchFunction rate = [&arm, i](const Vector& z, const Vector& uu) {
+      const model::JointModel& jj = arm.joint(i);
+      return jj.deflection_rate(z.segment(arm.state_offset(i), jj.state_dim()),
+                                uu.segment(arm.input_offset(i), jj.input_dim()));
+    };
+    if (!o.watch)
+      o.watch = rate;
+    else
+      o.more_watches.push_back(rate);
+  }
+  const auto limited_count = limited.size();
+  auto phi_of = [&](const Vector& z, std::size_t l) {
+    const int i = limited[l];
+    return z[arm.state_offset(i) + arm.joint(i).theta_index()] - z[arm.q_index(i)];
+  };
+  // ∂φ_l/∂τ_j from the sensitivities carried in z (zero for switches still to come).
+  auto phi_gradient = [&](const Vector& z, std::size_t l) {
+    const int i = limited[l];
+    const int it = arm.state_offset(i) + arm.joint(i).theta_index(), iq = arm.q_index(i);
+    Vector g = Vector::Zero(total);
+    for (int j = 0; j < count; ++j) g[j] = z[n * (j + 1) + it] - z[n * (j + 1) + iq];
+    return g;
+  };
+  // Of extrema equal to rounding (a free oscillation repeats its amplitude) the earliest stays.
+  auto consider = [&](ArmPeak& peak, double t, double phi, const Vector& grad, bool start) {
+    if (start || std::abs(phi) > peak.abs_phi * (1.0 + 1e-12)) {
+      peak.t = t;
+      peak.abs_phi = std::abs(phi);
+      peak.gradient = (phi >= 0.0 ? 1.0 : -1.0) * grad;
+    }
+  };
+
+  Vector z = Vector::Zero(n * (count + 1));
+  z.head(n) = arm.initial_state();
+  // The peaks at the current segment's start (the previous one's end, with its gradient).
+  std::vector<ArmPeak> at_start(limited_count);
+  for (std::size_t l = 0; l < limited_count; ++l)
+    consider(at_start[l], 0.0, phi_of(z, l), Vector::Zero(total), true);
+  const SensitivityDynamics<chain::ArmModel> augmented(arm, count);
+  Vector f_before(n), f_after(n);
+  double t = 0.0;
+  for (int s = 0; s <= total; ++s) {
+    const double end = s < total ? order[static_cast<std::size_t>(s)].t : t_f;
+    std::vector<ArmPeak> peaks = at_start;
+    for (std::size_t l = 0; l < limited_count; ++l) {
+      peaks[l].joint = limited[l];
+      peaks[l].phi_max = phi_max[l];
+    }
+    if (end > t) {
+      const auto control = sim::ControlSchedule::piecewise_constant({0.0, end - t}, {u});
+      const sim::SimResult r = sim::simulate(augmented, z, control, o);
+      if (!r.ok) {
+        out.timed_out = r.timed_out;
+        out.message = r.message;
+        return out;
+      }
+      for (const sim::Crossing& c : r.watch_crossings) {
+        const auto l = static_cast<std::size_t>(c.index);
+        consider(peaks[l], t + c.t, phi_of(c.x, l), phi_gradient(c.x, l), false);
+      }
+      z = r.x_final;
+      t = end;
+    }
+    const Vector x = z.head(n);
+    arm.f(x, u, arm.mode_at(x, u), f_before);
+    // The segment's end; where it is a switch, moving it later extends this segment: φ there
+    // moves with φ̇ of this segment as well.
+    for (std::size_t l = 0; l < limited_count; ++l) {
+      Vector g = phi_gradient(z, l);
+      if (s < total && with_gradients) {
+        const int i = limited[l];
+        g[order[static_cast<std::size_t>(s)].flat] =
+            f_before[arm.state_offset(i) + arm.joint(i).theta_index()] - f_before[arm.q_index(i)];
+      }
+      ArmPeak end_peak;
+      consider(end_peak, t, phi_of(z, l), g, true);
+      consider(peaks[l], t, phi_of(z, l), g, false);
+      end_peak.joint = limited[l];
+      at_start[l] = end_peak;
+    }
+    for (ArmPeak& p : peaks) out.peaks.push_back(std::move(p));
+    if (s == total) break;
+    // The switch: joint i's input flips, and every later state shifts by S = f(u⁻) − f(u⁺).
+    const Switch& sw = order[static_cast<std::size_t>(s)];
+    const auto ji = static_cast<std::size_t>(sw.joint);
+    upper[ji] = !upper[ji];
+    set_level(problem, arm, sw.joint, upper[ji], u);
+    if (with_gradients) {
+      arm.f(x, u, arm.mode_at(x, u), f_after);
+      z.segment(n * (sw.flat + 1), n) = f_before - f_after;
+    }
+  }
+  const Vector x_final = z.head(n);
+  out.objective = ocp::arm_objective(problem, arm, x_final);
+  out.gradient = Vector::Zero(total);
+  if (with_gradients) {
+    const Vector dj = arm_objective_gradient(problem, arm, x_final);
+    for (int j = 0; j < count; ++j) out.gradient[j] = dj.dot(z.segment(n * (j + 1), n));
+  }
+  out.phi_max_excess = -std::numeric_limits<double>::infinity();
+  for (const ArmPeak& p : out.peaks)
+    out.phi_max_excess = std::max(out.phi_max_excess, p.abs_phi - p.phi_max);
+  out.ok = true;
+  return out;
+}
+
+}  // namespace vsaopt::sto

@@ -1,0 +1,467 @@
+#include "vsaopt/sto/arm_switching_time.hpp"
+
+#include <Eigen/QR>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <nlopt.hpp>
+#include <random>
+
+#include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sto/arm_sensitivity.hpp"
+
+namespace vsaopt::sto {
+namespace {
+
+using model::Vector;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// A point is ranked as feasible when its peaks keep the limits to this [rad]: SLSQP lands on
+/// an active limit within ~1e-9; the answer is re-simulated and its excess reported anyway.
+constexpr double kFeasible = 1e-7;
+
+/// How far outside a limit a point of the search may be for restore_limits to step back [rad].
+constexpr double kNearLimits = 1e-5;
+
+/// A coarse search stops once a step gains less than this share of the objective.
+constexpr double kCoarseTolerance = 1e-6;
+
+/// One command and how it did: the scan's and the searches' currency.
+struct ArmCandidate {
+  ocp::ArmCommand command;
+  double value = -kInf;
+  double excess = kInf;  ///< max |φ| − φ_max [rad] (−∞ without limits)
+  bool feasible() const { return excess <= kFeasible; }
+};
+
+/// a ranks before b: feasible before not, then the higher value (both infeasible: smaller excess).
+bool ranks_before(const ArmCandidate& a, const ArmCandidate& b) {
+  if (a.feasible() != b.feasible()) return a.feasible();
+  return a.feasible() ? a.value > b.value : a.excess < b.excess;
+}
+
+/// What the solve shares across its searches: the problem, the options its simulations use,
+/// the evaluation count and why it stopped early.
+struct Solve {
+  const ocp::ArmProblem* problem = nullptr;
+  const chain::ArmModel* arm = nullptr;
+  const ArmStoOptions* options = nullptr;
+  sim::SimOptions search, scan;
+  int evaluations = 0;
+  int searches = 0;  ///< SLSQP searches finished
+  bool timed_out = false;
+  std::string failure;
+  ArmCandidate best;       ///< of every evaluation: ranks the global phase's phases
+  ArmCandidate best_fine;  ///< of the evaluations at the search tolerance: the answer
+  /// The highest value at the search tolerance within kNearLimits of every limit: where SLSQP
+  /// stopped a hair outside an active limit, restore_limits steps onto it from here.
+  ArmCandidate best_near;
+  std::string stage;
+
+  ArmSwitchingEvaluation evaluate(const ocp::ArmCommand& c, bool gradients, bool scanning) {
+    ArmSwitchingEvaluation e =
+        evaluate_arm_switching(*problem, *arm, c, scanning ? scan : search, gradients);
+    ++evaluations;
+    if (e.timed_out) timed_out = true;
+    if (!e.ok && !e.timed_out && failure.empty()) failure = e.message;
+    if (e.ok) consider({c, e.objective, e.phi_max_excess}, !scanning);
+    return e;
+  }
+  void consider(const ArmCandidate& c, bool fine) {
+    if (ranks_before(c, best)) best = c;
+    if (fine && ranks_before(c, best_fine)) best_fine = c;
+    if (fine && c.excess <= kNearLimits && c.value > best_near.value) best_near = c;
+  }
+  void report() const {
+    if (!options->run.progress) return;
+    ocp::Progress p;
+    p.stage = stage;
+    p.evaluations = evaluations;
+    p.best = best.value;
+    p.unit = problem->objective.kind == ocp::ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
+    p.starts_done = searches;
+    p.best_feasible = best.feasible();
+    p.remaining_s = search.deadline.never() ? kInf : search.deadline.remaining_s();
+    options->run.progress(p);
+  }
+};
+
+/// One SLSQP search: its evaluations cached at the last point asked for.
+struct Search {
+  Solve* solve = nullptr;
+  bool coarse = false;  ///< at the scan's tolerance
+  ocp::ArmCommand shape;
+  std::vector<double> last_x;
+  ArmSwitchingEvaluation last;
+
+  const ArmSwitchingEvaluation& at(const double* x, unsigned n) {
+    std::vector<double> v(x, x + n);
+    if (v != last_x || !last.ok) {
+      last = solve->evaluate(with_flat_switch_times(shape, v), true, coarse);
+      last_x = std::move(v);
+      solve->report();
+    }
+    if (!last.ok) throw nlopt::forced_stop();
+    return last;
+  }
+};
+
+double objective(unsigned n, const double* x, double* grad, void* data) {
+  const ArmSwitchingEvaluation& e = static_cast<Search*>(data)->at(x, n);
+  if (grad)
+    for (unsigned j = 0; j < n; ++j) grad[j] = e.gradient[j];
+  return e.objective;
+}
+
+/// The searches keep each peak this far inside its limit [rad], so that the answer simulated
+/// again at the problem's tolerance keeps it too (the search's simulations are good to ~1e-9;
+/// the limit's own tolerance is ocp::kDeflectionTolerance = 1e-9).
+constexpr double kLimitMargin = 5e-9;
+
+/// One constraint per peak: |φ| − (φ_max − kLimitMargin) ≤ 0.
+void peak_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                      void* data) {
+  const ArmSwitchingEvaluation& e = static_cast<Search*>(data)->at(x, n);
+  for (unsigned i = 0; i < m; ++i) {
+    const ArmPeak& p = e.peaks[i];
+    result[i] = p.abs_phi - (p.phi_max - kLimitMargin);
+    if (grad)
+      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = p.gradient[j];
+  }
+}
+
+/// Within each joint, τ_k − τ_{k+1} ≤ 0. `data` holds the pairs of flat indices.
+void ordering_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                          void* data) {
+  const auto& pairs = *static_cast<std::vector<std::pair<unsigned, unsigned>>*>(data);
+  for (unsigned i = 0; i < m; ++i) {
+    const auto [a, b] = pairs[i];
+    result[i] = x[a] - x[b];
+    if (grad) {
+      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = 0.0;
+      grad[i * n + a] = 1.0;
+      grad[i * n + b] = -1.0;
+    }
+  }
+}
+
+std::vector<std::pair<unsigned, unsigned>> ordering_pairs(const ocp::ArmCommand& c) {
+  std::vector<std::pair<unsigned, unsigned>> out;
+  unsigned at = 0;
+  for (const std::vector<double>& tau : c.switch_times) {
+    for (std::size_t k = 0; k + 1 < tau.size(); ++k)
+      out.emplace_back(at + static_cast<unsigned>(k), at + static_cast<unsigned>(k) + 1);
+    at += static_cast<unsigned>(tau.size());
+  }
+  return out;
+}
+
+/// Newton steps onto the limits where SLSQP stopped a hair outside one (roundoff-limited, seen
+/// 1.5e-7 rad over on a random arm, at a KKT point of that limit): from the highest point
+/// within kNearLimits, if it is higher than the best feasible one, the least-norm change of the
+/// switch times that puts every peak within 1e-6 rad of its limit 2 kLimitMargin inside it, to
+/// first order; at most three steps.
+void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
+  constexpr double kActive = 1e-6;
+  ocp::ArmCommand from = s.best_near.command;
+  for (int step = 0; step < 3; ++step) {
+    if (!std::isfinite(s.best_near.value) || s.best_near.feasible() ||
+        (s.best_fine.feasible() && s.best_fine.value >= s.best_near.value))
+      return;
+    std::vector<double> x = flat_switch_times(from);
+    const ArmSwitchingEvaluation e = s.evaluate(from, true, false);
+    if (!e.ok || x.empty()) return;
+    std::vector<const ArmPeak*> active;
+    for (const ArmPeak& p : e.peaks)
+      if (p.abs_phi - p.phi_max >= -kActive) active.push_back(&p);
+    const auto n = static_cast<Eigen::Index>(x.size());
+    const auto m = static_cast<Eigen::Index>(active.size());
+    model::Matrix jac(m, n);
+    Vector target(m);
+    for (Eigen::Index r = 0; r < m; ++r) {
+      const ArmPeak& p = *active[static_cast<std::size_t>(r)];
+      jac.row(r) = p.gradient.transpose();
+      target[r] = -2.0 * kLimitMargin - (p.abs_phi - p.phi_max);
+    }
+    const Vector dx = jac.completeOrthogonalDecomposition().solve(target);  // least norm
+    for (Eigen::Index j = 0; j < n; ++j)
+      x[static_cast<std::size_t>(j)] =
+          std::clamp(x[static_cast<std::size_t>(j)] + dx[j], 0.0, s.problem->final_time);
+    from = with_flat_switch_times(shape, x);
+    const ArmSwitchingEvaluation landed = s.evaluate(from, false, false);
+    if (!landed.ok || landed.phi_max_excess <= kFeasible) return;
+  }
+}
+
+/// SLSQP from `start`; the best point it evaluated joins Solve::best. A `coarse` search runs at
+/// the scan's tolerance and stops at a looser f tolerance (kCoarseTolerance): the global phase's
+/// way to sort its starts' basins cheaply (a gradient evaluation costs ~6x less there).
+void search_from(Solve& s, const ocp::ArmCommand& start, bool coarse) {
+  std::vector<double> x = flat_switch_times(start);
+  const auto n = static_cast<unsigned>(x.size());
+  if (n == 0) {
+    (void)s.evaluate(start, false, coarse);
+    return;
+  }
+  Search search{&s, coarse, start, {}, {}};
+  nlopt::opt opt(nlopt::LD_SLSQP, n);
+  opt.set_lower_bounds(std::vector<double>(n, 0.0));
+  opt.set_upper_bounds(std::vector<double>(n, s.problem->final_time));
+  opt.set_xtol_abs(coarse ? 1e3 * s.options->x_tolerance : s.options->x_tolerance);
+  opt.set_ftol_rel(coarse ? kCoarseTolerance : s.options->f_tolerance);
+  opt.set_maxeval(s.options->max_evaluations);
+  if (!s.search.deadline.never()) opt.set_maxtime(std::max(s.search.deadline.remaining_s(), 1e-6));
+  opt.set_max_objective(objective, &search);
+  // The peaks' count is fixed by the command's shape: evaluate once to learn it.
+  const ArmSwitchingEvaluation first = s.evaluate(start, false, coarse);
+  if (!first.ok) return;
+  if (!first.peaks.empty())
+    opt.add_inequality_mconstraint(
+        peak_constraints, &search,
+        std::vector<double>(first.peaks.size(), s.options->constraint_tolerance));
+  auto pairs = ordering_pairs(start);
+  if (!pairs.empty())
+    opt.add_inequality_mconstraint(ordering_constraints, &pairs,
+                                   std::vector<double>(pairs.size(), 0.0));
+  for (double& t : x) t = std::clamp(t, 0.0, s.problem->final_time);
+  double value = 0.0;
+  try {
+    (void)opt.optimize(x, value);
+  } catch (const std::exception&) {
+    // A forced stop (a failed or timed-out simulation), SLSQP's roundoff limit or its QP
+    // failing: the best point evaluated so far stands (Solve::best).
+  }
+  ++s.searches;
+  if (!coarse) restore_limits(s, start);
+}
+
+/// The radical inverse of k in `base` (the Halton sequence's coordinate): a scan that covers
+/// the box evenly where uniform random points leave gaps (a feasible region of 1 % of the box,
+/// as on a random arm with tight deflection limits, is missed by 64 random points one time in
+/// two).
+double radical_inverse(int k, int base) {
+  double inv = 1.0 / base, f = inv, x = 0.0;
+  for (; k > 0; k /= base, f *= inv) x += f * (k % base);
+  return x;
+}
+
+/// Commands of the given counts on a Halton set (a random shift per solve, from the seed),
+/// every combination of first levels, scanned by value; the best `polished` of them (and
+/// `extra` starts) are searched.
+void global_phase(Solve& s, const std::vector<int>& counts,
+                  const std::vector<ocp::ArmCommand>& extra, std::mt19937& rng) {
+  static constexpr int kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37};
+  const int dof = static_cast<int>(counts.size());
+  const double t_f = s.problem->final_time;
+  int dims = 0;
+  for (int c : counts) dims += c;
+  std::vector<double> shift(static_cast<std::size_t>(dims));
+  for (double& v : shift) v = std::uniform_real_distribution<>(0.0, 1.0)(rng);
+  std::vector<ArmCandidate> scanned;
+  for (unsigned levels = 0; levels < (1u << dof); ++levels) {
+    for (int r = 1; r <= s.options->scan_per_levels && !s.timed_out; ++r) {
+      ocp::ArmCommand c;
+      int d = 0;
+      for (int i = 0; i < dof; ++i) {
+        std::vector<double> tau;
+        for (int k = 0; k < counts[static_cast<std::size_t>(i)]; ++k, ++d) {
+          const double h = radical_inverse(r, kPrimes[d % 12]) + shift[static_cast<std::size_t>(d)];
+          tau.push_back(t_f * (h - std::floor(h)));
+        }
+        std::sort(tau.begin(), tau.end());
+        c.switch_times.push_back(tau);
+        c.first.push_back((levels >> i) & 1u ? sim::Level::upper : sim::Level::lower);
+      }
+      const ArmSwitchingEvaluation e = s.evaluate(c, false, true);
+      if (e.ok) scanned.push_back({c, e.objective, e.phi_max_excess});
+    }
+  }
+  s.report();
+  std::sort(scanned.begin(), scanned.end(), ranks_before);
+  std::vector<ocp::ArmCommand> starts = extra;
+  for (std::size_t k = 0; k < scanned.size() && static_cast<int>(k) < s.options->polished; ++k)
+    starts.push_back(scanned[k].command);
+  for (const ocp::ArmCommand& c : starts) {
+    if (s.timed_out || s.search.deadline.passed()) return;
+    search_from(s, c, true);
+  }
+}
+
+/// `c` with one more switch for joint i: halfway between its last switch (or 0) and t_f.
+ocp::ArmCommand with_one_more_switch(const ocp::ArmCommand& c, int i, double t_f) {
+  ocp::ArmCommand out = c;
+  std::vector<double>& tau = out.switch_times[static_cast<std::size_t>(i)];
+  const double from = tau.empty() ? 0.0 : tau.back();
+  tau.push_back(0.5 * (from + t_f));
+  return out;
+}
+
+/// The same command with every switch strictly inside (0, t_f): one on 0 starts the joint on
+/// its other level, one on t_f does nothing, and two that coincide (to 1e-12 s) cancel.
+ocp::ArmCommand normalized(ocp::ArmCommand c, double t_f) {
+  constexpr double kSame = 1e-12;
+  for (std::size_t i = 0; i < c.switch_times.size(); ++i) {
+    std::vector<double> tau = c.switch_times[i];
+    std::sort(tau.begin(), tau.end());
+    std::vector<double> kept;
+    for (double t : tau) {
+      if (t >= t_f - kSame) continue;
+      if (t <= kSame) {
+        c.first[i] = c.first[i] == sim::Level::upper ? sim::Level::lower : sim::Level::upper;
+        continue;
+      }
+      if (!kept.empty() && t - kept.back() <= kSame) {
+        kept.pop_back();
+        continue;
+      }
+      kept.push_back(t);
+    }
+    c.switch_times[i] = kept;
+  }
+  return c;
+}
+
+/// ‖∇J − Σ μ_i ∇c_i‖∞ with μ ≥ 0 over the constraints active at `e` (peaks within 1e-6 rad of
+/// their limits, switches on 0 or t_f, coinciding switches of a joint): an active set, the most
+/// negative multiplier leaving until none is.
+double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
+                    const ArmSwitchingEvaluation& e) {
+  constexpr double kActive = 1e-6;
+  const std::vector<double> x = flat_switch_times(c);
+  const auto n = static_cast<Eigen::Index>(x.size());
+  if (n == 0) return 0.0;
+  std::vector<Vector> columns;
+  for (const ArmPeak& pk : e.peaks)
+    if (pk.abs_phi - pk.phi_max >= -kActive) columns.push_back(pk.gradient);
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (x[static_cast<std::size_t>(j)] <= kActive) columns.push_back(-Vector::Unit(n, j));
+    if (x[static_cast<std::size_t>(j)] >= p.final_time - kActive)
+      columns.push_back(Vector::Unit(n, j));
+  }
+  for (const auto& [a, b] : ordering_pairs(c))
+    if (x[b] - x[a] <= kActive) {
+      Vector g = Vector::Zero(n);
+      g[a] = 1.0;
+      g[b] = -1.0;
+      columns.push_back(g);
+    }
+  for (;;) {
+    if (columns.empty()) return e.gradient.cwiseAbs().maxCoeff();
+    model::Matrix jac(n, static_cast<Eigen::Index>(columns.size()));
+    for (std::size_t k = 0; k < columns.size(); ++k)
+      jac.col(static_cast<Eigen::Index>(k)) = columns[k];
+    const Vector mu = jac.colPivHouseholderQr().solve(e.gradient);
+    Eigen::Index worst = 0;
+    if (mu.minCoeff(&worst) < 0.0) {
+      columns.erase(columns.begin() + worst);
+      continue;
+    }
+    return (e.gradient - jac * mu).cwiseAbs().maxCoeff();
+  }
+}
+
+}  // namespace
+
+ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
+                                          const ArmStoOptions& options) {
+  const auto started = std::chrono::steady_clock::now();
+  const chain::ArmModel arm = problem.model();
+  const int dof = arm.dof();
+  Solve s;
+  s.problem = &problem;
+  s.arm = &arm;
+  s.options = &options;
+  s.search = problem.simulation;
+  s.search.deadline = problem.simulation.deadline.earlier(options.run.deadline);
+  s.search.rel_tol = std::max(problem.simulation.rel_tol, options.search_rel_tol);
+  // Chosen once (the augmented system has the arm's spectrum), not per segment.
+  if (s.search.method == sim::Method::automatic)
+    s.search.method = sim::fastest_adaptive_method(arm, problem.final_time);
+  s.scan = s.search;
+  s.scan.rel_tol = std::max(s.search.rel_tol, options.scan_rel_tol);
+  s.scan.abs_tol = std::max(s.search.abs_tol, 1e-3 * options.scan_rel_tol);
+  std::mt19937 rng(options.seed);
+
+  if (!options.switches.empty()) {
+    s.stage = "arm switching-time global phase";
+    global_phase(s, options.switches, {}, rng);
+  } else {
+    // One switch per joint, then one more for a joint at a time while the best grows.
+    std::vector<int> counts(static_cast<std::size_t>(dof), 1);
+    s.stage = "arm switching-time global phase, 1 switch per joint";
+    global_phase(s, counts, {}, rng);
+    for (bool grew = true; grew && !s.timed_out;) {
+      grew = false;
+      for (int i = 0; i < dof && !s.timed_out; ++i) {
+        if (counts[static_cast<std::size_t>(i)] >= options.max_switches_per_joint) continue;
+        const ArmCandidate before = s.best;
+        std::vector<int> more = counts;
+        ++more[static_cast<std::size_t>(i)];
+        s.stage = "arm switching-time global phase, " +
+                  std::to_string(more[static_cast<std::size_t>(i)]) + " switches of joint '" +
+                  problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint + "'";
+        // The best so far padded to this shape, with the new switch halfway to t_f.
+        ocp::ArmCommand padded = before.command;
+        for (int k = 0; k < dof; ++k)
+          while (static_cast<int>(padded.switch_times[static_cast<std::size_t>(k)].size()) <
+                 more[static_cast<std::size_t>(k)])
+            padded = with_one_more_switch(padded, k, problem.final_time);
+        global_phase(s, more, {padded}, rng);
+        if (s.best.feasible() && s.best.value > before.value + 1e-9 * std::abs(before.value)) {
+          counts = more;
+          grew = true;
+        }
+      }
+    }
+  }
+
+  // The global phase's best, searched again at the search tolerance.
+  if (std::isfinite(s.best.value) && !s.timed_out) {
+    s.stage = "arm switching-time polish";
+    search_from(s, s.best.command, false);
+  }
+  // A coarse evaluation's value and excess are good to its tolerance only: the answer is the
+  // best at the search tolerance where there is one.
+  if (std::isfinite(s.best_fine.value)) s.best = s.best_fine;
+  s.best.command = normalized(s.best.command, problem.final_time);
+
+  ocp::ArmSolution sol;
+  if (!std::isfinite(s.best.value)) {
+    sol.status = s.timed_out ? ocp::Status::time_limit : ocp::Status::failed;
+    sol.message = s.timed_out ? "the deadline passed before a command was evaluated"
+                              : "every simulation failed: " + s.failure;
+  } else {
+    // Once more at the problem's tolerance, on its grid (a deadline that passed still lets the
+    // answer be reported).
+    ocp::ArmProblem at_tolerance = problem;
+    at_tolerance.simulation.deadline = sim::Deadline();
+    sol = ocp::evaluate_arm(at_tolerance, arm,
+                            ocp::arm_bang_bang(problem, arm, s.best.command, problem.final_time));
+    sol.command = s.best.command;
+    if (sol.status == ocp::Status::converged) {
+      sim::SimOptions check = s.search;
+      check.deadline = sim::Deadline();
+      const ArmSwitchingEvaluation e =
+          evaluate_arm_switching(problem, arm, s.best.command, check, true);
+      if (e.ok) sol.kkt_residual = kkt_residual(problem, s.best.command, e);
+      if (s.timed_out) {
+        sol.status = ocp::Status::time_limit;
+        sol.message = "the deadline passed during the global phase: the best command so far";
+      } else if (!s.best.feasible()) {
+        sol.status = ocp::Status::infeasible;
+      } else if (sol.message.empty()) {
+        sol.message =
+            "the best local optimum of the global phase's starts; no certificate for arms yet "
+            "(docs/theory.md §13)";
+      }
+    }
+  }
+  sol.method = "switching_time";
+  sol.evaluations = s.evaluations;
+  sol.solve_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  return sol;
+}
+
+}  // namespace vsaopt::sto

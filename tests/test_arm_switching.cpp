@@ -1,0 +1,168 @@
+// The arm's switching-time optimization (issue 16): its switch-time gradients against central
+// differences of re-simulated commands on seeded random arms.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <random>
+
+#include "support/random_arms.hpp"
+#include "vsaopt/io/arm_loader.hpp"
+#include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sto/arm_sensitivity.hpp"
+#include "vsaopt/sto/arm_switching_time.hpp"
+
+namespace vsaopt {
+namespace {
+
+const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
+
+/// A random command: 0–2 switches per joint, well inside (0, t_f) and apart.
+ocp::ArmCommand random_command(std::mt19937& rng, int dof, double t_f) {
+  ocp::ArmCommand c;
+  for (int i = 0; i < dof; ++i) {
+    const int count = std::uniform_int_distribution<>(0, 2)(rng);
+    std::vector<double> tau;
+    for (int k = 0; k < count; ++k)
+      tau.push_back(t_f * std::uniform_real_distribution<>(0.1 + 0.4 * k, 0.45 + 0.4 * k)(rng));
+    c.switch_times.push_back(tau);
+    c.first.push_back(std::uniform_int_distribution<>(0, 1)(rng) ? sim::Level::upper
+                                                                 : sim::Level::lower);
+  }
+  return c;
+}
+
+/// The objective and every peak as one vector, for the central differences.
+model::Vector values_of(const sto::ArmSwitchingEvaluation& e) {
+  model::Vector v(1 + static_cast<Eigen::Index>(e.peaks.size()));
+  v[0] = e.objective;
+  for (std::size_t p = 0; p < e.peaks.size(); ++p)
+    v[static_cast<Eigen::Index>(p) + 1] = e.peaks[p].abs_phi;
+  return v;
+}
+
+/// ∂(J, peaks)/∂τ of one command against central differences. The simulations run at 1e-12
+/// relative, so a difference with step h carries ~1e-12/h of the values' scale, and a
+/// truncation error of h²/6 times the third derivative. Two steps, 1e-6 and 2.5e-7 s: where
+/// they agree to 1e-5 of max(1, |∂|), the finer is the reference and the sensitivities must
+/// match it to 2e-5. Where they do not, a peak moved to another extremum within ±h (no
+/// derivative there) or the value curves too fast for either step; such rows are counted, not
+/// checked, and must stay rare.
+void check_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& command,
+                     const std::string& label, int& checked, int& skipped) {
+  const chain::ArmModel arm = problem.model();
+  sim::SimOptions o = problem.simulation;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-13;
+  const sto::ArmSwitchingEvaluation e = sto::evaluate_arm_switching(problem, arm, command, o);
+  ASSERT_TRUE(e.ok) << label << ": " << e.message;
+  const std::vector<double> tau = sto::flat_switch_times(command);
+  const auto n = static_cast<Eigen::Index>(tau.size());
+  if (n == 0) return;
+  model::Matrix analytic(1 + static_cast<Eigen::Index>(e.peaks.size()), n);
+  analytic.row(0) = e.gradient.transpose();
+  for (std::size_t p = 0; p < e.peaks.size(); ++p)
+    analytic.row(static_cast<Eigen::Index>(p) + 1) = e.peaks[p].gradient.transpose();
+  for (Eigen::Index j = 0; j < n; ++j) {
+    auto at = [&](double step) {
+      std::vector<double> t = tau;
+      t[static_cast<std::size_t>(j)] += step;
+      const auto r = sto::evaluate_arm_switching(problem, arm,
+                                                 sto::with_flat_switch_times(command, t), o, false);
+      EXPECT_TRUE(r.ok) << r.message;
+      return values_of(r);
+    };
+    auto central = [&](double h) -> model::Vector { return (at(h) - at(-h)) / (2.0 * h); };
+    const model::Vector coarse = central(1e-6), fine = central(2.5e-7);
+    for (Eigen::Index r = 0; r < fine.size(); ++r) {
+      const double scale = std::max(1.0, std::abs(fine[r]));
+      if (std::abs(coarse[r] - fine[r]) > 1e-5 * scale) {
+        ++skipped;
+        continue;
+      }
+      ++checked;
+      EXPECT_LT(std::abs(analytic(r, j) - fine[r]), 2e-5 * scale)
+          << label << ": row " << r << " (0 = objective), switch " << j << ": analytic "
+          << analytic(r, j) << ", central " << fine[r];
+    }
+  }
+}
+
+TEST(ArmSwitching, GradientsMatchCentralDifferencesOnTheExample) {
+  const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  int checked = 0, skipped = 0;
+  check_gradients(p, {{{0.08, 0.2}, {0.15, 0.3}}, {sim::Level::lower, sim::Level::lower}},
+                  "two_link_throw", checked, skipped);
+  EXPECT_GT(checked, 10);
+  EXPECT_LE(skipped, 1);
+}
+
+TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
+  std::mt19937 rng(20261221);
+  int checked = 0, skipped = 0;
+#ifdef VSAOPT_SANITIZER_BUILD
+  constexpr int kTrials = 2;  // ~15 s there
+#else
+  constexpr int kTrials = 12;
+#endif
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const ocp::ArmProblem p = testing::random_arm(rng);
+    const ocp::ArmCommand c = random_command(rng, p.arm.chain.dof(), p.final_time);
+    check_gradients(p, c, "trial " + std::to_string(trial), checked, skipped);
+  }
+  EXPECT_GT(checked, 8 * kTrials);
+  EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
+}
+
+/// The best feasible command of one switch per joint on a grid (every combination of first
+/// levels, switch times at t_f/12 steps), at 1e-8 relative.
+double grid_best(const ocp::ArmProblem& p) {
+  const chain::ArmModel arm = p.model();
+  sim::SimOptions o = p.simulation;
+  o.rel_tol = 1e-8;
+  double best = -std::numeric_limits<double>::infinity();
+  const double step = p.final_time / 12.0;
+  for (int levels = 0; levels < 4; ++levels)
+    for (int a = 1; a < 12; ++a)
+      for (int b = 1; b < 12; ++b) {
+        const ocp::ArmCommand c{{{a * step}, {b * step}},
+                                {levels & 1 ? sim::Level::upper : sim::Level::lower,
+                                 levels & 2 ? sim::Level::upper : sim::Level::lower}};
+        const auto e = sto::evaluate_arm_switching(p, arm, c, o, false);
+        if (e.ok && e.phi_max_excess <= 0.0) best = std::max(best, e.objective);
+      }
+  return best;
+}
+
+// Seeded random two-link arms (every motor kind, linear and QA springs, deflection limits on
+// most joints, with and without gravity): the optimizer with one switch per joint is never below
+// the brute-force grid of such commands (to 1e-6 relative: the grid's and the answer's
+// simulations), its answer keeps every limit, and its value is the command's value.
+TEST(ArmSwitching, NeverBelowABruteForceGridOnRandomArms) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  GTEST_SKIP() << "~3 min under ASan; the evaluations it drives are checked there";
+#endif
+  std::mt19937 rng(1216);
+  for (int trial = 0; trial < 4; ++trial) {
+    const ocp::ArmProblem p = testing::random_arm(rng, true, 2);
+    const double grid = grid_best(p);
+    sto::ArmStoOptions o;
+    o.switches = {1, 1};
+    const ocp::ArmSolution s = sto::solve_arm_switching_time(p, o);
+    if (!std::isfinite(grid)) {  // no grid command keeps the limits: an answer may not either
+      EXPECT_TRUE(s.status == ocp::Status::converged || s.status == ocp::Status::infeasible);
+      continue;
+    }
+    ASSERT_EQ(s.status, ocp::Status::converged) << "trial " << trial << ": " << s.message;
+    EXPECT_GE(s.objective, grid - 1e-6 * std::abs(grid)) << "trial " << trial;
+    for (std::size_t i = 0; i < s.deflection_excess.size(); ++i)
+      EXPECT_LE(s.deflection_excess[i], ocp::kDeflectionTolerance) << "trial " << trial;
+    const chain::ArmModel arm = p.model();
+    const ocp::ArmSolution again =
+        ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, s.command, p.final_time));
+    EXPECT_EQ(again.objective, s.objective) << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace vsaopt
