@@ -1,6 +1,6 @@
 // Problem files of multi-joint arms (issue 16): the examples load, the URDF arm and the planar
 // chain are the same arm, every wrong form is a one-line error naming file, line and key, and the
-// CLI's check reads arms while solve refuses them with exit 3.
+// CLI's check reads arms while sweep refuses them with exit 3.
 
 #include <gtest/gtest.h>
 
@@ -183,15 +183,16 @@ TEST(ArmLoader, AVelocitySourcesLimitNarrowsItsCommand) {
   EXPECT_EQ(p.motor_velocity[1].min, -5.0);
 }
 
-TEST(ArmLoader, CheckReadsAnArmAndSolveRefusesItWithExitThree) {
+TEST(ArmLoader, CheckReadsAnArmAndSweepRefusesItWithExitThree) {
   const testing::CliRun check = testing::run("check " + kExamples + "two_link_throw.yaml");
   EXPECT_EQ(check.status, 0) << check.err;
   EXPECT_NE(check.out.find("joint elbow (carries link forearm)"), std::string::npos) << check.out;
   EXPECT_NE(check.out.find("omega at rest"), std::string::npos) << check.out;
-  const testing::CliRun solve = testing::run("solve " + kExamples + "two_link_throw.yaml");
-  EXPECT_EQ(solve.status, 3) << solve.err;
-  EXPECT_NE(solve.err.find("multi-joint arm"), std::string::npos) << solve.err;
-  EXPECT_TRUE(solve.out.empty());
+  const testing::CliRun sweep =
+      testing::run("sweep " + kExamples + "two_link_throw.yaml --set horizon.final_time=0.4,0.5");
+  EXPECT_EQ(sweep.status, 3) << sweep.err;
+  EXPECT_NE(sweep.err.find("multi-joint arm"), std::string::npos) << sweep.err;
+  EXPECT_TRUE(sweep.out.empty());
 }
 
 }  // namespace

@@ -137,8 +137,45 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
-  // solve still refuses an arm, with exit 3.
-  EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml").status, 3);
+  // solve takes an arm by switching-time optimization only, so far: other methods exit 3.
+  EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation").status,
+            3);
+}
+
+// `vsaopt solve` of an arm within a budget of 2 s (the whole global phase takes ~1 min): the best
+// command so far, status time_limit, exit 0, a summary with each joint's switch times that
+// `simulate` reproduces.
+TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_solve";
+  std::filesystem::remove_all(dir);
+  const testing::CliRun r =
+      testing::run("solve " + kExamples + "two_link_throw.yaml --max-time 2 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("time_limit"), std::string::npos) << r.out;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["method"], "switching_time");
+  EXPECT_EQ(j["status"], "time_limit");
+  EXPECT_GT(j["evaluations"].get<int>(), 0);
+  std::string times, levels;
+  for (const auto& joint : j["joints"]) {
+    std::string list;
+    for (const auto& t : joint["switch_times"]) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%s%.17g", list.empty() ? "" : ",", t.get<double>());
+      list += buf;
+    }
+    if (!list.empty()) times += joint["name"].get<std::string>() + "=" + list + ";";
+    levels +=
+        joint["name"].get<std::string>() + "=" + joint["first_level"].get<std::string>() + ";";
+  }
+  const testing::CliRun again =
+      testing::run("simulate " + kExamples + "two_link_throw.yaml --json --switch-times '" + times +
+                   "' --first-level '" + levels + "'");
+  ASSERT_EQ(again.status, 0) << again.err;
+  const nlohmann::json k = nlohmann::json::parse(again.out);
+  EXPECT_NEAR(k["objective"].get<double>(), j["objective"].get<double>(),
+              1e-9 * std::abs(j["objective"].get<double>()));
 }
 
 }  // namespace

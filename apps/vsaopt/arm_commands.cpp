@@ -15,6 +15,7 @@
 #include "vsaopt/io/outputs.hpp"
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
+#include "vsaopt/sto/arm_switching_time.hpp"
 
 namespace vsaopt::cli {
 namespace {
@@ -81,6 +82,25 @@ ocp::ArmCommand command_of(const ocp::ArmProblem& p, const std::string& switch_t
   return c;
 }
 
+/// The answer as summary.json and trajectory.csv in `out_dir` (if given, atomically) and on
+/// stdout: the report, or the JSON with `json`. The exit status: 1 for a failed answer.
+int emit(const ocp::ArmProblem& problem, const chain::ArmModel& arm, const ocp::ArmSolution& sol,
+         bool json, const std::string& out_dir) {
+  const std::string summary = io::arm_summary_json(problem, sol);
+  if (!out_dir.empty())
+    io::write_files_atomically(
+        out_dir,
+        {{"summary.json", summary}, {"trajectory.csv", io::arm_trajectory_csv(problem, arm, sol)}});
+  if (json) {
+    std::cout << summary;
+  } else {
+    std::cout << io::arm_solution_report(problem, sol);
+    if (!out_dir.empty())
+      std::cout << "  wrote          " << out_dir << "/summary.json, trajectory.csv\n";
+  }
+  return sol.status == ocp::Status::failed ? kExitFailed : 0;
+}
+
 }  // namespace
 
 int run_check_arm(const std::string& text, const std::string& file) {
@@ -103,19 +123,22 @@ int run_simulate_arm(const std::string& text, const std::string& file,
   sol.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sol.command = command;
-  const std::string summary = io::arm_summary_json(problem, sol);
-  if (!out_dir.empty())
-    io::write_files_atomically(
-        out_dir,
-        {{"summary.json", summary}, {"trajectory.csv", io::arm_trajectory_csv(problem, arm, sol)}});
-  if (json) {
-    std::cout << summary;
-  } else {
-    std::cout << io::arm_solution_report(problem, sol);
-    if (!out_dir.empty())
-      std::cout << "  wrote          " << out_dir << "/summary.json, trajectory.csv\n";
-  }
-  return sol.status == ocp::Status::failed ? kExitFailed : 0;
+  return emit(problem, arm, sol, json, out_dir);
+}
+
+int run_solve_arm(const std::string& text, const std::string& file, bool json,
+                  const std::string& out_dir, const std::string& max_time) {
+  const ocp::ArmProblem problem = parse_arm(text, file);
+  if (!out_dir.empty()) io::check_output_folder(out_dir);
+  sto::ArmStoOptions options;
+  if (!max_time.empty()) options.run.deadline = sim::Deadline::after(parse_max_time(max_time));
+  std::cerr << "vsaopt solve: arm switching-time optimization, one switch per joint and more "
+               "while the best grows (up to "
+            << options.max_switches_per_joint << " per joint) ...\n";
+  ProgressLine line("vsaopt solve");
+  options.run.progress = line.callback();
+  const ocp::ArmSolution sol = sto::solve_arm_switching_time(problem, options);
+  return emit(problem, problem.model(), sol, json, out_dir);
 }
 
 }  // namespace vsaopt::cli

@@ -16,4 +16,11 @@ int run_simulate_arm(const std::string& text, const std::string& file,
                      const std::string& switch_times, const std::string& first_level, bool json,
                      const std::string& out_dir, const std::string& max_time);
 
+/// Solves the arm by switching-time optimization (sto::solve_arm_switching_time) with a progress
+/// line on stderr; prints the report (or the JSON with `json`), writes summary.json and
+/// trajectory.csv into `out_dir` if given. `max_time` (seconds, or empty: none) bounds the
+/// solve. Returns the exit status.
+int run_solve_arm(const std::string& text, const std::string& file, bool json,
+                  const std::string& out_dir, const std::string& max_time);
+
 }  // namespace vsaopt::cli

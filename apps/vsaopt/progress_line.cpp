@@ -19,7 +19,7 @@ void ProgressLine::report(const ocp::Progress& p) {
   std::string best = "nothing evaluated yet";
   if (std::isfinite(p.best)) {
     char buf[96];
-    std::snprintf(buf, sizeof buf, "best %.6g rad/s (%s)", p.best,
+    std::snprintf(buf, sizeof buf, "best %.6g %s (%s)", p.best, p.unit.c_str(),
                   p.best_feasible ? "keeps the limit" : "not yet within the limit");
     best = buf;
   }

@@ -23,7 +23,7 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
   j["problem"] = p.name;
   j["source"] = p.source;
   j["status"] = std::string(ocp::to_string(s.status));
-  j["method"] = "simulate";
+  j["method"] = s.method;
   j["message"] = s.message;
   j["objective"] = s.objective;
   j["objective_kind"] =
@@ -52,7 +52,11 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
     j["tip"] = {{"position", {x.x(), x.y(), x.z()}}, {"velocity", {v.x(), v.y(), v.z()}}};
   }
   j["solve_time_s"] = s.solve_time_s;
+  j["evaluations"] = s.evaluations;
+  j["kkt_residual"] =
+      std::isfinite(s.kkt_residual) ? nlohmann::json(s.kkt_residual) : nlohmann::json(nullptr);
   j["units"] = {{"objective", unit_of(p.objective)},
+                {"kkt_residual", std::string(unit_of(p.objective)) + "/s"},
                 {"final_time", "s"},
                 {"switch_times", "s"},
                 {"max_abs_deflection", "rad"},
@@ -115,7 +119,7 @@ std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution
     out << buf << value << '\n';
   };
   row("problem", (p.name.empty() ? std::string("arm") : p.name) + " (" + p.source + ")");
-  row("method", "simulate");
+  row("method", s.method);
   row("status", std::string(ocp::to_string(s.status)));
   std::snprintf(buf, sizeof buf, "%.6g %s", s.objective, unit_of(p.objective));
   row(p.objective.kind == ocp::ArmObjectiveKind::tip_speed ? "tip speed" : "q_dot(t_f)", buf);
@@ -124,8 +128,26 @@ std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution
                   s.max_abs_deflection[i]);
     row(i == 0 ? "deflection" : "", buf);
   }
+  for (std::size_t i = 0; i < s.command.switch_times.size(); ++i) {
+    std::string times;
+    for (double t : s.command.switch_times[i]) {
+      std::snprintf(buf, sizeof buf, "%s%.6g", times.empty() ? "" : ", ", t);
+      times += buf;
+    }
+    row(i == 0 ? "switches" : "", p.arm.chain.bodies[i].joint + ": " +
+                                      level_name(s.command.first[i]) + " first" +
+                                      (times.empty() ? "" : "; " + times + " s"));
+  }
   std::snprintf(buf, sizeof buf, "%.6g s", s.final_time);
   row("t_f", buf);
+  if (s.evaluations > 0) {
+    std::snprintf(buf, sizeof buf, "%d simulations in %.3g s", s.evaluations, s.solve_time_s);
+    row("work", buf);
+  }
+  if (std::isfinite(s.kkt_residual)) {
+    std::snprintf(buf, sizeof buf, "%.3g %s/s", s.kkt_residual, unit_of(p.objective));
+    row("KKT residual", buf);
+  }
   if (!s.message.empty()) row("message", s.message);
   return out.str();
 }

@@ -596,8 +596,8 @@ ocp::Problem parse_problem(const std::string& text, const std::string& source) {
     (void)parse_arm_problem(text, source, folder.empty() ? "." : folder);
     throw UnsupportedProblem(
         source +
-        ": a multi-joint arm (robot:): `vsaopt check` and `vsaopt simulate` take it; "
-        "solve, sweep and window take single joints only so far");
+        ": a multi-joint arm (robot:): `vsaopt check`, `vsaopt simulate` and `vsaopt solve` "
+        "take it; sweep and window take single joints only so far");
   }
   top.expect_keys({"name", "joint", "control", "horizon", "objective", "solver", "simulation",
                    "initial_state"});
