@@ -34,6 +34,7 @@ add_library(vsaopt SHARED
   sto/sensitivity.cpp
   sto/arm_sensitivity.cpp
   sto/arm_switching_time.cpp
+  sto/arm_shooting.cpp
   sto/starts.cpp
   sto/local_search.cpp
   sto/switching_time.cpp

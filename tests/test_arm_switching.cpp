@@ -10,6 +10,7 @@
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/ocp/solution.hpp"
 #include "vsaopt/sto/arm_sensitivity.hpp"
+#include "vsaopt/sto/arm_shooting.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
 namespace vsaopt {
@@ -33,7 +34,8 @@ ocp::ArmCommand random_command(std::mt19937& rng, int dof, double t_f) {
 }
 
 /// The objective and every peak as one vector, for the central differences.
-model::Vector values_of(const sto::ArmSwitchingEvaluation& e) {
+template <class Evaluation>
+model::Vector values_of(const Evaluation& e) {
   model::Vector v(1 + static_cast<Eigen::Index>(e.peaks.size()));
   v[0] = e.objective;
   for (std::size_t p = 0; p < e.peaks.size(); ++p)
@@ -41,23 +43,19 @@ model::Vector values_of(const sto::ArmSwitchingEvaluation& e) {
   return v;
 }
 
-/// ∂(J, peaks)/∂τ of one command against central differences. The simulations run at 1e-12
-/// relative, so a difference with step h carries ~1e-12/h of the values' scale, and a
-/// truncation error of h²/6 times the third derivative. Two steps, 1e-6 and 2.5e-7 s: where
-/// they agree to 1e-5 of max(1, |∂|), the finer is the reference and the sensitivities must
-/// match it to 2e-5. Where they do not, a peak moved to another extremum within ±h (no
-/// derivative there) or the value curves too fast for either step; such rows are counted, not
-/// checked, and must stay rare.
-void check_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& command,
+/// ∂(J, peaks)/∂p of one evaluation (`evaluate(p, with_gradients)`) against central
+/// differences. The simulations run at 1e-12 relative, so a difference with step h carries
+/// ~1e-12/h of the values' scale, and a truncation error of h²/6 times the third derivative.
+/// Two steps, `h` and h/4: where they agree to 1e-5 of max(1, |∂|), the finer is the reference
+/// and the sensitivities must match it to 2e-5. Where they do not, a peak moved to another
+/// extremum within ±h (no derivative there) or the value curves too fast for either step; such
+/// rows are counted, not checked, and must stay rare.
+template <class Evaluate>
+void check_gradients(const std::vector<double>& params, Evaluate&& evaluate, double h,
                      const std::string& label, int& checked, int& skipped) {
-  const chain::ArmModel arm = problem.model();
-  sim::SimOptions o = problem.simulation;
-  o.rel_tol = 1e-12;
-  o.abs_tol = 1e-13;
-  const sto::ArmSwitchingEvaluation e = sto::evaluate_arm_switching(problem, arm, command, o);
+  const auto e = evaluate(params, true);
   ASSERT_TRUE(e.ok) << label << ": " << e.message;
-  const std::vector<double> tau = sto::flat_switch_times(command);
-  const auto n = static_cast<Eigen::Index>(tau.size());
+  const auto n = static_cast<Eigen::Index>(params.size());
   if (n == 0) return;
   model::Matrix analytic(1 + static_cast<Eigen::Index>(e.peaks.size()), n);
   analytic.row(0) = e.gradient.transpose();
@@ -65,15 +63,16 @@ void check_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& comm
     analytic.row(static_cast<Eigen::Index>(p) + 1) = e.peaks[p].gradient.transpose();
   for (Eigen::Index j = 0; j < n; ++j) {
     auto at = [&](double step) {
-      std::vector<double> t = tau;
-      t[static_cast<std::size_t>(j)] += step;
-      const auto r = sto::evaluate_arm_switching(problem, arm,
-                                                 sto::with_flat_switch_times(command, t), o, false);
+      std::vector<double> moved = params;
+      moved[static_cast<std::size_t>(j)] += step;
+      const auto r = evaluate(moved, false);
       EXPECT_TRUE(r.ok) << r.message;
       return values_of(r);
     };
-    auto central = [&](double h) -> model::Vector { return (at(h) - at(-h)) / (2.0 * h); };
-    const model::Vector coarse = central(1e-6), fine = central(2.5e-7);
+    auto central = [&](double step) -> model::Vector {
+      return (at(step) - at(-step)) / (2.0 * step);
+    };
+    const model::Vector coarse = central(h), fine = central(h / 4.0);
     for (Eigen::Index r = 0; r < fine.size(); ++r) {
       const double scale = std::max(1.0, std::abs(fine[r]));
       if (std::abs(coarse[r] - fine[r]) > 1e-5 * scale) {
@@ -82,17 +81,38 @@ void check_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& comm
       }
       ++checked;
       EXPECT_LT(std::abs(analytic(r, j) - fine[r]), 2e-5 * scale)
-          << label << ": row " << r << " (0 = objective), switch " << j << ": analytic "
+          << label << ": row " << r << " (0 = objective), parameter " << j << ": analytic "
           << analytic(r, j) << ", central " << fine[r];
     }
   }
 }
 
+sim::SimOptions exact_options(const ocp::ArmProblem& p) {
+  sim::SimOptions o = p.simulation;
+  o.rel_tol = 1e-12;
+  o.abs_tol = 1e-13;
+  return o;
+}
+
+/// The switch-time gradients of `command` (steps 1e-6 s).
+void check_switch_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& command,
+                            const std::string& label, int& checked, int& skipped) {
+  const chain::ArmModel arm = problem.model();
+  const sim::SimOptions o = exact_options(problem);
+  check_gradients(
+      sto::flat_switch_times(command),
+      [&](const std::vector<double>& tau, bool gradients) {
+        return sto::evaluate_arm_switching(problem, arm, sto::with_flat_switch_times(command, tau),
+                                           o, gradients);
+      },
+      1e-6, label, checked, skipped);
+}
+
 TEST(ArmSwitching, GradientsMatchCentralDifferencesOnTheExample) {
   const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
   int checked = 0, skipped = 0;
-  check_gradients(p, {{{0.08, 0.2}, {0.15, 0.3}}, {sim::Level::lower, sim::Level::lower}},
-                  "two_link_throw", checked, skipped);
+  check_switch_gradients(p, {{{0.08, 0.2}, {0.15, 0.3}}, {sim::Level::lower, sim::Level::lower}},
+                         "two_link_throw", checked, skipped);
   EXPECT_GT(checked, 10);
   EXPECT_LE(skipped, 1);
 }
@@ -108,10 +128,63 @@ TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
   for (int trial = 0; trial < kTrials; ++trial) {
     const ocp::ArmProblem p = testing::random_arm(rng);
     const ocp::ArmCommand c = random_command(rng, p.arm.chain.dof(), p.final_time);
-    check_gradients(p, c, "trial " + std::to_string(trial), checked, skipped);
+    check_switch_gradients(p, c, "trial " + std::to_string(trial), checked, skipped);
   }
   EXPECT_GT(checked, 8 * kTrials);
   EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
+}
+
+// Direct shooting's gradients in the grid levels (steps 1e-4 rad/s) on seeded random arms with
+// random levels on 6 intervals.
+TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
+  std::mt19937 rng(1221);
+  int checked = 0, skipped = 0;
+#ifdef VSAOPT_SANITIZER_BUILD
+  constexpr int kTrials = 1;
+#else
+  constexpr int kTrials = 4;
+#endif
+  for (int trial = 0; trial < kTrials; ++trial) {
+    const ocp::ArmProblem p = testing::random_arm(rng);
+    const chain::ArmModel arm = p.model();
+    sto::ArmGridCommand c{6, {}};
+    for (int k = 0; k < 6; ++k)
+      for (const model::Range& r : p.motor_velocity)
+        c.levels.push_back(std::uniform_real_distribution<>(r.min, r.max)(rng));
+    const sim::SimOptions o = exact_options(p);
+    check_gradients(
+        c.levels,
+        [&](const std::vector<double>& levels, bool gradients) {
+          return sto::evaluate_arm_grid(p, arm, {6, levels}, o, gradients);
+        },
+        1e-4, "trial " + std::to_string(trial), checked, skipped);
+  }
+  EXPECT_GT(checked, 20 * kTrials);
+  EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
+}
+
+// The grid command of a bang-bang one and the bang-bang reading of that: the same switches
+// (each inside an interval is its level's share of the interval).
+TEST(ArmShooting, BangBangAndGridCommandsReadEachOther) {
+  const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  const ocp::ArmCommand c{{{0.0625, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}};
+  const sto::ArmGridCommand g = sto::grid_of(p, c, 40);
+  EXPECT_DOUBLE_EQ(g.levels[0], -8.0);  // shoulder, interval 0: lower
+  EXPECT_DOUBLE_EQ(g.levels[1], 8.0);   // elbow: upper
+  const ocp::ArmCommand back = sto::bang_bang_of(p, g);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.first[i], c.first[i]);
+    ASSERT_EQ(back.switch_times[i].size(), c.switch_times[i].size());
+    for (std::size_t k = 0; k < c.switch_times[i].size(); ++k)
+      EXPECT_NEAR(back.switch_times[i][k], c.switch_times[i][k], 1e-12);
+  }
+  // The grid command simulates as the bang-bang one where the switches sit on the grid.
+  const chain::ArmModel arm = p.model();
+  const ocp::ArmCommand on_grid{{{0.0625, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}};
+  const auto a = ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, on_grid, p.final_time));
+  const auto b =
+      ocp::evaluate_arm(p, arm, sto::arm_grid_schedule(p, arm, sto::grid_of(p, on_grid, 40)));
+  EXPECT_NEAR(a.objective, b.objective, 1e-9 * std::abs(a.objective));
 }
 
 /// The best feasible command of one switch per joint on a grid (every combination of first
@@ -148,6 +221,7 @@ TEST(ArmSwitching, NeverBelowABruteForceGridOnRandomArms) {
     const double grid = grid_best(p);
     sto::ArmStoOptions o;
     o.switches = {1, 1};
+    o.shooting_intervals = 0;  // its own test below; ~20 s per arm
     const ocp::ArmSolution s = sto::solve_arm_switching_time(p, o);
     if (!std::isfinite(grid)) {  // no grid command keeps the limits: an answer may not either
       EXPECT_TRUE(s.status == ocp::Status::converged || s.status == ocp::Status::infeasible);

@@ -55,8 +55,12 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
   j["evaluations"] = s.evaluations;
   j["kkt_residual"] =
       std::isfinite(s.kkt_residual) ? nlohmann::json(s.kkt_residual) : nlohmann::json(nullptr);
+  j["shooting_objective"] = std::isfinite(s.shooting_objective)
+                                ? nlohmann::json(s.shooting_objective)
+                                : nlohmann::json(nullptr);
   j["units"] = {{"objective", unit_of(p.objective)},
                 {"kkt_residual", std::string(unit_of(p.objective)) + "/s"},
+                {"shooting_objective", unit_of(p.objective)},
                 {"final_time", "s"},
                 {"switch_times", "s"},
                 {"max_abs_deflection", "rad"},
@@ -143,6 +147,11 @@ std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution
   if (s.evaluations > 0) {
     std::snprintf(buf, sizeof buf, "%d simulations in %.3g s", s.evaluations, s.solve_time_s);
     row("work", buf);
+  }
+  if (std::isfinite(s.shooting_objective)) {
+    std::snprintf(buf, sizeof buf, "%.6g %s (direct shooting, a lower bound)", s.shooting_objective,
+                  unit_of(p.objective));
+    row("cross-check", buf);
   }
   if (std::isfinite(s.kkt_residual)) {
     std::snprintf(buf, sizeof buf, "%.3g %s/s", s.kkt_residual, unit_of(p.objective));

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numeric>
 
+#include "arm_peaks.hpp"
 #include "sensitivity_dynamics.hpp"
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
 
@@ -86,13 +87,9 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
                                               const ocp::ArmCommand& command,
                                               const sim::SimOptions& options, bool with_gradients) {
   ArmSwitchingEvaluation out;
+  out.message = detail::sensitivity_refusal(arm);
+  if (!out.message.empty()) return out;
   const int dof = arm.dof();
-  for (int i = 0; i < dof; ++i)
-    if (arm.joint(i).params().spring.friction.coulomb != 0.0) {
-      out.message =
-          "switch-time gradients do not cover Coulomb friction (its jumps need saltation)";
-      return out;
-    }
   const double t_f = problem.final_time;
   const std::vector<Switch> order = switches_in_time_order(command, t_f);
   const int total = static_cast<int>(order.size());
@@ -107,52 +104,17 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
         command.first.at(static_cast<std::size_t>(i)) == sim::Level::upper;
     set_level(problem, arm, i, upper[static_cast<std::size_t>(i)], u);
   }
-  // The limited joints, their φ_max at the preset stiffness, and a φ̇ watch each.
-  std::vector<int> limited;
-  std::vector<double> phi_max;
-  sim::SimOptions o = options;
-  o.samples = 2;
-  o.error_controlled_states = n;  // the state steers the steps; the sensitivities follow them
-  o.quadrature = {};
-  o.watch = nullptr;
-  o.more_watches.clear();
-  for (int i = 0; i < dof; ++i) {
-    const model::JointModel& j = arm.joint(i);
-    const double limit = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
-    if (!std::isfinite(limit)) continue;
-    limited.push_back(i);
-    phi_max.push_back(limit);
-    sim::WatchFunction rate = [&arm, i](const Vector& z, const Vector& uu) {
-      const model::JointModel& jj = arm.joint(i);
-      return jj.deflection_rate(z.segment(arm.state_offset(i), jj.state_dim()),
-                                uu.segment(arm.input_offset(i), jj.input_dim()));
-    };
-    if (!o.watch)
-      o.watch = rate;
-    else
-      o.more_watches.push_back(rate);
-  }
-  const auto limited_count = limited.size();
+  const detail::ArmLimits limits = detail::arm_limits(arm, u);
+  const sim::SimOptions o = detail::sensitivity_options(arm, limits, options);
+  const std::size_t limited_count = limits.size();
   auto phi_of = [&](const Vector& z, std::size_t l) {
-    const int i = limited[l];
-    return z[arm.state_offset(i) + arm.joint(i).theta_index()] - z[arm.q_index(i)];
+    return detail::deflection_of(arm, z, limits.joints[l]);
   };
   // ∂φ_l/∂τ_j from the sensitivities carried in z (zero for switches still to come).
   auto phi_gradient = [&](const Vector& z, std::size_t l) {
-    const int i = limited[l];
-    const int it = arm.state_offset(i) + arm.joint(i).theta_index(), iq = arm.q_index(i);
-    Vector g = Vector::Zero(total);
-    for (int j = 0; j < count; ++j) g[j] = z[n * (j + 1) + it] - z[n * (j + 1) + iq];
-    return g;
+    return detail::deflection_gradient(arm, z, limits.joints[l], count, total);
   };
-  // Of extrema equal to rounding (a free oscillation repeats its amplitude) the earliest stays.
-  auto consider = [&](ArmPeak& peak, double t, double phi, const Vector& grad, bool start) {
-    if (start || std::abs(phi) > peak.abs_phi * (1.0 + 1e-12)) {
-      peak.t = t;
-      peak.abs_phi = std::abs(phi);
-      peak.gradient = (phi >= 0.0 ? 1.0 : -1.0) * grad;
-    }
-  };
+  const auto& consider = detail::consider_peak;
 
   Vector z = Vector::Zero(n * (count + 1));
   z.head(n) = arm.initial_state();
@@ -167,8 +129,8 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
     const double end = s < total ? order[static_cast<std::size_t>(s)].t : t_f;
     std::vector<ArmPeak> peaks = at_start;
     for (std::size_t l = 0; l < limited_count; ++l) {
-      peaks[l].joint = limited[l];
-      peaks[l].phi_max = phi_max[l];
+      peaks[l].joint = limits.joints[l];
+      peaks[l].phi_max = limits.phi_max[l];
     }
     if (end > t) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, end - t}, {u});
@@ -192,14 +154,14 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
     for (std::size_t l = 0; l < limited_count; ++l) {
       Vector g = phi_gradient(z, l);
       if (s < total && with_gradients) {
-        const int i = limited[l];
+        const int i = limits.joints[l];
         g[order[static_cast<std::size_t>(s)].flat] =
             f_before[arm.state_offset(i) + arm.joint(i).theta_index()] - f_before[arm.q_index(i)];
       }
       ArmPeak end_peak;
       consider(end_peak, t, phi_of(z, l), g, true);
       consider(peaks[l], t, phi_of(z, l), g, false);
-      end_peak.joint = limited[l];
+      end_peak.joint = limits.joints[l];
       at_start[l] = end_peak;
     }
     for (ArmPeak& p : peaks) out.peaks.push_back(std::move(p));

@@ -210,7 +210,7 @@ void search_from(Solve& s, const ocp::ArmCommand& start, bool coarse) {
   opt.set_upper_bounds(std::vector<double>(n, s.problem->final_time));
   opt.set_xtol_abs(coarse ? 1e3 * s.options->x_tolerance : s.options->x_tolerance);
   opt.set_ftol_rel(coarse ? kCoarseTolerance : s.options->f_tolerance);
-  opt.set_maxeval(s.options->max_evaluations);
+  opt.set_maxeval(coarse ? s.options->max_evaluations : 3 * s.options->max_evaluations);
   if (!s.search.deadline.never()) opt.set_maxtime(std::max(s.search.deadline.remaining_s(), 1e-6));
   opt.set_max_objective(objective, &search);
   // The peaks' count is fixed by the command's shape: evaluate once to learn it.
@@ -288,12 +288,19 @@ void global_phase(Solve& s, const std::vector<int>& counts,
   }
 }
 
-/// `c` with one more switch for joint i: halfway between its last switch (or 0) and t_f.
-ocp::ArmCommand with_one_more_switch(const ocp::ArmCommand& c, int i, double t_f) {
+/// `c` with one more switch for joint i, late: halfway between its last switch (or 0) and t_f
+/// (the command ends on the other level), or early: the joint starts on its other level and
+/// switches back halfway to its first switch (or to t_f), the same command after a short pulse.
+ocp::ArmCommand with_one_more_switch(const ocp::ArmCommand& c, int i, double t_f, bool early) {
   ocp::ArmCommand out = c;
-  std::vector<double>& tau = out.switch_times[static_cast<std::size_t>(i)];
-  const double from = tau.empty() ? 0.0 : tau.back();
-  tau.push_back(0.5 * (from + t_f));
+  const auto k = static_cast<std::size_t>(i);
+  std::vector<double>& tau = out.switch_times[k];
+  if (early) {
+    tau.insert(tau.begin(), 0.5 * (tau.empty() ? t_f : tau.front()));
+    out.first[k] = out.first[k] == sim::Level::upper ? sim::Level::lower : sim::Level::upper;
+  } else {
+    tau.push_back(0.5 * ((tau.empty() ? 0.0 : tau.back()) + t_f));
+  }
   return out;
 }
 
@@ -383,9 +390,13 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
   s.scan.abs_tol = std::max(s.search.abs_tol, 1e-3 * options.scan_rel_tol);
   std::mt19937 rng(options.seed);
 
+  for (const ocp::ArmCommand& c : options.starts) {
+    s.stage = "arm switching-time search from a given start";
+    search_from(s, c, true);
+  }
   if (!options.switches.empty()) {
     s.stage = "arm switching-time global phase";
-    global_phase(s, options.switches, {}, rng);
+    if (options.scan_per_levels > 0) global_phase(s, options.switches, {}, rng);
   } else {
     // One switch per joint, then one more for a joint at a time while the best grows.
     std::vector<int> counts(static_cast<std::size_t>(dof), 1);
@@ -401,18 +412,40 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
         s.stage = "arm switching-time global phase, " +
                   std::to_string(more[static_cast<std::size_t>(i)]) + " switches of joint '" +
                   problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint + "'";
-        // The best so far padded to this shape, with the new switch halfway to t_f.
-        ocp::ArmCommand padded = before.command;
-        for (int k = 0; k < dof; ++k)
-          while (static_cast<int>(padded.switch_times[static_cast<std::size_t>(k)].size()) <
-                 more[static_cast<std::size_t>(k)])
-            padded = with_one_more_switch(padded, k, problem.final_time);
-        global_phase(s, more, {padded}, rng);
+        // The best so far padded to this shape, the new switch late and early.
+        std::vector<ocp::ArmCommand> padded;
+        for (bool early : {false, true}) {
+          ocp::ArmCommand c = before.command;
+          for (int k = 0; k < dof; ++k)
+            while (static_cast<int>(c.switch_times[static_cast<std::size_t>(k)].size()) <
+                   more[static_cast<std::size_t>(k)])
+              c = with_one_more_switch(c, k, problem.final_time, early && k == i);
+          padded.push_back(c);
+        }
+        global_phase(s, more, padded, rng);
         if (s.best.feasible() && s.best.value > before.value + 1e-9 * std::abs(before.value)) {
           counts = more;
           grew = true;
         }
       }
+    }
+  }
+
+  // Direct shooting, independent of any switching structure; its bang-bang reading is one more
+  // start.
+  double shooting = std::numeric_limits<double>::quiet_NaN();
+  if (options.shooting_intervals > 0 && !s.timed_out && !s.search.deadline.passed()) {
+    ArmShootingOptions so;
+    so.intervals = options.shooting_intervals;
+    so.run.deadline = s.search.deadline;
+    so.run.progress = options.run.progress;
+    const ArmShootingResult r = solve_arm_shooting(problem, so);
+    s.evaluations += r.evaluations;
+    if (r.status == ocp::Status::time_limit) s.timed_out = true;
+    if (!r.command.levels.empty() && r.excess <= kFeasible) shooting = r.objective;
+    if (!r.command.levels.empty() && !s.timed_out) {
+      s.stage = "arm switching-time search from the shooting answer";
+      search_from(s, bang_bang_of(problem, r.command), true);
     }
   }
 
@@ -457,6 +490,12 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
       }
     }
   }
+  sol.shooting_objective = shooting;
+  if (sol.status == ocp::Status::converged && std::isfinite(shooting) &&
+      sol.objective < shooting - 1e-6 * std::abs(shooting))
+    sol.message = "below the shooting answer (" + ocp::short_number(shooting) +
+                  "): the best command is not bang-bang with these switches, or the search "
+                  "missed it";
   sol.method = "switching_time";
   sol.evaluations = s.evaluations;
   sol.solve_time_s =

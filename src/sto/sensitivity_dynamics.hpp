@@ -4,6 +4,7 @@
 // arm_sensitivity.cpp).
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "vsaopt/model/dynamics.hpp"
@@ -15,11 +16,18 @@ namespace vsaopt::sto {
 /// omits ∂²f/∂x² S — enough for CVODES' Newton iteration, which only needs an approximation.
 /// `Model` is the concrete model (a final class: its calls are direct); one with
 /// f_and_state_derivatives (model::JointModel) gives (∂f/∂x) S without forming ∂f/∂x.
+/// `sources` add input columns: Ṡ_j = (∂f/∂x) S_j + ∂f/∂u_i for each pair (j, i), the
+/// sensitivity to a constant input level u_i held over the simulated span (arm_shooting.cpp).
 template <typename Model>
 class SensitivityDynamics final : public model::Dynamics {
  public:
-  SensitivityDynamics(const Model& base, int count)
-      : base_(base), n_(base.state_dim()), count_(count), fx_(n_, n_), fu_(n_, base.input_dim()) {
+  SensitivityDynamics(const Model& base, int count, std::vector<std::pair<int, int>> sources = {})
+      : base_(base),
+        n_(base.state_dim()),
+        count_(count),
+        sources_(std::move(sources)),
+        fx_(n_, n_),
+        fu_(n_, base.input_dim()) {
     std::vector<std::string> names = base.layout().names();
     for (int j = 0; j < count; ++j)
       for (const std::string& s : base.layout().names()) {
@@ -43,11 +51,14 @@ class SensitivityDynamics final : public model::Dynamics {
     const Eigen::Map<const model::Matrix> s(z.data() + n_, n_, count_);
     Eigen::Map<model::Matrix> s_dot(zdot.data() + n_, n_, count_);
     if constexpr (requires { &Model::f_and_state_derivatives; }) {
-      base_.f_and_state_derivatives(z.head(n_), u, mode, s, zdot.head(n_), s_dot);
-    } else {
-      base_.f_and_jacobians(z.head(n_), u, mode, zdot.head(n_), fx_, fu_);
-      s_dot.noalias() = fx_ * s;
+      if (sources_.empty()) {
+        base_.f_and_state_derivatives(z.head(n_), u, mode, s, zdot.head(n_), s_dot);
+        return;
+      }
     }
+    base_.f_and_jacobians(z.head(n_), u, mode, zdot.head(n_), fx_, fu_);
+    s_dot.noalias() = fx_ * s;
+    for (const auto& [column, input] : sources_) s_dot.col(column) += fu_.col(input);
   }
   void jacobians(const model::ConstVectorRef& z, const model::ConstVectorRef& u,
                  const model::Mode& mode, model::MatrixRef fx, model::MatrixRef fu) const override {
@@ -73,6 +84,7 @@ class SensitivityDynamics final : public model::Dynamics {
  private:
   const Model& base_;
   int n_, count_;
+  std::vector<std::pair<int, int>> sources_;
   model::StateLayout layout_;
   mutable model::Matrix fx_, fu_;  // scratch, sized once
 };

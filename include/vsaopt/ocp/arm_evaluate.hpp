@@ -46,6 +46,9 @@ struct ArmSolution {
   /// ‖∇J − Σ μ_i ∇c_i‖∞ at the answer, over the constraints active there [units of J per s];
   /// NaN where no search ran.
   double kkt_residual = std::numeric_limits<double>::quiet_NaN();
+  /// The value direct shooting reached (sto/arm_shooting.hpp), an independent lower bound on
+  /// the optimum where it kept the limits; NaN where it did not run.
+  double shooting_objective = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Simulates `control` from the arm's start (the problem's simulation options) and summarizes

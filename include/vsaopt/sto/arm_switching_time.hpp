@@ -10,6 +10,7 @@
 
 #include "vsaopt/ocp/arm_evaluate.hpp"
 #include "vsaopt/ocp/run_control.hpp"
+#include "vsaopt/sto/arm_shooting.hpp"
 
 namespace vsaopt::sto {
 
@@ -20,6 +21,14 @@ struct ArmStoOptions {
   /// every smaller one.
   std::vector<int> switches;
   int max_switches_per_joint = 3;
+  /// Commands searched (coarse, then with the others) before the scan's: e.g. one read off
+  /// the shooting answer (arm_shooting.hpp). Their shapes need not match `switches`.
+  std::vector<ocp::ArmCommand> starts;
+  /// After the global phase: direct shooting on this many intervals (0: none) from the middle
+  /// of the bounds, an independent answer (ArmSolution::shooting_objective) whose bang-bang
+  /// reading is searched as one more start. On examples/two_link_throw.yaml that start led to
+  /// 22.7 m/s where the scan's phases ended at 17.4–18.7 (docs/theory.md §13).
+  int shooting_intervals = 40;
   /// Per switch count: this many commands (a shifted Halton set) per combination of first
   /// levels, evaluated
   /// (values only, at scan_rel_tol) and ranked; the `polished` best are searched by SLSQP at
@@ -34,7 +43,7 @@ struct ArmStoOptions {
   double x_tolerance = 1e-10;          ///< absolute, on switch times [s] (coarse: 1e3 x)
   double f_tolerance = 1e-10;          ///< relative, on the objective
   double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
-  int max_evaluations = 200;           ///< per SLSQP search
+  int max_evaluations = 200;  ///< per coarse SLSQP search; the final polish gets 3x
   ocp::RunControl run;
 };
 
