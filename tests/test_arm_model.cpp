@@ -11,7 +11,9 @@
 
 #include "support/derivative_check.hpp"
 #include "support/joint_variants.hpp"
+#include "support/random_arms.hpp"
 #include "vsaopt/chain/arm_model.hpp"
+#include "vsaopt/ocp/arm_evaluate.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt {
@@ -316,6 +318,48 @@ TEST(ArmModel, StoredEnergyChangesAtTheRateOfThePowerPutIn) {
       const double power = arm.net_power(x, u, u_rate, mode);
       EXPECT_NEAR(rate, power, 1e-6 * std::max(1.0, std::abs(power))) << "trial " << trial;
     }
+  }
+}
+
+// Along simulated bang-bang commands of seeded random arms (every motor kind, linear and QA
+// springs, gravity or none, two and three links): the stored energy's change equals the net
+// power put in, integrated by CVODE's quadrature beside the state. rtol 1e-11 on both; the
+// balance is a difference of terms of the size of the work done, so 1e-7 of the largest leaves
+// three digits of margin, while a missing term (the chain's gravity work, a motor's reaction)
+// would be off by percent.
+TEST(ArmModel, EnergyBalanceHoldsAlongRandomCommands) {
+  std::mt19937 rng(2112);
+  for (int trial = 0; trial < 6; ++trial) {
+    const ocp::ArmProblem p = testing::random_arm(rng, false);
+    const chain::ArmModel arm = p.model();
+    ocp::ArmCommand c;
+    for (int i = 0; i < arm.dof(); ++i) {
+      std::vector<double> tau;
+      for (double t = 0.0;;) {
+        t += std::uniform_real_distribution<>(0.05, 0.25)(rng) * p.final_time;
+        if (t >= p.final_time) break;
+        tau.push_back(t);
+      }
+      c.switch_times.push_back(tau);
+      c.first.push_back(rng() % 2 ? sim::Level::upper : sim::Level::lower);
+    }
+    const sim::ControlSchedule control = ocp::arm_bang_bang(p, arm, c, p.final_time);
+    sim::SimOptions o;
+    o.samples = 2;
+    o.quadrature.size = 1;
+    o.quadrature.integrand = [&arm](const Vector& x, const Vector& u, const Vector& u_rate,
+                                    const model::Mode& mode, model::VectorRef out) {
+      out[0] = arm.net_power(x, u, u_rate, mode);
+    };
+    const sim::SimResult r = sim::simulate(arm, arm.initial_state(), control, o);
+    ASSERT_TRUE(r.ok) << "trial " << trial << ": " << r.message;
+    Vector s(arm.dof());
+    for (int i = 0; i < arm.dof(); ++i) s[i] = arm.joint(i).params().spring.preset();
+    const double stored = arm.energy(r.x_final, s) - arm.energy(arm.initial_state(), s);
+    const double work = r.quadrature_final[0];
+    EXPECT_NEAR(stored, work, 1e-7 * std::max({1e-3, std::abs(stored), std::abs(work)}))
+        << "trial " << trial << ": " << arm.dof() << " links";
+    EXPECT_GT(std::abs(work), 1e-3) << "the command does work";
   }
 }
 
