@@ -10,6 +10,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <sstream>
 
 #include "support/cli_run.hpp"
 #include "support/joint_variants.hpp"
@@ -125,9 +126,36 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
   std::ifstream csv(out / "trajectory.csv");
   std::string header;
   std::getline(csv, header);
-  for (const char* column :
-       {"t,u_shoulder,u_elbow,", ",shoulder.q_dot,", ",phi_elbow,tau_j_elbow", ",tip_vy,tip_vz"})
+  for (const char* column : {"t,u_shoulder,u_elbow,", ",shoulder.q_dot,", ",phi_elbow,tau_j_elbow",
+                             ",tip_vy,tip_vz", ",origin_x_elbow,origin_y_elbow,origin_z_elbow"})
     EXPECT_NE(header.find(column), std::string::npos) << header;
+  // The elbow's origin is the upper arm's end: 0.25 m from the shoulder at every row.
+  std::string row;
+  std::getline(csv, row);
+  {
+    std::vector<double> v;
+    std::stringstream in(row);
+    for (std::string f; std::getline(in, f, ',');) v.push_back(std::stod(f));
+    std::vector<std::string> names;
+    std::stringstream h(header);
+    for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+    auto at = [&](const std::string& n) {
+      return v[static_cast<std::size_t>(std::find(names.begin(), names.end(), n) - names.begin())];
+    };
+    EXPECT_NEAR(std::hypot(at("origin_x_elbow") - at("origin_x_shoulder"),
+                           at("origin_y_elbow") - at("origin_y_shoulder")),
+                0.25, 1e-12);
+  }
+  // `vsaopt plot` draws the arm's view: commands, velocities, deflections and the stick figure.
+  const testing::CliRun plot = testing::run("plot " + out.string());
+  ASSERT_EQ(plot.status, 0) << plot.err;
+  for (const char* image : {"trajectory.png", "trajectory.svg"})
+    EXPECT_GT(fs::file_size(out / image), 10000u) << image;
+  std::ifstream svg(out / "trajectory.svg");
+  const std::string drawing((std::istreambuf_iterator<char>(svg)),
+                            std::istreambuf_iterator<char>());
+  for (const char* label : {"motor command", "deflection", "arm at 10 instants", "tip velocity"})
+    EXPECT_NE(drawing.find(label), std::string::npos) << label;
   // Wrong forms of the per-joint flags: one line, exit 2, nothing written.
   for (const std::string flags : {"--switch-times 'wrist=0.1'", "--switch-times 'elbow=0.7'",
                                   "--first-level 'elbow=middle'", "--stiffness 9deg"}) {

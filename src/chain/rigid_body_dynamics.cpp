@@ -227,6 +227,18 @@ Eigen::Isometry3d tip_pose(const RigidChain& chain, const Vector& q) {
   return pose * chain.tip_offset;
 }
 
+Eigen::Matrix<double, 3, Eigen::Dynamic> joint_origins(const RigidChain& chain, const Vector& q) {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> out(3, chain.dof());
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  for (int i = 0; i < chain.dof(); ++i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    pose = pose * b.joint_origin;
+    out.col(i) = pose.translation();  // the joint's own rotation leaves its origin in place
+    pose = pose * Eigen::AngleAxisd(q[i], b.axis);
+  }
+  return out;
+}
+
 PointMotion tip_point_motion(const RigidChain& chain, const Vector& q, const Vector& q_dot,
                              const Eigen::Vector3d& point) {
   const int n = chain.dof();

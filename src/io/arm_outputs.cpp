@@ -85,6 +85,8 @@ std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& 
   for (const std::string& name : arm.layout().names()) out << ',' << name;
   for (const chain::Body& b : p.arm.chain.bodies) out << ",phi_" << b.joint << ",tau_j_" << b.joint;
   if (tip) out << ",tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz";
+  for (const chain::Body& b : p.arm.chain.bodies)
+    out << ",origin_x_" << b.joint << ",origin_y_" << b.joint << ",origin_z_" << b.joint;
   out << '\n';
   char buf[32];
   auto put = [&](double v) {
@@ -110,6 +112,9 @@ std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& 
       for (int k = 0; k < 3; ++k) put(pm.position[k]);
       for (int k = 0; k < 3; ++k) put(pm.velocity[k]);
     }
+    const auto origins = chain::joint_origins(p.arm.chain, arm.link_angles(x));
+    for (Eigen::Index i = 0; i < origins.cols(); ++i)
+      for (int k = 0; k < 3; ++k) put(origins(k, i));
     out << '\n';
   }
   return out.str();

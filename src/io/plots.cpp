@@ -23,7 +23,7 @@ constexpr double kDeg = 180.0 / std::numbers::pi;
 
 Series line(std::string x, std::string y, std::string label, double y_scale = 1.0,
             double x_scale = 1.0) {
-  return {std::move(x), std::move(y), std::move(label), x_scale, y_scale, false};
+  return {std::move(x), std::move(y), std::move(label), x_scale, y_scale, false, "", ""};
 }
 
 /// Splits one CSV line, honouring double quotes (sweep messages contain commas).
@@ -78,14 +78,21 @@ std::string program(const PlotSpec& spec, const std::vector<std::string>& column
     << "\nset offsets 0, 0, graph 0.05, graph 0.05\n"
     << "set multiplot layout " << spec.panels.size() << ",1 title " << quote(spec.title) << "\n";
   for (const Panel& p : spec.panels) {
-    g << "set xlabel " << quote(p.x_label) << "\nset ylabel " << quote(p.y_label) << "\nplot ";
+    g << "set xlabel " << quote(p.x_label) << "\nset ylabel " << quote(p.y_label) << "\n";
+    if (p.equal_axes) g << "set size ratio -1\n";
+    g << "plot ";
     for (std::size_t k = 0; k < p.series.size(); ++k) {
       const Series& s = p.series[k];
       g << (k ? ", \\\n     " : "") << quote(data) << " skip 1 using ($" << index(s.x) << "*"
-        << fmt(s.x_scale) << "):($" << index(s.y) << "*" << fmt(s.y_scale) << ") with "
-        << (s.points ? "linespoints pt 7 ps 0.6" : "lines") << " lw 1.6 title " << quote(s.label);
+        << fmt(s.x_scale) << "):($" << index(s.y) << "*" << fmt(s.y_scale) << ")";
+      if (!s.dx.empty() && !s.dy.empty())
+        g << ":($" << index(s.dx) << "):($" << index(s.dy) << ") with vectors head filled";
+      else
+        g << " with " << (s.points ? "linespoints pt 7 ps 0.6" : "lines");
+      g << " lw 1.6 title " << quote(s.label);
     }
     g << "\n";
+    if (p.equal_axes) g << "set size noratio\n";
   }
   g << "unset multiplot\nunset output\n";
   return g.str();
@@ -307,11 +314,116 @@ std::string with_marks(const std::string& csv, const TaskMarks& m) {
   return out.str();
 }
 
+/// An arm's trajectory view (output_plot): the joints are the columns origin_x_NAME, in order.
+PlotJob arm_trajectory_plot(const std::string& csv, const std::vector<std::string>& cols) {
+  std::vector<std::string> names;
+  for (const std::string& c : cols)
+    if (c.rfind("origin_x_", 0) == 0) names.push_back(c.substr(9));
+  auto col = [&](const std::string& c) {
+    const auto it = std::find(cols.begin(), cols.end(), c);
+    return it == cols.end() ? -1 : static_cast<int>(it - cols.begin());
+  };
+  const std::string t = "t [s]";
+  PlotSpec s{"vsaopt arm trajectory", {}, false};
+  Panel commands{t, "motor command θ̇_d [rad/s]", {}}, speeds{t, "link velocity q̇ [rad/s]", {}},
+      deflections{t, "deflection φ [rad]", {}};
+  for (const std::string& n : names) {
+    if (col("u_" + n) >= 0) commands.series.push_back(line("t", "u_" + n, n));
+    if (col(n + ".q_dot") >= 0) speeds.series.push_back(line("t", n + ".q_dot", n));
+    if (col("phi_" + n) >= 0) deflections.series.push_back(line("t", "phi_" + n, n));
+  }
+  for (Panel* p : {&commands, &speeds, &deflections})
+    if (!p->series.empty()) s.panels.push_back(*p);
+
+  // The stick figure at ten instants: rows of its own after the trajectory's, a `gap` (invalid
+  // for gnuplot, so the line breaks) between instants; the tip's velocity as arrows scaled so
+  // that the fastest is a quarter of the arm's reach.
+  std::vector<std::vector<double>> rows;
+  {
+    std::istringstream in(csv);
+    std::string text;
+    std::getline(in, text);
+    while (std::getline(in, text)) {
+      std::vector<double> r;
+      for (const std::string& f : split_csv_line(text))
+        r.push_back(std::strtod(f.c_str(), nullptr));
+      if (r.size() >= cols.size()) rows.push_back(std::move(r));
+    }
+  }
+  const int tx = col("tip_x"), ty = col("tip_y"), tvx = col("tip_vx"), tvy = col("tip_vy");
+  auto point_of = [&](const std::vector<double>& r, std::size_t j) {
+    return std::pair{r[static_cast<std::size_t>(col("origin_x_" + names[j]))],
+                     r[static_cast<std::size_t>(col("origin_y_" + names[j]))]};
+  };
+  std::vector<std::size_t> instants;
+  constexpr int kInstants = 10;
+  for (int k = 0; k < kInstants && !rows.empty(); ++k)
+    instants.push_back((rows.size() - 1) * static_cast<std::size_t>(k) / (kInstants - 1));
+  double reach = 0.0, fastest = 0.0;
+  for (std::size_t r : instants) {
+    const auto [x0, y0] = point_of(rows[r], 0);
+    if (tx >= 0) {
+      const auto [x, y] =
+          std::pair{rows[r][static_cast<std::size_t>(tx)], rows[r][static_cast<std::size_t>(ty)]};
+      reach = std::max(reach, std::hypot(x - x0, y - y0));
+      fastest = std::max(fastest, std::hypot(rows[r][static_cast<std::size_t>(tvx)],
+                                             rows[r][static_cast<std::size_t>(tvy)]));
+    }
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const auto [x, y] = point_of(rows[r], j);
+      reach = std::max(reach, std::hypot(x - x0, y - y0));
+    }
+  }
+  const double scale = fastest > 0.0 ? 0.25 * reach / fastest : 0.0;
+  std::ostringstream out;
+  {
+    std::istringstream in(csv);
+    std::string text;
+    std::getline(in, text);
+    out << text << ",stick_x,stick_y,tip_arrow_x,tip_arrow_y,tip_arrow_dx,tip_arrow_dy\n";
+    while (std::getline(in, text))
+      if (!text.empty()) out << text << ",nan,nan,nan,nan,nan,nan\n";
+  }
+  const std::string blank = [&] {
+    std::string b;
+    for (std::size_t c = 0; c < cols.size(); ++c) b += c ? ",nan" : "nan";
+    return b;
+  }();
+  for (std::size_t r : instants) {
+    for (std::size_t j = 0; j < names.size(); ++j) {
+      const auto [x, y] = point_of(rows[r], j);
+      out << blank << ',' << fmt(x) << ',' << fmt(y) << ",nan,nan,nan,nan\n";
+    }
+    if (tx >= 0) {
+      const double x = rows[r][static_cast<std::size_t>(tx)],
+                   y = rows[r][static_cast<std::size_t>(ty)];
+      out << blank << ',' << fmt(x) << ',' << fmt(y) << ',' << fmt(x) << ',' << fmt(y) << ','
+          << fmt(scale * rows[r][static_cast<std::size_t>(tvx)]) << ','
+          << fmt(scale * rows[r][static_cast<std::size_t>(tvy)]) << "\n";
+    }
+    out << blank << ",gap,gap,nan,nan,nan,nan\n";
+  }
+  Panel stick{"x [m]", "y [m]", {line("stick_x", "stick_y", "arm at 10 instants")}};
+  stick.equal_axes = true;
+  if (tx >= 0) {
+    Series arrows = line("tip_arrow_x", "tip_arrow_y", "tip velocity (scaled)");
+    arrows.dx = "tip_arrow_dx";
+    arrows.dy = "tip_arrow_dy";
+    stick.series.push_back(arrows);
+  }
+  s.panels.push_back(stick);
+  return {s, out.str()};
+}
+
 PlotJob output_plot(const std::string& kind, const std::string& csv, const std::string& summary) {
   const std::vector<std::string> cols = csv_columns(csv);
   auto has = [&](const std::string& c) {
     return std::find(cols.begin(), cols.end(), c) != cols.end();
   };
+  if (kind == "trajectory.csv" && !cols.empty() &&
+      std::any_of(cols.begin(), cols.end(),
+                  [](const std::string& c) { return c.rfind("origin_x_", 0) == 0; }))
+    return arm_trajectory_plot(csv, cols);
   if (kind == "trajectory.csv") {
     const std::string t = "t [s]";
     PlotSpec s{"vsaopt trajectory", {}, false};

@@ -63,6 +63,10 @@ double gravity_potential(const RigidChain& chain, const Vector& q);
 /// The pose of the tip link's frame in the base frame.
 Eigen::Isometry3d tip_pose(const RigidChain& chain, const Vector& q);
 
+/// The origin of every joint (column i: joint i's, on its axis) in the base frame [m]: the arm's
+/// stick figure.
+Eigen::Matrix<double, 3, Eigen::Dynamic> joint_origins(const RigidChain& chain, const Vector& q);
+
 /// Position [m] and velocity [m/s] in the base frame of a point fixed in the tip link's frame,
 /// and the Jacobian ∂v/∂q̇ (3 × n), with v = J(q) q̇, and ∂v/∂q at fixed q̇ (3 × n): rotating
 /// joint k turns everything beyond it about its axis a_k, so with r_i = p − o_i,

@@ -17,12 +17,15 @@ struct Series {
   std::string x, y, label;
   double x_scale = 1.0, y_scale = 1.0;
   bool points = false;  ///< points instead of lines (sweeps)
+  /// Arrows from (x, y) by (dx, dy) (columns, unscaled) instead of lines, where both are set.
+  std::string dx, dy;
 };
 
 /// One panel of a figure (panels are stacked vertically and share nothing but the width).
 struct Panel {
   std::string x_label, y_label;  ///< with units, e.g. "t [s]"
   std::vector<Series> series;
+  bool equal_axes = false;  ///< one metre is as long on both axes (a stick figure)
 };
 
 struct PlotSpec {
@@ -57,7 +60,10 @@ struct PlotJob {
 /// second; the swept values are read with their units). `kind` is the file's name. Throws
 /// std::invalid_argument for a file it does not know or cannot read. `summary` is the folder's
 /// summary.json text, if any: with it the trajectory view adds q with its joint range or
-/// hitting position and, for a throw, the ball's flight from its release (issue 15).
+/// hitting position and, for a throw, the ball's flight from its release (issue 15). An arm's
+/// trajectory (columns origin_x_NAME, …; issue 16) shows each joint's command, link velocity
+/// and deflection, and a stroboscopic stick figure in the base frame's x-y plane (ten instants,
+/// joint origins to the objective's point) with the tip's velocity as arrows.
 PlotJob output_plot(const std::string& kind, const std::string& csv,
                     const std::string& summary = "");
 
