@@ -131,10 +131,18 @@ int run_solve_arm(const std::string& text, const std::string& file, bool json,
   const ocp::ArmProblem problem = parse_arm(text, file);
   if (!out_dir.empty()) io::check_output_folder(out_dir);
   sto::ArmStoOptions options;
-  if (!max_time.empty()) options.run.deadline = sim::Deadline::after(parse_max_time(max_time));
-  std::cerr << "vsaopt solve: arm switching-time optimization, one switch per joint and more "
-               "while the best grows (up to "
-            << options.max_switches_per_joint << " per joint) ...\n";
+  options.switches = problem.solver.switches;
+  options.shooting_intervals = problem.solver.shooting_intervals;
+  const double budget = max_time.empty() ? problem.solver.max_time : parse_max_time(max_time);
+  options.run.deadline = sim::Deadline::after(budget);
+  std::cerr << "vsaopt solve: arm switching-time optimization ("
+            << (options.shooting_intervals > 0
+                    ? "direct shooting on " + std::to_string(options.shooting_intervals) +
+                          " intervals, then "
+                    : std::string())
+            << (options.switches.empty() ? "one switch per joint and more while the best grows"
+                                         : "the file's switch counts")
+            << "), budget " << budget << " s ...\n";
   ProgressLine line("vsaopt solve");
   options.run.progress = line.callback();
   const ocp::ArmSolution sol = sto::solve_arm_switching_time(problem, options);

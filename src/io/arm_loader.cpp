@@ -154,13 +154,50 @@ ocp::ArmObjective read_objective(MapReader& top, const chain::RigidChain& chain)
   return o;
 }
 
+/// solver: {method: switching_time, switches: N | {NAME: N, …} | auto, shooting_intervals,
+/// max_time}.
+ocp::ArmSolver read_arm_solver(MapReader s, const chain::RigidChain& chain) {
+  s.expect_keys({"method", "switches", "shooting_intervals", "max_time"});
+  ocp::ArmSolver out;
+  if (s.has("method")) (void)s.word("method", {"switching_time"});
+  if (s.has("switches")) {
+    const YAML::Node n = s.node()["switches"];
+    if (n.IsMap()) {
+      MapReader per = s.map("switches");
+      per.expect_keys(chain.joint_names());
+      for (const chain::Body& b : chain.bodies) {
+        if (!per.has(b.joint))
+          per.fail_missing(b.joint, "joint '" + b.joint + "''s number of switches");
+        out.switches.push_back(static_cast<int>(per.integer(b.joint, 0, 100)));
+      }
+      per.finish();
+    } else if (n.IsScalar() && n.Scalar() == "auto") {
+      (void)s.word("switches", {"auto"});
+    } else {
+      out.switches.assign(static_cast<std::size_t>(chain.dof()),
+                          static_cast<int>(s.integer("switches", 0, 100)));
+    }
+  }
+  if (s.has("shooting_intervals"))
+    out.shooting_intervals = static_cast<int>(s.integer("shooting_intervals", 0, 400));
+  if (s.has("max_time")) {
+    out.max_time = s.number("max_time", kTime);
+    if (out.max_time > ocp::SolverSettings::kLongestMaxTime)
+      s.fail(s.node()["max_time"], "max_time",
+             "expected a budget of at most 1e6 s (a finite wall-clock limit), got " +
+                 detail::describe(s.node()["max_time"]));
+  }
+  s.finish();
+  return out;
+}
+
 }  // namespace
 
 ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& source,
                                   const std::string& folder) {
   const YAML::Node root = detail::parse_yaml(text, source, "robot, control, horizon");
   MapReader top(source, root, "");
-  top.expect_keys({"name", "robot", "control", "horizon", "objective", "simulation"});
+  top.expect_keys({"name", "robot", "control", "horizon", "objective", "simulation", "solver"});
   ocp::ArmProblem p;
   p.source = source;
   if (top.has("name")) p.name = top.text("name");
@@ -212,6 +249,7 @@ ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& so
   p.objective = read_objective(top, p.arm.chain);
   if (top.has("simulation"))
     detail::read_simulation_options(top.map("simulation"), p.simulation, false);
+  if (top.has("solver")) p.solver = read_arm_solver(top.map("solver"), p.arm.chain);
   top.finish();
   return p;
 }

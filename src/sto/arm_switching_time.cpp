@@ -390,6 +390,24 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
   s.scan.abs_tol = std::max(s.search.abs_tol, 1e-3 * options.scan_rel_tol);
   std::mt19937 rng(options.seed);
 
+  // Direct shooting first (it found the best starts on the example, so it goes first where the
+  // budget is short), independent of any switching structure; its bang-bang reading is a start.
+  double shooting = std::numeric_limits<double>::quiet_NaN();
+  if (options.shooting_intervals > 0 && !s.timed_out && !s.search.deadline.passed()) {
+    ArmShootingOptions so;
+    so.intervals = options.shooting_intervals;
+    so.run.deadline = s.search.deadline;
+    so.run.progress = options.run.progress;
+    const ArmShootingResult r = solve_arm_shooting(problem, so);
+    s.evaluations += r.evaluations;
+    if (r.status == ocp::Status::time_limit) s.timed_out = true;
+    if (!r.command.levels.empty() && r.excess <= kFeasible) shooting = r.objective;
+    if (!r.command.levels.empty() && !s.timed_out) {
+      s.stage = "arm switching-time search from the shooting answer";
+      search_from(s, bang_bang_of(problem, r.command), true);
+    }
+  }
+
   for (const ocp::ArmCommand& c : options.starts) {
     s.stage = "arm switching-time search from a given start";
     search_from(s, c, true);
@@ -428,24 +446,6 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
           grew = true;
         }
       }
-    }
-  }
-
-  // Direct shooting, independent of any switching structure; its bang-bang reading is one more
-  // start.
-  double shooting = std::numeric_limits<double>::quiet_NaN();
-  if (options.shooting_intervals > 0 && !s.timed_out && !s.search.deadline.passed()) {
-    ArmShootingOptions so;
-    so.intervals = options.shooting_intervals;
-    so.run.deadline = s.search.deadline;
-    so.run.progress = options.run.progress;
-    const ArmShootingResult r = solve_arm_shooting(problem, so);
-    s.evaluations += r.evaluations;
-    if (r.status == ocp::Status::time_limit) s.timed_out = true;
-    if (!r.command.levels.empty() && r.excess <= kFeasible) shooting = r.objective;
-    if (!r.command.levels.empty() && !s.timed_out) {
-      s.stage = "arm switching-time search from the shooting answer";
-      search_from(s, bang_bang_of(problem, r.command), true);
     }
   }
 

@@ -25,6 +25,21 @@ struct ArmObjective {
   int joint = 0;                                    ///< for joint_velocity: its index
 };
 
+/// `solver:` of an arm file: how `vsaopt solve` searches (sto::ArmStoOptions).
+struct ArmSolver {
+  /// Switches per joint; empty: the global phase's counts (one per joint, more while it pays).
+  std::vector<int> switches;
+  int shooting_intervals = 40;  ///< direct shooting's grid (0: no shooting)
+  /// The wall-clock budget of one solve [s]: longer than a single joint's 60 s, since a
+  /// two-link throw's search takes ~1.5 min here (docs/performance.md).
+  double max_time = kDefaultMaxTime;
+#if defined(__SANITIZE_ADDRESS__)
+  static constexpr double kDefaultMaxTime = 20 * 300.0;
+#else
+  static constexpr double kDefaultMaxTime = 300.0;
+#endif
+};
+
 struct ArmProblem {
   std::string name;
   std::string source;
@@ -34,6 +49,7 @@ struct ArmProblem {
   std::optional<model::Range> final_time_range;
   ArmObjective objective;
   sim::SimOptions simulation;
+  ArmSolver solver;
 
   chain::ArmModel model() const { return chain::ArmModel(arm); }
 };
