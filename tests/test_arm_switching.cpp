@@ -163,28 +163,46 @@ TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
   EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
 }
 
-// The grid command of a bang-bang one and the bang-bang reading of that: the same switches
-// (each inside an interval is its level's share of the interval).
+// The grid command of a bang-bang one and the bang-bang reading of that: the same switches, on
+// the grid and inside intervals (h = 12.5 ms: 0.065 s is 20 % into interval 5, 0.0725 s 80 %,
+// 0.0025 s 20 % into the first), and the first level where a switch falls inside interval 0.
 TEST(ArmShooting, BangBangAndGridCommandsReadEachOther) {
   const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
-  const ocp::ArmCommand c{{{0.0625, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}};
-  const sto::ArmGridCommand g = sto::grid_of(p, c, 40);
-  EXPECT_DOUBLE_EQ(g.levels[0], -8.0);  // shoulder, interval 0: lower
-  EXPECT_DOUBLE_EQ(g.levels[1], 8.0);   // elbow: upper
-  const ocp::ArmCommand back = sto::bang_bang_of(p, g);
-  for (std::size_t i = 0; i < 2; ++i) {
-    EXPECT_EQ(back.first[i], c.first[i]);
-    ASSERT_EQ(back.switch_times[i].size(), c.switch_times[i].size());
-    for (std::size_t k = 0; k < c.switch_times[i].size(); ++k)
-      EXPECT_NEAR(back.switch_times[i][k], c.switch_times[i][k], 1e-12);
+  const std::vector<ocp::ArmCommand> commands = {
+      {{{0.0625, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}},
+      {{{0.065, 0.3}, {0.0725}}, {sim::Level::lower, sim::Level::upper}},
+      {{{0.0025, 0.2}, {0.0125, 0.4937}}, {sim::Level::lower, sim::Level::upper}}};
+  for (const ocp::ArmCommand& c : commands) {
+    const sto::ArmGridCommand g = sto::grid_of(p, c, 40);
+    const ocp::ArmCommand back = sto::bang_bang_of(p, g);
+    for (std::size_t i = 0; i < 2; ++i) {
+      EXPECT_EQ(back.first[i], c.first[i]) << "joint " << i << " of " << c.switch_times[0][0];
+      ASSERT_EQ(back.switch_times[i].size(), c.switch_times[i].size()) << c.switch_times[0][0];
+      for (std::size_t k = 0; k < c.switch_times[i].size(); ++k)
+        EXPECT_NEAR(back.switch_times[i][k], c.switch_times[i][k], 1e-12);
+    }
   }
   // The grid command simulates as the bang-bang one where the switches sit on the grid.
   const chain::ArmModel arm = p.model();
-  const ocp::ArmCommand on_grid{{{0.0625, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}};
+  const ocp::ArmCommand& on_grid = commands[0];
   const auto a = ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, on_grid, p.final_time));
   const auto b =
       ocp::evaluate_arm(p, arm, sto::arm_grid_schedule(p, arm, sto::grid_of(p, on_grid, 40)));
   EXPECT_NEAR(a.objective, b.objective, 1e-9 * std::abs(a.objective));
+}
+
+// An arm the gradients cannot take (Coulomb friction) is refused with status failed and the
+// reason, by either count rule (automatic counts once crashed on an empty best command).
+TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
+  ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  p.arm.joints[0].spring.friction.coulomb = 0.01;
+  for (const std::vector<int>& counts : {std::vector<int>{}, std::vector<int>{1, 1}}) {
+    sto::ArmStoOptions o;
+    o.switches = counts;
+    const ocp::ArmSolution s = sto::solve_arm_switching_time(p, o);
+    EXPECT_EQ(s.status, ocp::Status::failed);
+    EXPECT_NE(s.message.find("Coulomb"), std::string::npos) << s.message;
+  }
 }
 
 /// The best feasible command of one switch per joint on a grid (every combination of first

@@ -126,9 +126,22 @@ int run_simulate_arm(const std::string& text, const std::string& file,
   return emit(problem, arm, sol, json, out_dir);
 }
 
-int run_solve_arm(const std::string& text, const std::string& file, bool json,
+int run_solve_arm(const std::string& text, const std::string& file,
+                  const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time) {
+  // Bad input first (the file, a misspelt method: exit 2), then what arms cannot do yet (3).
   const ocp::ArmProblem problem = parse_arm(text, file);
+  for (const auto& [key, value] : settings) {
+    if (key == "solver.method" && !ocp::solver_method_from_string(value))
+      throw io::InputError(
+          "--method", 0, "",
+          "expected auto, pmp, switching_time, nelder_mead or collocation, got '" + value + "'");
+    if (key != "solver.method" || value != "switching_time")
+      throw io::UnsupportedProblem(io::source_name(file) +
+                                   ": a multi-joint arm is solved by switching_time only so far, "
+                                   "without --set (got " +
+                                   key + "=" + value + ")");
+  }
   if (!out_dir.empty()) io::check_output_folder(out_dir);
   sto::ArmStoOptions options;
   options.switches = problem.solver.switches;

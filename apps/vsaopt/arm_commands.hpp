@@ -2,6 +2,8 @@
 // `vsaopt check` and `vsaopt simulate` of a multi-joint arm (issue 16).
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace vsaopt::cli {
 
@@ -18,9 +20,12 @@ int run_simulate_arm(const std::string& text, const std::string& file,
 
 /// Solves the arm by switching-time optimization (sto::solve_arm_switching_time) with a progress
 /// line on stderr; prints the report (or the JSON with `json`), writes summary.json and
-/// trajectory.csv into `out_dir` if given. `max_time` (seconds, or empty: none) bounds the
-/// solve. Returns the exit status.
-int run_solve_arm(const std::string& text, const std::string& file, bool json,
+/// trajectory.csv into `out_dir` if given. `max_time` (empty: the file's solver.max_time)
+/// bounds the solve. `settings` (--set, --method) are checked after the file: a misspelt
+/// method is bad input, anything but solver.method=switching_time is unsupported for arms so
+/// far (io::UnsupportedProblem). Returns the exit status.
+int run_solve_arm(const std::string& text, const std::string& file,
+                  const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time);
 
 }  // namespace vsaopt::cli

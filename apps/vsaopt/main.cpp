@@ -236,15 +236,8 @@ int run_solve(const std::string& file, const OutputFlags& out, const std::string
               const std::vector<std::pair<std::string, std::string>>& settings) {
   // A multi-joint arm (robot:) or a single joint; standard input is read once.
   const std::string text = io::read_problem_text(file);
-  if (io::describes_arm(text)) {
-    for (const auto& [key, value] : settings)
-      if (key != "solver.method" || value != "switching_time")
-        throw io::UnsupportedProblem(io::source_name(file) +
-                                     ": a multi-joint arm is solved by switching_time only so "
-                                     "far, without --set (got " +
-                                     key + "=" + value + ")");
-    return cli::run_solve_arm(text, file, out.json, out.out_dir, max_time);
-  }
+  if (io::describes_arm(text))
+    return cli::run_solve_arm(text, file, settings, out.json, out.out_dir, max_time);
   const ocp::Problem problem = parse_with_flags(text, file, max_time, settings);
   check_out(out.out_dir);
   std::string why;

@@ -10,9 +10,7 @@
 namespace vsaopt::io {
 namespace {
 
-const char* unit_of(const ocp::ArmObjective& o) {
-  return o.kind == ocp::ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
-}
+const char* unit_of(const ocp::ArmObjective& o) { return ocp::arm_objective_unit(o); }
 
 std::string level_name(sim::Level l) { return l == sim::Level::upper ? "upper" : "lower"; }
 

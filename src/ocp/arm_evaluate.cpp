@@ -49,6 +49,10 @@ sim::ControlSchedule arm_bang_bang(const ArmProblem& problem, const chain::ArmMo
   return sim::ControlSchedule::piecewise_constant(breakpoints, levels);
 }
 
+const char* arm_objective_unit(const ArmObjective& objective) {
+  return objective.kind == ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
+}
+
 double arm_objective(const ArmProblem& problem, const chain::ArmModel& arm,
                      const model::Vector& x) {
   const ArmObjective& o = problem.objective;

@@ -14,6 +14,11 @@
 
 namespace vsaopt::sto::detail {
 
+/// A point is ranked as keeping the limits when its peaks exceed them by at most this [rad]: the
+/// searches aim 2e-8 rad inside, and the answer is simulated again and must keep the limits to
+/// 10 constraint tolerances (1e-8), as a single joint's.
+inline constexpr double kFeasible = 1e-8;
+
 /// Empty, or why the arm's sensitivities cannot be computed (Coulomb friction's state jumps in
 /// f would need saltation matrices).
 inline std::string sensitivity_refusal(const chain::ArmModel& arm) {
@@ -81,6 +86,22 @@ inline model::Vector deflection_gradient(const chain::ArmModel& arm, const model
   model::Vector g = model::Vector::Zero(total);
   for (int c = 0; c < carried; ++c) g[c] = z[n * (c + 1) + it] - z[n * (c + 1) + iq];
   return g;
+}
+
+/// Point a (its value and its excess over the limits) ranks before point b: within the limits
+/// before not, then the higher value (both outside: the smaller excess).
+inline bool ranks_before(double value_a, double excess_a, double value_b, double excess_b) {
+  const bool a_in = excess_a <= kFeasible, b_in = excess_b <= kFeasible;
+  if (a_in != b_in) return a_in;
+  return a_in ? value_a > value_b : excess_a < excess_b;
+}
+
+/// Peaks that the first value considered replaces (|φ| = −1), one per limited joint.
+inline std::vector<ArmPeak> unset_peaks(std::size_t count, int total) {
+  ArmPeak unset;
+  unset.abs_phi = -1.0;
+  unset.gradient = model::Vector::Zero(total);
+  return std::vector<ArmPeak>(count, unset);
 }
 
 /// Keeps the larger |φ| in `peak` (or sets it, at a segment's `start`). Of extrema equal to

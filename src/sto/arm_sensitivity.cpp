@@ -127,7 +127,10 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
   double t = 0.0;
   for (int s = 0; s <= total; ++s) {
     const double end = s < total ? order[static_cast<std::size_t>(s)].t : t_f;
-    std::vector<ArmPeak> peaks = at_start;
+    // Segments are half-open, (start, end], but for the first: a peak at a switch belongs to
+    // the segment it ends, so SLSQP never sees the same row twice (a limit touched at a switch
+    // made two identical constraints, a degenerate system).
+    std::vector<ArmPeak> peaks = s == 0 ? at_start : detail::unset_peaks(limited_count, total);
     for (std::size_t l = 0; l < limited_count; ++l) {
       peaks[l].joint = limits.joints[l];
       peaks[l].phi_max = limits.phi_max[l];

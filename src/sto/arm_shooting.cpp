@@ -70,7 +70,10 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
       out.message = r.message;
       return out;
     }
-    std::vector<ArmPeak> peaks = at_start;
+    // Segments are half-open, (start, end], but for the first: a peak at a switch belongs to
+    // the segment it ends, so SLSQP never sees the same row twice (a limit touched at a switch
+    // made two identical constraints, a degenerate system).
+    std::vector<ArmPeak> peaks = k == 0 ? at_start : detail::unset_peaks(limited_count, total);
     for (std::size_t l = 0; l < limited_count; ++l) {
       peaks[l].joint = limits.joints[l];
       peaks[l].phi_max = limits.phi_max[l];
@@ -111,7 +114,7 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
 
 namespace {
 
-constexpr double kFeasible = 1e-7;  // rad: as the switching-time search ranks its points
+using detail::kFeasible;
 
 struct Shooting {
   const ocp::ArmProblem* problem = nullptr;
@@ -134,11 +137,8 @@ struct Shooting {
       last_x = v;
       if (last.timed_out) timed_out = true;
       if (!last.ok && failure.empty()) failure = last.message;
-      const bool feasible = last.ok && last.phi_max_excess <= kFeasible;
-      const bool was = best.excess <= kFeasible;
-      if (last.ok && (feasible != was ? feasible
-                                      : (feasible ? last.objective > best.objective
-                                                  : last.phi_max_excess < best.excess))) {
+      if (last.ok &&
+          detail::ranks_before(last.objective, last.phi_max_excess, best.objective, best.excess)) {
         best.command = {intervals, v};
         best.objective = last.objective;
         best.excess = last.phi_max_excess;
@@ -149,7 +149,7 @@ struct Shooting {
         p.evaluations = evaluations;
         p.best = best.objective;
         p.best_feasible = best.excess <= kFeasible;
-        p.unit = problem->objective.kind == ocp::ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
+        p.unit = ocp::arm_objective_unit(problem->objective);
         options->run.progress(p);
       }
     }
@@ -240,33 +240,52 @@ ArmShootingResult solve_arm_shooting(const ocp::ArmProblem& problem,
   out.excess = s.best.excess;
   out.evaluations = s.evaluations + 1;
   out.status = status;
-  if (status != ocp::Status::failed && out.excess > kFeasible) out.status = ocp::Status::infeasible;
+  if ((status == ocp::Status::converged || status == ocp::Status::max_iterations) &&
+      out.excess > kFeasible)
+    out.status = ocp::Status::infeasible;
   if (out.command.levels.empty()) out.status = ocp::Status::failed;
   return out;
 }
 
 ocp::ArmCommand bang_bang_of(const ocp::ArmProblem& problem, const ArmGridCommand& command) {
   const int dof = static_cast<int>(problem.motor_velocity.size());
-  const double h = problem.final_time / command.intervals;
+  const int n = command.intervals;
+  const double h = problem.final_time / n;
   ocp::ArmCommand out;
   for (int i = 0; i < dof; ++i) {
     const model::Range& r = problem.motor_velocity[static_cast<std::size_t>(i)];
-    const double mid = 0.5 * (r.min + r.max), half = 0.5 * (r.max - r.min);
+    const double mid = 0.5 * (r.min + r.max);
     auto level = [&](int k) { return command.levels[static_cast<std::size_t>(k * dof + i)]; };
-    const bool first_upper = level(0) >= mid;
+    // The share of interval k spent on the upper level, read from its mean level.
+    auto upper_share = [&](int k) {
+      return std::clamp((level(k) - r.min) / (r.max - r.min), 0.0, 1.0);
+    };
+    auto side = [&](int k) { return level(k) >= mid; };
+    // An intermediate first interval followed by the same side is a short start on the other
+    // level: the command starts there and switches inside interval 0.
+    bool upper = side(0);
+    const bool partial_start =
+        n > 1 && side(1) == side(0) && upper_share(0) > 0.0 && upper_share(0) < 1.0;
+    if (partial_start) upper = !upper;
+    out.first.push_back(upper ? sim::Level::upper : sim::Level::lower);
     std::vector<double> tau;
-    bool upper = first_upper;
-    for (int k = 0; k < command.intervals; ++k) {
-      const bool here = level(k) >= mid;
-      if (here == upper) continue;
-      // The change happens on interval k: the level's share of the new side places it there
-      // (a full level: at the interval's start; half-way: its middle).
-      const double share = std::clamp(std::abs(level(k) - mid) / half, 0.0, 1.0);
-      tau.push_back(h * (k + 1.0 - share));
-      upper = here;
+    for (int k = 0; k < n; ++k) {
+      if (side(k) == upper && !(k == 0 && partial_start)) continue;
+      // The level changes side on interval k (or, for a short start, inside interval 0). The
+      // switch sits in the interval whose mean is intermediate: interval k, or k − 1 when k is
+      // all on the new level and k − 1 is not all on the old one.
+      const double new_share = [&](int m) {
+        return upper ? 1.0 - upper_share(m) : upper_share(m);
+      }(k);
+      double t = h * (k + 1.0 - new_share);
+      if (k > 0 && new_share >= 1.0) {
+        const double earlier = upper ? 1.0 - upper_share(k - 1) : upper_share(k - 1);
+        if (earlier > 0.0) t = h * (k - earlier);
+      }
+      tau.push_back(t);
+      upper = !upper;
     }
     out.switch_times.push_back(tau);
-    out.first.push_back(first_upper ? sim::Level::upper : sim::Level::lower);
   }
   return out;
 }

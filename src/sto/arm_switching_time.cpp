@@ -8,6 +8,7 @@
 #include <nlopt.hpp>
 #include <random>
 
+#include "arm_peaks.hpp"
 #include "vsaopt/ocp/solution.hpp"
 #include "vsaopt/sto/arm_sensitivity.hpp"
 
@@ -17,9 +18,7 @@ namespace {
 using model::Vector;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-/// A point is ranked as feasible when its peaks keep the limits to this [rad]: SLSQP lands on
-/// an active limit within ~1e-9; the answer is re-simulated and its excess reported anyway.
-constexpr double kFeasible = 1e-7;
+using detail::kFeasible;
 
 /// How far outside a limit a point of the search may be for restore_limits to step back [rad].
 constexpr double kNearLimits = 1e-5;
@@ -37,8 +36,7 @@ struct ArmCandidate {
 
 /// a ranks before b: feasible before not, then the higher value (both infeasible: smaller excess).
 bool ranks_before(const ArmCandidate& a, const ArmCandidate& b) {
-  if (a.feasible() != b.feasible()) return a.feasible();
-  return a.feasible() ? a.value > b.value : a.excess < b.excess;
+  return detail::ranks_before(a.value, a.excess, b.value, b.excess);
 }
 
 /// What the solve shares across its searches: the problem, the options its simulations use,
@@ -51,6 +49,7 @@ struct Solve {
   int evaluations = 0;
   int searches = 0;  ///< SLSQP searches finished
   bool timed_out = false;
+  bool polish_capped = false;  ///< the final search stopped at its evaluation cap
   std::string failure;
   ArmCandidate best;       ///< of every evaluation: ranks the global phase's phases
   ArmCandidate best_fine;  ///< of the evaluations at the search tolerance: the answer
@@ -79,7 +78,7 @@ struct Solve {
     p.stage = stage;
     p.evaluations = evaluations;
     p.best = best.value;
-    p.unit = problem->objective.kind == ocp::ArmObjectiveKind::tip_speed ? "m/s" : "rad/s";
+    p.unit = ocp::arm_objective_unit(problem->objective);
     p.starts_done = searches;
     p.best_feasible = best.feasible();
     p.remaining_s = search.deadline.never() ? kInf : search.deadline.remaining_s();
@@ -115,9 +114,9 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
 }
 
 /// The searches keep each peak this far inside its limit [rad], so that the answer simulated
-/// again at the problem's tolerance keeps it too (the search's simulations are good to ~1e-9;
-/// the limit's own tolerance is ocp::kDeflectionTolerance = 1e-9).
-constexpr double kLimitMargin = 5e-9;
+/// again at the problem's tolerance keeps it too: the search's simulations (1e-9 relative) put
+/// φ off by up to ~1e-8 (seen: 5.9e-9 over with a margin of 5e-9 on the example).
+constexpr double kLimitMargin = 2e-8;
 
 /// One constraint per peak: |φ| − (φ_max − kLimitMargin) ≤ 0.
 void peak_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
@@ -211,7 +210,6 @@ void search_from(Solve& s, const ocp::ArmCommand& start, bool coarse) {
   opt.set_xtol_abs(coarse ? 1e3 * s.options->x_tolerance : s.options->x_tolerance);
   opt.set_ftol_rel(coarse ? kCoarseTolerance : s.options->f_tolerance);
   opt.set_maxeval(coarse ? s.options->max_evaluations : 3 * s.options->max_evaluations);
-  if (!s.search.deadline.never()) opt.set_maxtime(std::max(s.search.deadline.remaining_s(), 1e-6));
   opt.set_max_objective(objective, &search);
   // The peaks' count is fixed by the command's shape: evaluate once to learn it.
   const ArmSwitchingEvaluation first = s.evaluate(start, false, coarse);
@@ -225,15 +223,29 @@ void search_from(Solve& s, const ocp::ArmCommand& start, bool coarse) {
     opt.add_inequality_mconstraint(ordering_constraints, &pairs,
                                    std::vector<double>(pairs.size(), 0.0));
   for (double& t : x) t = std::clamp(t, 0.0, s.problem->final_time);
+  // NLopt's clock starts here; the first evaluation above took its share of the budget.
+  if (!s.search.deadline.never()) opt.set_maxtime(std::max(s.search.deadline.remaining_s(), 1e-6));
   double value = 0.0;
+  nlopt::result result = nlopt::SUCCESS;
   try {
-    (void)opt.optimize(x, value);
-  } catch (const std::exception&) {
-    // A forced stop (a failed or timed-out simulation), SLSQP's roundoff limit or its QP
-    // failing: the best point evaluated so far stands (Solve::best).
+    result = opt.optimize(x, value);
+  } catch (const nlopt::forced_stop&) {
+    // A failed or timed-out simulation: the best point evaluated so far stands (Solve::best).
+  } catch (const nlopt::roundoff_limited&) {
+    // Converged as far as rounding lets it.
+  } catch (const std::runtime_error&) {
+    // NLOPT_FAILURE: SLSQP's QP subproblem failed; the best point so far stands.
   }
+  if (result == nlopt::MAXTIME_REACHED) s.timed_out = true;
+  if (!coarse) s.polish_capped = result == nlopt::MAXEVAL_REACHED;
   ++s.searches;
   if (!coarse) restore_limits(s, start);
+}
+
+int dims_of(const std::vector<int>& counts) {
+  int dims = 0;
+  for (int c : counts) dims += c;
+  return dims;
 }
 
 /// The radical inverse of k in `base` (the Halton sequence's coordinate): a scan that covers
@@ -251,22 +263,28 @@ double radical_inverse(int k, int base) {
 /// `extra` starts) are searched.
 void global_phase(Solve& s, const std::vector<int>& counts,
                   const std::vector<ocp::ArmCommand>& extra, std::mt19937& rng) {
-  static constexpr int kPrimes[] = {2, 3, 5, 7, 11, 13, 17, 19, 23, 29, 31, 37};
+  // A base per dimension (the first primes): a base used twice would repeat a coordinate.
+  std::vector<int> primes;
+  for (int c = 2; static_cast<int>(primes.size()) < std::max(1, dims_of(counts)); ++c)
+    if (std::none_of(primes.begin(), primes.end(), [c](int p) { return c % p == 0; }))
+      primes.push_back(c);
   const int dof = static_cast<int>(counts.size());
   const double t_f = s.problem->final_time;
-  int dims = 0;
-  for (int c : counts) dims += c;
+  const int dims = dims_of(counts);
   std::vector<double> shift(static_cast<std::size_t>(dims));
   for (double& v : shift) v = std::uniform_real_distribution<>(0.0, 1.0)(rng);
   std::vector<ArmCandidate> scanned;
+  // Without switches every point of a level combination is the same command: one each.
+  const int per_levels = dims == 0 ? 1 : s.options->scan_per_levels;
   for (unsigned levels = 0; levels < (1u << dof); ++levels) {
-    for (int r = 1; r <= s.options->scan_per_levels && !s.timed_out; ++r) {
+    for (int r = 1; r <= per_levels && !s.timed_out; ++r) {
       ocp::ArmCommand c;
       int d = 0;
       for (int i = 0; i < dof; ++i) {
         std::vector<double> tau;
         for (int k = 0; k < counts[static_cast<std::size_t>(i)]; ++k, ++d) {
-          const double h = radical_inverse(r, kPrimes[d % 12]) + shift[static_cast<std::size_t>(d)];
+          const double h = radical_inverse(r, primes[static_cast<std::size_t>(d)]) +
+                           shift[static_cast<std::size_t>(d)];
           tau.push_back(t_f * (h - std::floor(h)));
         }
         std::sort(tau.begin(), tau.end());
@@ -304,10 +322,27 @@ ocp::ArmCommand with_one_more_switch(const ocp::ArmCommand& c, int i, double t_f
   return out;
 }
 
+/// `c` without pairs of consecutive switches of a joint closer than `gap` (a pulse that short
+/// moves the arm little), each pair removed together so that the levels after it stay.
+ocp::ArmCommand without_close_pairs(ocp::ArmCommand c, double gap) {
+  for (std::vector<double>& tau : c.switch_times) {
+    std::vector<double> kept;
+    for (double t : tau) {
+      if (!kept.empty() && t - kept.back() < gap) {
+        kept.pop_back();
+        continue;
+      }
+      kept.push_back(t);
+    }
+    tau = kept;
+  }
+  return c;
+}
+
 /// The same command with every switch strictly inside (0, t_f): one on 0 starts the joint on
-/// its other level, one on t_f does nothing, and two that coincide (to 1e-12 s) cancel.
+/// its other level, one on t_f does nothing, and two that coincide (to 1e-9 s) cancel.
 ocp::ArmCommand normalized(ocp::ArmCommand c, double t_f) {
-  constexpr double kSame = 1e-12;
+  constexpr double kSame = 1e-9;  // [s]: a nanosecond pulse moves nothing
   for (std::size_t i = 0; i < c.switch_times.size(); ++i) {
     std::vector<double> tau = c.switch_times[i];
     std::sort(tau.begin(), tau.end());
@@ -375,6 +410,12 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
   const auto started = std::chrono::steady_clock::now();
   const chain::ArmModel arm = problem.model();
   const int dof = arm.dof();
+  if (const std::string why = detail::sensitivity_refusal(arm); !why.empty()) {
+    ocp::ArmSolution refused;
+    refused.method = "switching_time";
+    refused.message = why;
+    return refused;  // status failed
+  }
   Solve s;
   s.problem = &problem;
   s.arm = &arm;
@@ -402,9 +443,25 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
     s.evaluations += r.evaluations;
     if (r.status == ocp::Status::time_limit) s.timed_out = true;
     if (!r.command.levels.empty() && r.excess <= kFeasible) shooting = r.objective;
-    if (!r.command.levels.empty() && !s.timed_out) {
-      s.stage = "arm switching-time search from the shooting answer";
-      search_from(s, bang_bang_of(problem, r.command), true);
+    if (!r.command.levels.empty()) {
+      const ocp::ArmCommand reading = bang_bang_of(problem, r.command);
+      if (s.timed_out || s.search.deadline.passed()) {
+        // Out of time: the reading, simulated once beyond the deadline, is the answer so far.
+        sim::SimOptions now = s.scan;
+        now.deadline = sim::Deadline();
+        const ArmSwitchingEvaluation e = evaluate_arm_switching(problem, arm, reading, now, false);
+        ++s.evaluations;
+        if (e.ok) s.consider({reading, e.objective, e.phi_max_excess}, false);
+      } else {
+        s.stage = "arm switching-time search from the shooting answer";
+        search_from(s, reading, true);
+        // Where shooting's levels hover between the bounds its reading chatters: the same
+        // reading without pairs of switches closer than an interval is a second start.
+        const ocp::ArmCommand calmer =
+            without_close_pairs(reading, problem.final_time / options.shooting_intervals);
+        if (flat_switch_times(calmer).size() < flat_switch_times(reading).size() && !s.timed_out)
+          search_from(s, calmer, true);
+      }
     }
   }
 
@@ -420,7 +477,7 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
     std::vector<int> counts(static_cast<std::size_t>(dof), 1);
     s.stage = "arm switching-time global phase, 1 switch per joint";
     global_phase(s, counts, {}, rng);
-    for (bool grew = true; grew && !s.timed_out;) {
+    for (bool grew = std::isfinite(s.best.value); grew && !s.timed_out;) {
       grew = false;
       for (int i = 0; i < dof && !s.timed_out; ++i) {
         if (counts[static_cast<std::size_t>(i)] >= options.max_switches_per_joint) continue;
@@ -441,7 +498,12 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
           padded.push_back(c);
         }
         global_phase(s, more, padded, rng);
-        if (s.best.feasible() && s.best.value > before.value + 1e-9 * std::abs(before.value)) {
+        // A gain counts when it ranks before the old best (feasible beats infeasible), by
+        // 1e-9 relative where both are feasible.
+        const bool gained = s.best.feasible() && before.feasible()
+                                ? s.best.value > before.value + 1e-9 * std::abs(before.value)
+                                : ranks_before(s.best, before);
+        if (gained) {
           counts = more;
           grew = true;
         }
@@ -478,11 +540,22 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
       const ArmSwitchingEvaluation e =
           evaluate_arm_switching(problem, arm, s.best.command, check, true);
       if (e.ok) sol.kkt_residual = kkt_residual(problem, s.best.command, e);
+      double excess = -std::numeric_limits<double>::infinity();
+      for (double e : sol.deflection_excess) excess = std::max(excess, e);
+      auto say = [&](const std::string& m) {
+        sol.message = sol.message.empty() ? m : m + "; " + sol.message;
+      };
       if (s.timed_out) {
         sol.status = ocp::Status::time_limit;
-        sol.message = "the deadline passed during the global phase: the best command so far";
-      } else if (!s.best.feasible()) {
+        say("the deadline passed during " + s.stage + ": the best command so far");
+      } else if (excess > 10.0 * options.constraint_tolerance) {
+        // Re-simulated at the problem's tolerance, the answer must keep the limits as the
+        // single joint's must (10 constraint tolerances); an excess is in the message.
         sol.status = ocp::Status::infeasible;
+      } else if (s.polish_capped) {
+        sol.status = ocp::Status::max_iterations;
+        say("the final search stopped at its evaluation cap (" +
+            std::to_string(3 * options.max_evaluations) + ")");
       } else if (sol.message.empty()) {
         sol.message =
             "the best local optimum of the global phase's starts; no certificate for arms yet "

@@ -40,7 +40,9 @@ class SensitivityDynamics final : public model::Dynamics {
 
   const model::StateLayout& layout() const override { return layout_; }
   int input_dim() const override { return base_.input_dim(); }
-  bool is_linear() const override { return base_.is_linear(); }
+  /// With source columns ∂f/∂u enters the sensitivities: not the block-diagonal linear system
+  /// the exact propagator would integrate.
+  bool is_linear() const override { return base_.is_linear() && sources_.empty(); }
 
   void f(const model::ConstVectorRef& z, const model::ConstVectorRef& u, const model::Mode& mode,
          model::VectorRef zdot) const override {

@@ -26,6 +26,9 @@ struct ArmCommand {
 sim::ControlSchedule arm_bang_bang(const ArmProblem& problem, const chain::ArmModel& arm,
                                    const ArmCommand& command, double t_f);
 
+/// The objective's unit: "m/s" for a tip speed, "rad/s" for a joint velocity.
+const char* arm_objective_unit(const ArmObjective& objective);
+
 /// The objective at the state x [m/s for a tip speed, rad/s for a joint velocity].
 double arm_objective(const ArmProblem& problem, const chain::ArmModel& arm, const model::Vector& x);
 

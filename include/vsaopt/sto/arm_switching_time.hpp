@@ -24,10 +24,10 @@ struct ArmStoOptions {
   /// Commands searched (coarse, then with the others) before the scan's: e.g. one read off
   /// the shooting answer (arm_shooting.hpp). Their shapes need not match `switches`.
   std::vector<ocp::ArmCommand> starts;
-  /// After the global phase: direct shooting on this many intervals (0: none) from the middle
+  /// Before the global phase: direct shooting on this many intervals (0: none) from the middle
   /// of the bounds, an independent answer (ArmSolution::shooting_objective) whose bang-bang
-  /// reading is searched as one more start. On examples/two_link_throw.yaml that start led to
-  /// 22.7 m/s where the scan's phases ended at 17.4–18.7 (docs/theory.md §13).
+  /// reading is searched as the first start (docs/theory.md §13: on the example it led to
+  /// 18–22.7 m/s where the scan's phases alone ended at 17.4–18.7).
   int shooting_intervals = 40;
   /// Per switch count: this many commands (a shifted Halton set) per combination of first
   /// levels, evaluated
