@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -164,6 +165,21 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(bad.status, 2) << flags << ": " << bad.err;
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
+  }
+  // A joint range (here the URDF's limits) is not yet a constraint of the arm's solvers: solve
+  // refuses it with exit 3 and the joint's name, rather than answer outside it.
+  {
+    const auto file = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_ranged.yaml";
+    std::ifstream in(kExamples + "two_link_throw.yaml");
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::string urdf = "urdf: two_link_throw.urdf";
+    text.replace(text.find(urdf), urdf.size(),
+                 "urdf: " + kExamples + "two_link_throw.urdf\n  use_urdf_limits: true");
+    std::ofstream(file) << text;
+    const testing::CliRun ranged = testing::run("solve " + file.string());
+    EXPECT_EQ(ranged.status, 3) << ranged.err;
+    EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
+        << ranged.err;
   }
   // solve takes an arm by switching-time optimization only, so far: other methods exit 3.
   EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation").status,

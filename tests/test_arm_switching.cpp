@@ -192,7 +192,8 @@ TEST(ArmShooting, BangBangAndGridCommandsReadEachOther) {
 }
 
 // An arm the gradients cannot take (Coulomb friction) is refused with status failed and the
-// reason, by either count rule (automatic counts once crashed on an empty best command).
+// reason, by either count rule (automatic counts once crashed on an empty best command); so is
+// one with a joint range, which the solvers do not constrain yet.
 TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
   ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
   p.arm.joints[0].spring.friction.coulomb = 0.01;
@@ -203,6 +204,12 @@ TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
     EXPECT_EQ(s.status, ocp::Status::failed);
     EXPECT_NE(s.message.find("Coulomb"), std::string::npos) << s.message;
   }
+  ocp::ArmProblem ranged = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  ranged.arm.joints[1].link.range = model::Range{-2.0, 2.0};
+  const ocp::ArmSolution s = sto::solve_arm_switching_time(ranged);
+  EXPECT_EQ(s.status, ocp::Status::failed);
+  EXPECT_NE(s.message.find("joint 'elbow': joint ranges"), std::string::npos) << s.message;
+  EXPECT_EQ(sto::arm_solver_unsupported_reason(ranged), s.message);
 }
 
 /// The best feasible command of one switch per joint on a grid (every combination of first

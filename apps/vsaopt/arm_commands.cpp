@@ -143,6 +143,8 @@ int run_solve_arm(const std::string& text, const std::string& file,
                                    key + "=" + value + ")");
   }
   if (!out_dir.empty()) io::check_output_folder(out_dir);
+  if (const std::string why = sto::arm_solver_unsupported_reason(problem); !why.empty())
+    throw io::UnsupportedProblem(io::source_name(file) + ": " + why);
   sto::ArmStoOptions options;
   options.switches = problem.solver.switches;
   options.shooting_intervals = problem.solver.shooting_intervals;

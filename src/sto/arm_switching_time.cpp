@@ -405,12 +405,18 @@ double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
 
 }  // namespace
 
+std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem) {
+  const chain::ArmModel arm = problem.model();
+  const std::string why = detail::sensitivity_refusal(arm);
+  return why.empty() ? detail::state_bound_refusal(arm, problem.arm.chain.bodies) : why;
+}
+
 ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
                                           const ArmStoOptions& options) {
   const auto started = std::chrono::steady_clock::now();
   const chain::ArmModel arm = problem.model();
   const int dof = arm.dof();
-  if (const std::string why = detail::sensitivity_refusal(arm); !why.empty()) {
+  if (const std::string why = arm_solver_unsupported_reason(problem); !why.empty()) {
     ocp::ArmSolution refused;
     refused.method = "switching_time";
     refused.message = why;

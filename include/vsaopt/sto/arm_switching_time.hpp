@@ -6,6 +6,7 @@
 /// the starts of a seeded scan over every combination of first levels.
 
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "vsaopt/ocp/arm_evaluate.hpp"
@@ -43,7 +44,7 @@ struct ArmStoOptions {
   double x_tolerance = 1e-10;          ///< absolute, on switch times [s] (coarse: 1e3 x)
   double f_tolerance = 1e-10;          ///< relative, on the objective
   double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
-  int max_evaluations = 200;  ///< per coarse SLSQP search; the final polish gets 3x
+  int max_evaluations = 200;           ///< per coarse SLSQP search; the final polish gets 3x
   ocp::RunControl run;
 };
 
@@ -51,9 +52,16 @@ struct ArmStoOptions {
 /// switch times and first level; adjustable springs held at their presets). Status `converged`
 /// (the best local optimum of the starts), `infeasible` (no start kept the deflection limits
 /// within the tolerance), `time_limit` (the deadline passed: the best point so far) or `failed`
-/// (a simulation failed, or the arm has Coulomb friction). ArmSolution::kkt_residual is
-/// ‖∇J − Σ μ_i ∇c_i‖∞ over the active peaks, bounds and orderings (μ ≥ 0) at the answer.
+/// (a simulation failed, or the arm has Coulomb friction, a joint range or a PD motor's
+/// velocity limit, which these solvers do not constrain yet: refused with the reason).
+/// ArmSolution::kkt_residual is ‖∇J − Σ μ_i ∇c_i‖∞ over the active peaks, bounds and orderings (μ ≥
+/// 0) at the answer.
 ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
                                           const ArmStoOptions& options = {});
+
+/// Why the arm's solvers cannot take this problem (empty if they can): Coulomb friction (its
+/// state jumps would need saltation matrices), a joint range or a PD motor's velocity limit
+/// (not yet constraints of these solvers; ignoring them would give answers outside them).
+std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem);
 
 }  // namespace vsaopt::sto
