@@ -203,6 +203,7 @@ TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
   EXPECT_GT(j["evaluations"].get<int>(), 0);
   std::string times, levels;
   for (const auto& joint : j["joints"]) {
+    ASSERT_TRUE(joint.contains("switch_times") && joint.contains("first_level")) << joint;
     std::string list;
     for (const auto& t : joint["switch_times"]) {
       char buf[40];

@@ -527,6 +527,20 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
   if (std::isfinite(s.best_fine.value)) s.best = s.best_fine;
   s.best.command = normalized(s.best.command, problem.final_time);
 
+  // Out of time before any command was evaluated (a budget shorter than one simulation, or a
+  // sanitizer build): the plainest command, every joint on its upper level, stands as the answer
+  // so far, as for a single joint whose budget ends early.
+  if (!std::isfinite(s.best.value) && (s.timed_out || s.search.deadline.passed())) {
+    s.timed_out = true;
+    s.stage = "the first evaluations";
+    ocp::ArmCommand plain;
+    plain.switch_times.assign(static_cast<std::size_t>(dof), {});
+    plain.first.assign(static_cast<std::size_t>(dof), sim::Level::upper);
+    s.best.command = plain;
+    s.best.value = 0.0;  // finite: the command is simulated below
+    s.best.excess = std::numeric_limits<double>::infinity();
+  }
+
   ocp::ArmSolution sol;
   if (!std::isfinite(s.best.value)) {
     sol.status = s.timed_out ? ocp::Status::time_limit : ocp::Status::failed;
