@@ -45,8 +45,10 @@ add_library(vsaopt SHARED
   chain/urdf_chain.cpp
   chain/arm_model.cpp
   collocation/mesh.cpp
+  collocation/joint_transcription.cpp
   collocation/hermite_simpson.cpp
   collocation/ipopt_adapter.cpp
+  collocation/refinement_loop.cpp
   collocation/collocation.cpp
   nlp/kkt_system.cpp
   nlp/slack_form.cpp

@@ -20,30 +20,34 @@ constexpr double kSignificantMultiplier = 1e-8;
 HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointModel& model,
                                Mesh mesh, std::vector<model::Mode> modes, double smoothing,
                                StateBoundMargin margin)
-    : model_(model),
+    : HermiteSimpson(std::make_shared<JointTranscription>(problem, model, margin), std::move(mesh),
+                     std::move(modes), smoothing) {}
+
+HermiteSimpson::HermiteSimpson(std::shared_ptr<const Transcription> problem, Mesh mesh,
+                               std::vector<model::Mode> modes, double smoothing)
+    : problem_(std::move(problem)),
+      model_(problem_->dynamics()),
       mesh_(std::move(mesh)),
       modes_(std::move(modes)),
       tau_(mesh_.point_fractions()),
-      n_(model.state_dim()),
-      m_(model.input_dim()),
+      n_(model_.state_dim()),
+      m_(model_.input_dim()),
       stride_(n_ + m_),
       points_(static_cast<int>(tau_.size())),
-      free_final_time_(problem.final_time_range.has_value()),
-      final_time_(problem.final_time),
+      free_final_time_(problem_->final_time_range().has_value()),
+      final_time_(problem_->final_time()),
       u_lo_(m_),
       u_hi_(m_),
-      state_bound_margin_(margin),
-      initial_(model.initial_state()),
-      objective_(problem.objective),
-      deflection_limited_(model.params().deflection_limit.limited()),
-      linear_(model.is_linear()),
-      quadratic_(model.is_linear_per_mode() && !free_final_time_ &&
-                 problem.objective.kind != ocp::ObjectiveKind::throw_distance),
+      initial_(problem_->initial_state()),
+      deflection_rows_(problem_->deflection_rows()),
+      curvature_states_(problem_->terminal_curvature_states()),
+      linear_(model_.is_linear()),
+      quadratic_(model_.is_linear_per_mode() && !free_final_time_ && curvature_states_.empty()),
       smoothing_(smoothing) {
   if (static_cast<int>(modes_.size()) != points_)
     throw std::invalid_argument("HermiteSimpson: one mode per collocation point expected");
-  if (free_final_time_) final_time_range_ = *problem.final_time_range;
-  const std::vector<model::Range> bounds = problem.input_bounds();
+  if (free_final_time_) final_time_range_ = *problem_->final_time_range();
+  const std::vector<model::Range>& bounds = problem_->input_bounds();
   for (int j = 0; j < m_; ++j) {
     u_lo_[j] = bounds[static_cast<std::size_t>(j)].min;
     u_hi_[j] = bounds[static_cast<std::size_t>(j)].max;
@@ -53,7 +57,7 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
       if (const int s = model_.event_sign(i, modes_[static_cast<std::size_t>(p)]); s != 0)
         event_rows_.push_back({p, i, s});
   path_row0_ = 2 * n_ * mesh_.intervals();
-  event_row0_ = path_row0_ + (deflection_limited_ ? 2 * points_ : 0);
+  event_row0_ = path_row0_ + 2 * points_ * static_cast<int>(deflection_rows_.size());
   rows_ = event_row0_ + static_cast<int>(event_rows_.size());
 
   find_derivative_patterns();
@@ -68,14 +72,11 @@ HermiteSimpson::HermiteSimpson(const ocp::Problem& problem, const model::JointMo
     if (free_final_time_)
       for (int j = 0; j < stride_; ++j) hessian_.push_back({final_time_index(), base + j});
   }
-  // A nonlinear objective (the throw's distance) at the last point's (q, q̇).
-  if (objective_.kind == ocp::ObjectiveKind::throw_distance) {
-    const int iq = x_index(points_ - 1, model_.q_index());
-    const int iv = x_index(points_ - 1, model_.q_dot_index());
-    hessian_.push_back({iq, iq});
-    hessian_.push_back({std::max(iq, iv), std::min(iq, iv)});
-    hessian_.push_back({iv, iv});
-  }
+  // A nonlinear objective (the throw's distance, a tip speed) at the last point's state.
+  for (std::size_t a = 0; a < curvature_states_.size(); ++a)
+    for (std::size_t b = 0; b <= a; ++b)
+      hessian_.push_back(
+          {x_index(points_ - 1, curvature_states_[a]), x_index(points_ - 1, curvature_states_[b])});
   // The smoothing term: IPOPT adds entries that repeat a position.
   for (int p = 0; p < points_; ++p)
     for (int j = 0; j < m_; ++j) {
@@ -128,30 +129,9 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
       lo[u_index(p, j)] = u_lo_[j];
       hi[u_index(p, j)] = u_hi_[j];
     }
-  // Joint range and motor velocity limit (issue 15): bounds on q and θ̇ at every point.
-  const model::JointParams& joint = model_.params();
-  for (int p = 1; p < points_; ++p) {
-    if (const auto& r = joint.link.range) {
-      lo[x_index(p, model_.q_index())] = r->min + state_bound_margin_.range;
-      hi[x_index(p, model_.q_index())] = r->max - state_bound_margin_.range;
-    }
-    if (const auto& v = joint.motor.velocity_limit; v && model_.theta_dot_index() >= 0) {
-      lo[x_index(p, model_.theta_dot_index())] = -(*v - state_bound_margin_.motor_velocity);
-      hi[x_index(p, model_.theta_dot_index())] = *v - state_bound_margin_.motor_velocity;
-    }
-  }
-  if (objective_.kind == ocp::ObjectiveKind::link_velocity_at) {
-    // Hitting: q stays short of the position until t_f, where it reaches it.
-    const double target = objective_.position;
-    const bool up = ocp::approach_sign(objective_, model_) > 0.0;
-    const double before = up ? target - state_bound_margin_.hit : target + state_bound_margin_.hit;
-    for (int p = 1; p + 1 < points_; ++p) {
-      double& bound = up ? hi[x_index(p, model_.q_index())] : lo[x_index(p, model_.q_index())];
-      bound = up ? std::min(bound, before) : std::max(bound, before);
-    }
-    lo[x_index(points_ - 1, model_.q_index())] = hi[x_index(points_ - 1, model_.q_index())] =
-        target;
-  }
+  for (int p = 1; p < points_; ++p)
+    problem_->state_bounds(p, points_, lo.segment(x_index(p, 0), n_),
+                           hi.segment(x_index(p, 0), n_));
   for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = initial_[i];  // at rest
   if (free_final_time_) {
     lo[final_time_index()] = final_time_range_.min;
@@ -162,17 +142,16 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
 void HermiteSimpson::constraint_bounds(Vector& lo, Vector& hi) const {
   lo.setZero(rows_);
   hi.setZero(rows_);
-  for (int p = 0; p < points_; ++p) {
-    if (!deflection_limited_) break;
-    lo[path_row0_ + 2 * p] = -kInfinity;     // φ − φ_max(s) ≤ 0
-    hi[path_row0_ + 2 * p + 1] = kInfinity;  // φ + φ_max(s) ≥ 0
+  for (int r = 0; r < points_ * static_cast<int>(deflection_rows_.size()); ++r) {
+    lo[path_row0_ + 2 * r] = -kInfinity;     // φ − φ_max(s) ≤ 0
+    hi[path_row0_ + 2 * r + 1] = kInfinity;  // φ + φ_max(s) ≥ 0
   }
   for (std::size_t r = 0; r < event_rows_.size(); ++r)
     hi[event_row0_ + static_cast<int>(r)] = kInfinity;  // sign · g ≥ 0
 }
 
 double HermiteSimpson::final_objective(const Vector& z) const {
-  return ocp::terminal_value(objective_, model_, z.segment(x_index(points_ - 1, 0), n_));
+  return problem_->terminal(z.segment(x_index(points_ - 1, 0), n_));
 }
 
 double HermiteSimpson::objective(const Vector& z) const {
@@ -188,7 +167,7 @@ double HermiteSimpson::objective(const Vector& z) const {
 void HermiteSimpson::objective_gradient(const Vector& z, Vector& gradient) const {
   gradient.setZero(variable_count());
   model::Vector terminal(n_);
-  ocp::terminal_value(objective_, model_, z.segment(x_index(points_ - 1, 0), n_), &terminal);
+  problem_->terminal(z.segment(x_index(points_ - 1, 0), n_), &terminal);
   gradient.segment(x_index(points_ - 1, 0), n_) = -terminal;
   for (int p = 0; p + 1 < points_; ++p)
     for (int j = 0; j < m_; ++j) {
@@ -224,13 +203,15 @@ void HermiteSimpson::constraints(const Vector& z, Vector& g) const {
     g.segment(2 * n_ * k, n_) = xb - xa - h / 6.0 * (f.col(a) + 4.0 * f.col(m) + f.col(b));
     g.segment(2 * n_ * k + n_, n_) = xm - 0.5 * (xa + xb) - h / 8.0 * (f.col(a) - f.col(b));
   }
-  const model::DeflectionLimit& limit = model_.params().deflection_limit;
-  for (int p = 0; p < points_ && deflection_limited_; ++p) {
-    const double phi = model_.deflection(z.segment(x_index(p, 0), n_));
-    const double s = model_.stiffness_variable(z.segment(u_index(p, 0), m_));
-    g[path_row0_ + 2 * p] = phi - limit.at(s);
-    g[path_row0_ + 2 * p + 1] = phi + limit.at(s);
-  }
+  const int rows = static_cast<int>(deflection_rows_.size());
+  for (int p = 0; p < points_; ++p)
+    for (int d = 0; d < rows; ++d) {
+      const DeflectionRow& row = deflection_rows_[static_cast<std::size_t>(d)];
+      const double phi = z[x_index(p, row.theta)] - z[x_index(p, row.q)];
+      const double limit = row.limit.at(stiffness_of(row, z, p));
+      g[path_row0_ + 2 * (p * rows + d)] = phi - limit;
+      g[path_row0_ + 2 * (p * rows + d) + 1] = phi + limit;
+    }
   model::Vector ev(model_.event_count());
   for (std::size_t r = 0; r < event_rows_.size(); ++r) {
     const EventRow& e = event_rows_[r];
@@ -286,17 +267,19 @@ void HermiteSimpson::walk_jacobian(const Vector* z, Emit&& emit) const {
       if (tf_col >= 0) emit(r, tf_col, -w / 8.0 * (f(i, a) - f(i, b)));
     }
   }
-  const model::DeflectionLimit& limit = model_.params().deflection_limit;
-  for (int p = 0; p < points_ && deflection_limited_; ++p) {
-    const double slope =
-        z && m_ == 2 ? limit.slope(model_.stiffness_variable(z->segment(u_index(p, 0), m_))) : 0.0;
-    for (int side = 0; side < 2; ++side) {  // φ ∓ φ_max(s)
-      const int r = path_row0_ + 2 * p + side;
-      emit(r, x_index(p, model_.theta_index()), 1.0);
-      emit(r, x_index(p, model_.q_index()), -1.0);
-      if (m_ == 2) emit(r, u_index(p, 1), side == 0 ? -slope : slope);
+  const int rows = static_cast<int>(deflection_rows_.size());
+  for (int p = 0; p < points_; ++p)
+    for (int d = 0; d < rows; ++d) {
+      const DeflectionRow& row = deflection_rows_[static_cast<std::size_t>(d)];
+      const bool adjustable = row.stiffness_input >= 0;
+      const double slope = z && adjustable ? row.limit.slope(stiffness_of(row, *z, p)) : 0.0;
+      for (int side = 0; side < 2; ++side) {  // φ ∓ φ_max(s)
+        const int r = path_row0_ + 2 * (p * rows + d) + side;
+        emit(r, x_index(p, row.theta), 1.0);
+        emit(r, x_index(p, row.q), -1.0);
+        if (adjustable) emit(r, u_index(p, row.stiffness_input), side == 0 ? -slope : slope);
+      }
     }
-  }
   const int ne = model_.event_count();
   model::Matrix gx = model::Matrix::Zero(ne, n_), gu = model::Matrix::Zero(ne, m_);
   for (std::size_t q = 0; q < event_rows_.size(); ++q) {
@@ -364,27 +347,27 @@ void HermiteSimpson::hessian_values(const Vector& z, double objective_factor,
       for (int j = 0; j < stride_; ++j) values[k++] = -g[j];
     }
   }
-  if (objective_.kind == ocp::ObjectiveKind::throw_distance) {
-    // −∇²J of the landing distance in (q, q̇), by central differences of its exact gradient.
+  if (const int c = static_cast<int>(curvature_states_.size()); c > 0) {
+    // −∇²J in the states J is not linear in (the landing distance's q, q̇; a tip speed's q, q̇
+    // of every joint), by central differences of its exact gradient.
     const model::Vector x = z.segment(x_index(points_ - 1, 0), n_);
-    const int iq = model_.q_index(), iv = model_.q_dot_index();
-    Eigen::Matrix2d H2;
+    model::Matrix Hj(c, c);
     model::Vector gp(n_), gm(n_), xp = x;
-    for (int c = 0; c < 2; ++c) {
-      const int i = c == 0 ? iq : iv;
+    for (int b = 0; b < c; ++b) {
+      const int i = curvature_states_[static_cast<std::size_t>(b)];
       const double step = 1e-6 * std::max(1.0, std::abs(x[i]));
       xp[i] = x[i] + step;
-      ocp::terminal_value(objective_, model_, xp, &gp);
+      problem_->terminal(xp, &gp);
       xp[i] = x[i] - step;
-      ocp::terminal_value(objective_, model_, xp, &gm);
+      problem_->terminal(xp, &gm);
       xp[i] = x[i];
-      H2(0, c) = (gp[iq] - gm[iq]) / (2.0 * step);
-      H2(1, c) = (gp[iv] - gm[iv]) / (2.0 * step);
+      for (int a = 0; a < c; ++a)
+        Hj(a, b) = (gp[curvature_states_[static_cast<std::size_t>(a)]] -
+                    gm[curvature_states_[static_cast<std::size_t>(a)]]) /
+                   (2.0 * step);
     }
-    const double cross = 0.5 * (H2(0, 1) + H2(1, 0));
-    values[k++] = -objective_factor * H2(0, 0);
-    values[k++] = -objective_factor * cross;
-    values[k++] = -objective_factor * H2(1, 1);
+    for (int a = 0; a < c; ++a)
+      for (int b = 0; b <= a; ++b) values[k++] = -objective_factor * 0.5 * (Hj(a, b) + Hj(b, a));
   }
   for (int p = 0; p < points_; ++p)
     for (int j = 0; j < m_; ++j) {
@@ -456,22 +439,23 @@ std::vector<model::Mode> HermiteSimpson::updated_modes(const Vector& z,
   return modes;
 }
 
+std::vector<model::Mode> rest_modes(const Transcription& problem, int intervals) {
+  return std::vector<model::Mode>(
+      static_cast<std::size_t>(2 * intervals + 1),
+      problem.dynamics().mode_at(problem.initial_state(), problem.rest_input()));
+}
+
 std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
                                     int intervals) {
-  const Vector x0 = model.initial_state();
-  Vector u0(model.input_dim());
-  u0[0] = std::clamp(0.0, problem.motor_velocity.min, problem.motor_velocity.max);
-  if (model.input_dim() == 2) u0[1] = problem.joint.spring.preset();
-  return std::vector<model::Mode>(static_cast<std::size_t>(2 * intervals + 1),
-                                  model.mode_at(x0, u0));
+  return rest_modes(JointTranscription(problem, model), intervals);
 }
 
 Vector HermiteSimpson::rest_guess() const {
   Vector z = Vector::Zero(variable_count());
+  const model::Vector u = problem_->rest_input();
   for (int p = 0; p < points_; ++p) {
     z.segment(x_index(p, 0), n_) = initial_;
-    z[u_index(p, 0)] = std::clamp(0.0, u_lo_[0], u_hi_[0]);
-    if (m_ == 2) z[u_index(p, 1)] = std::clamp(model_.params().spring.preset(), u_lo_[1], u_hi_[1]);
+    z.segment(u_index(p, 0), m_) = u;
   }
   if (free_final_time_) z[final_time_index()] = final_time_range_.max;
   return z;

@@ -43,6 +43,9 @@ struct CollocationOptions {
 /// sampled 8 times and held linearly between samples, so a simulation integrates the control
 /// the NLP optimized.
 sim::ControlSchedule command_of(const sim::Trajectory& trajectory, const ocp::Problem& problem);
+/// The same for any transcription's trajectory, with its input bounds.
+sim::ControlSchedule command_of(const sim::Trajectory& trajectory,
+                                const std::vector<model::Range>& bounds);
 
 /// Why collocation cannot take this problem (empty if it can).
 std::string collocation_unsupported_reason(const ocp::Problem& problem);

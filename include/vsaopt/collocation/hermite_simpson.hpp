@@ -1,6 +1,7 @@
 #pragma once
 /// @file
-/// Hermite–Simpson transcription (separated form) of a link-velocity problem into an `Nlp`.
+/// Hermite–Simpson transcription (separated form) of a link-velocity problem into an `Nlp`: a
+/// single joint's or an arm's, described by a `Transcription` (transcription.hpp).
 ///
 /// Points j = 0 … 2N on the mesh: nodes at even j, interval midpoints at odd j; each carries the
 /// state x_j and the input u_j (motor velocity, and the stiffness if it is an input). Per
@@ -9,40 +10,41 @@
 ///   Simpson:  x_b − x_a − h_k/6 (f_a + 4 f_m + f_b) = 0
 ///   Hermite:  x_m − (x_a + x_b)/2 − h_k/8 (f_a − f_b) = 0
 ///
-/// plus |φ_j| ≤ φ_max(s_j) at every point (eq. 14, 44) and, for piecewise models, the branch of
-/// each point held fixed with its event signs imposed (so the torque clip (38) is exact, see
-/// docs/theory.md §9). Objective: minimize −q̇(t_f) (eq. 4) plus ρ Σ_j |Δu_j / range|², a
-/// smoothing term far below the objective's scale that picks, among the many commands that are
-/// equally good where the costates vanish, a smooth one (theory.md §9). With a t_f range, t_f is
-/// the last variable.
+/// plus |φ_j| ≤ φ_max(s_j) at every point for every deflection row (eq. 14, 44) and, for piecewise
+/// models, the branch of each point held fixed with its event signs imposed (so the torque clip
+/// (38) is exact, see docs/theory.md §9). Objective: minimize −J(x(t_f)) (q̇(t_f), eq. 4, or a tip
+/// speed) plus ρ Σ_j |Δu_j / range|², a smoothing term far below the objective's scale that picks,
+/// among the many commands that are equally good where the costates vanish, a smooth one (theory.md
+/// §9). With a t_f range, t_f is the last variable.
 
+#include <memory>
 #include <optional>
 #include <vector>
 
+#include "vsaopt/collocation/joint_transcription.hpp"
 #include "vsaopt/collocation/mesh.hpp"
 #include "vsaopt/collocation/nlp.hpp"
+#include "vsaopt/collocation/transcription.hpp"
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/sim/trajectory.hpp"
 
 namespace vsaopt::collocation {
 
-/// The branch of every point of a mesh with N intervals (2N + 1 points) at rest: x = 0, the
-/// motor command 0 (or its nearest bound), the stiffness at its preset — collocation's first NLP.
+/// The branch of every point of a mesh with N intervals (2N + 1 points) at rest: x = x(0), the
+/// rest input (motor command 0 or its nearest bound, stiffness at its preset) — collocation's
+/// first NLP.
+std::vector<model::Mode> rest_modes(const Transcription& problem, int intervals);
+/// The same for a single joint.
 std::vector<model::Mode> rest_modes(const ocp::Problem& problem, const model::JointModel& model,
                                     int intervals);
-
-/// How far inside the joint range and the motor velocity limit the NLP keeps its points: the
-/// back-off that makes the simulated command keep them between points too (collocation.cpp).
-struct StateBoundMargin {
-  double range = 0.0;           ///< [rad]
-  double motor_velocity = 0.0;  ///< [rad/s]
-  double hit = 0.0;             ///< short of a hitting position before t_f [rad]
-};
 
 class HermiteSimpson final : public Nlp {
  public:
   /// `modes` holds the branch of every point (2N + 1 entries); `smoothing` is ρ.
+  HermiteSimpson(std::shared_ptr<const Transcription> problem, Mesh mesh,
+                 std::vector<model::Mode> modes, double smoothing = 0.0);
+  /// A single joint's problem (JointTranscription); `problem` and `model` must outlive it.
   HermiteSimpson(const ocp::Problem& problem, const model::JointModel& model, Mesh mesh,
                  std::vector<model::Mode> modes, double smoothing = 0.0,
                  StateBoundMargin margin = {});
@@ -67,6 +69,7 @@ class HermiteSimpson final : public Nlp {
                       double* values) const override;
 
   // --- layout and decoding ---
+  const Transcription& problem() const { return *problem_; }
   const Mesh& mesh() const { return mesh_; }
   const std::vector<model::Mode>& modes() const { return modes_; }
   int points() const { return points_; }
@@ -75,8 +78,8 @@ class HermiteSimpson final : public Nlp {
   /// Index of t_f among the variables, or −1 when t_f is fixed.
   int final_time_index() const { return free_final_time_ ? points_ * stride_ : -1; }
   double final_time(const Vector& z) const;
-  /// q̇(t_f), the value being maximized (without the smoothing term).
-  /// The objective J at the last point (q̇(t_f) unless the problem says otherwise).
+  /// The objective J at the last point (q̇(t_f) unless the problem says otherwise), without the
+  /// smoothing term.
   double final_objective(const Vector& z) const;
 
   /// x, u on the points, at their times.
@@ -90,8 +93,8 @@ class HermiteSimpson final : public Nlp {
   /// multiplier (the optimizer pushes against its branch) moves to the neighbouring branch.
   std::vector<model::Mode> updated_modes(const Vector& z, const Vector& multipliers) const;
 
-  /// The all-at-rest starting point: x = x(0) = 0, motor command 0 (or the nearest bound),
-  /// stiffness at its preset, t_f at the top of its range.
+  /// The all-at-rest starting point: x = x(0), the rest input at every point, t_f at the top of
+  /// its range.
   Vector rest_guess() const;
 
  private:
@@ -105,12 +108,17 @@ class HermiteSimpson final : public Nlp {
   const Pattern& pattern_of(int point) const {
     return patterns_[static_cast<std::size_t>(pattern_index_[static_cast<std::size_t>(point)])];
   }
+  /// The stiffness variable of a deflection row at point p.
+  double stiffness_of(const DeflectionRow& row, const Vector& z, int p) const {
+    return row.stiffness_input >= 0 ? z[u_index(p, row.stiffness_input)] : row.stiffness;
+  }
   void point_derivatives(const Vector& z, int p, model::VectorRef f, model::MatrixRef fx,
                          model::MatrixRef fu) const;
   template <class Emit>
   void walk_jacobian(const Vector* z, Emit&& emit) const;
 
-  const model::JointModel& model_;
+  std::shared_ptr<const Transcription> problem_;
+  const model::Dynamics& model_;
   Mesh mesh_;
   std::vector<model::Mode> modes_;
   std::vector<double> tau_;
@@ -119,10 +127,9 @@ class HermiteSimpson final : public Nlp {
   double final_time_;
   model::Range final_time_range_{};
   model::Vector u_lo_, u_hi_;
-  StateBoundMargin state_bound_margin_;
-  model::Vector initial_;  ///< x(0): the joint at rest (JointModel::initial_state)
-  ocp::Objective objective_;
-  bool deflection_limited_;
+  model::Vector initial_;  ///< x(0): at rest
+  std::vector<DeflectionRow> deflection_rows_;
+  std::vector<int> curvature_states_;  ///< of the terminal objective
   bool linear_;
   bool quadratic_;
   double smoothing_;

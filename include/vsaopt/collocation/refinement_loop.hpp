@@ -1,0 +1,34 @@
+#pragma once
+/// @file
+/// The loop every collocation solve runs, whatever it transcribes (a joint or an arm): solve the
+/// NLP on a uniform mesh from rest; while branches of the piecewise model change, solve again on
+/// the new branches (warm); then split the intervals that limit the answer and solve again,
+/// keeping the last converged NLP when a re-solve fails or runs out of time.
+
+#include <memory>
+#include <string>
+
+#include "vsaopt/collocation/collocation.hpp"
+#include "vsaopt/collocation/hermite_simpson.hpp"
+#include "vsaopt/collocation/transcription.hpp"
+#include "vsaopt/sim/deadline.hpp"
+
+namespace vsaopt::collocation {
+
+/// Where the loop ended: the NLP (its mesh and branches) and its result.
+struct RefinedSolve {
+  std::unique_ptr<HermiteSimpson> nlp;
+  NlpResult result;  ///< a point of nlp's size unless the very first solve returned none
+  int refinements = 0;
+  int mode_updates = 0;
+  int iterations = 0;  ///< NLP iterations over every solve
+  std::string notes;   ///< "; …" remarks: a re-solve that failed, refinement stopped early
+  bool timed_out = false;
+};
+
+/// Runs the loop with `options` (mesh, refinement, smoothing, NLP solver and settings, progress)
+/// until `deadline`. Throws only what the transcription's constructor throws.
+RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
+                            const CollocationOptions& options, const sim::Deadline& deadline);
+
+}  // namespace vsaopt::collocation

@@ -1,0 +1,223 @@
+#include "vsaopt/collocation/refinement_loop.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "vsaopt/collocation/ipopt_adapter.hpp"
+#include "vsaopt/nlp/interior_point.hpp"
+
+namespace vsaopt::collocation {
+namespace {
+
+/// A command this close to a bound (relative to the input range) counts as on it.
+constexpr double kOnBound = 1e-3;
+/// A switching function below this fraction of its largest magnitude counts as zero.
+constexpr double kNegligibleSwitching = 1e-4;
+
+/// The starting point on `to` taken from a solution on `from`: x and u interpolated linearly in
+/// time between the old points; the branch from the model at each interpolated point.
+struct Resampled {
+  Vector z;
+  std::vector<model::Mode> modes;
+};
+
+Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh& to_mesh) {
+  const model::Dynamics& model = from.problem().dynamics();
+  const int n = model.state_dim(), m = model.input_dim();
+  const std::vector<double> old_tau = from.mesh().point_fractions();
+  const std::vector<double> new_tau = to_mesh.point_fractions();
+  const int points = static_cast<int>(new_tau.size());
+  const bool free_final_time = from.final_time_index() >= 0;  // then t_f is the last variable
+  Resampled out;
+  out.z = Vector::Zero(points * (n + m) + (free_final_time ? 1 : 0));
+  std::size_t j = 0;
+  for (std::size_t p = 0; p < new_tau.size(); ++p) {
+    const double t = new_tau[p];
+    while (j + 2 < old_tau.size() && old_tau[j + 1] <= t) ++j;
+    const double w = std::clamp((t - old_tau[j]) / (old_tau[j + 1] - old_tau[j]), 0.0, 1.0);
+    const int pi = static_cast<int>(p);
+    const int a = static_cast<int>(j), b = a + 1;
+    for (int i = 0; i < n + m; ++i)
+      out.z[pi * (n + m) + i] = (1 - w) * z_from[a * (n + m) + i] + w * z_from[b * (n + m) + i];
+    // The branch the interpolated point is on; where that is inconsistent with the dynamics the
+    // re-solve fails and the driver keeps the coarser solution.
+    out.modes.push_back(
+        model.mode_at(out.z.segment(pi * (n + m), n), out.z.segment(pi * (n + m) + n, m)));
+  }
+  if (free_final_time) out.z[points * (n + m)] = z_from[from.final_time_index()];
+  return out;
+}
+
+/// Intervals whose resolution limits the answer: the motor or stiffness command is off its
+/// bounds or changes bound, a switching function changes sign, or the branch changes.
+std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const sim::Trajectory& tr,
+                                      const model::Matrix& switching) {
+  const int N = nlp.mesh().intervals();
+  std::vector<bool> flag(static_cast<std::size_t>(N), false);
+  const std::vector<model::Range>& ranges = nlp.problem().input_bounds();
+  auto bound_of = [&](double u, const model::Range& r) {
+    const double tol = kOnBound * (r.max - r.min);
+    return u >= r.max - tol ? 1 : (u <= r.min + tol ? -1 : 0);
+  };
+  // Where a switching function is negligible the command does not matter to first order (the
+  // optimum is not unique there, case E before the limit is reached, or the arc is singular):
+  // refining would only chase noise.
+  model::Vector negligible(switching.cols());
+  for (Eigen::Index i = 0; i < switching.cols(); ++i)
+    negligible[i] = kNegligibleSwitching * switching.col(i).cwiseAbs().maxCoeff();
+  for (int k = 0; k < N; ++k) {
+    const int a = 2 * k, b = a + 2;
+    bool f = nlp.modes()[static_cast<std::size_t>(a)] != nlp.modes()[static_cast<std::size_t>(b)];
+    for (int i = 0; i < tr.u.cols() && !f; ++i) {
+      const double sa = switching(a, i), sb = switching(b, i), sm = switching(a + 1, i);
+      if (std::max({std::abs(sa), std::abs(sm), std::abs(sb)}) <= negligible[i]) continue;
+      const auto& r = ranges[static_cast<std::size_t>(i)];
+      const int ba = bound_of(tr.u(a, i), r);
+      f = ba == 0 || bound_of(tr.u(a + 1, i), r) != ba || bound_of(tr.u(b, i), r) != ba;
+      f = f || sa * sm < 0 || sm * sb < 0;
+    }
+    flag[static_cast<std::size_t>(k)] = f;
+  }
+  return flag;
+}
+
+/// The NLP by the chosen solver; the internal one's failures are retried by IPOPT. Automatic:
+/// the internal solver on QPs, where it is exact and 5–7× faster; IPOPT on the rest, where the
+/// internal LDLᵀ without pivoting is not accurate enough on nearly singular Newton matrices
+/// (docs/performance.md, "The internal NLP solver").
+NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& settings,
+                    ocp::NlpSolver solver, bool fallback_to_ipopt) {
+  if (solver == ocp::NlpSolver::automatic)
+    solver = nlp.is_quadratic() ? ocp::NlpSolver::internal : ocp::NlpSolver::ipopt;
+  if (solver == ocp::NlpSolver::ipopt) return solve_with_ipopt(nlp, start, settings);
+  const auto started = std::chrono::steady_clock::now();
+  NlpResult internal = nlp::solve_interior_point(nlp, start, settings);
+  if (internal.status == ocp::Status::converged || internal.status == ocp::Status::time_limit ||
+      !fallback_to_ipopt)
+    return internal;
+  NlpSettings rest = settings;  // IPOPT gets what is left of the CPU budget, not a fresh one
+  rest.max_cpu_time_s -=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  if (settings.run.deadline.passed() || rest.max_cpu_time_s <= 0.0) {
+    // No time left for IPOPT: the internal iterate is what there is.
+    internal.status = ocp::Status::time_limit;
+    return internal;
+  }
+  NlpResult fallback = solve_with_ipopt(nlp, start, rest);
+  fallback.iterations += internal.iterations;
+  fallback.message = "the internal NLP solver stopped (" +
+                     std::string(ocp::to_string(internal.status)) + ": " + internal.message +
+                     "), IPOPT took over" +
+                     (fallback.message.empty() ? "" : "; " + fallback.message);
+  return fallback;
+}
+
+}  // namespace
+
+RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
+                            const CollocationOptions& options, const sim::Deadline& deadline) {
+  Mesh mesh = uniform_mesh(options.intervals);
+  auto nlp = std::make_unique<HermiteSimpson>(problem, mesh, rest_modes(*problem, mesh.intervals()),
+                                              options.smoothing);
+  NlpPoint start{nlp->rest_guess(), {}, {}, {}};
+  // The last converged NLP and its result, kept while a re-solve on new branches or a finer
+  // mesh runs, so a failed re-solve can fall back on them.
+  NlpResult result, accepted_result;
+  std::unique_ptr<HermiteSimpson> accepted;
+  int refinements = 0, mode_updates = 0, total_iterations = 0;
+  std::string notes;
+  bool warm = false;
+  bool timed_out = false;
+  for (;;) {
+    NlpSettings settings = options.nlp;
+    settings.warm_start = warm;
+    settings.run.deadline = deadline;
+    if (options.run.progress) {
+      const std::string stage = "collocation, " + std::to_string(mesh.intervals()) +
+                                " intervals (" + std::to_string(refinements) + " refinements)";
+      settings.run.progress = [&options, stage, total_iterations](const ocp::Progress& iteration) {
+        ocp::Progress p = iteration;
+        p.stage = stage;
+        p.evaluations += total_iterations;
+        options.run.progress(p);
+      };
+    }
+    warm = false;
+    result = solve_nlp(*nlp, start, settings, options.nlp_solver, options.ipopt_fallback);
+    total_iterations += result.iterations;
+    if (result.status == ocp::Status::time_limit) {
+      timed_out = true;
+      if (!accepted) break;  // IPOPT's iterate, as far as it got
+      notes += "; a re-solve after " + std::to_string(mode_updates) + " branch update(s) and " +
+               std::to_string(refinements) + " refinement(s) was cut short, the previous " +
+               "solution is returned";
+      nlp = std::move(accepted);
+      result = std::move(accepted_result);
+      mesh = nlp->mesh();
+      break;
+    }
+    if (result.status != ocp::Status::converged) {
+      if (!accepted) break;
+      // A re-solve on new branches or a finer mesh failed: the last converged one stands.
+      notes += "; a re-solve after " + std::to_string(mode_updates) + " branch update(s) and " +
+               std::to_string(refinements) + " refinement(s) did not converge (" + result.message +
+               "), the previous solution is returned";
+      nlp = std::move(accepted);
+      result = std::move(accepted_result);
+      mesh = nlp->mesh();
+      break;
+    }
+    accepted_result = result;
+    if (deadline.passed()) {
+      timed_out = true;
+      break;
+    }
+    const std::vector<model::Mode> new_modes =
+        nlp->updated_modes(result.point.z, result.point.multipliers);
+    if (new_modes != nlp->modes()) {
+      if (mode_updates++ < options.max_mode_updates) {
+        accepted = std::move(nlp);
+        nlp = std::make_unique<HermiteSimpson>(problem, mesh, new_modes, options.smoothing);
+        // Same mesh: the multipliers still fit, so IPOPT starts next to the last optimum.
+        start = result.point;
+        warm = start.multipliers.size() == nlp->constraint_count();
+        continue;
+      }
+      if (notes.find("branches") == std::string::npos)
+        notes += "; branches still changing after " + std::to_string(options.max_mode_updates) +
+                 " re-solves";
+    }
+    if (refinements >= options.refinements) break;
+    const sim::Trajectory tr = nlp->trajectory(result.point.z);
+    const model::Matrix lambda = nlp->costates(result.point.multipliers);
+    const std::vector<bool> split =
+        intervals_to_refine(*nlp, tr, nlp->switching_functions(result.point.z, lambda));
+    const int flagged = static_cast<int>(std::count(split.begin(), split.end(), true));
+    if (flagged == 0) break;
+    if (mesh.intervals() + flagged * (options.refine_pieces - 1) > options.max_intervals) {
+      notes += "; refinement stopped at " + std::to_string(mesh.intervals()) +
+               " intervals (max_intervals)";
+      break;
+    }
+    Mesh finer = refine(mesh, split, options.refine_pieces);
+    Resampled resampled = resample(*nlp, result.point.z, finer);
+    mesh = std::move(finer);
+    accepted = std::move(nlp);
+    nlp = std::make_unique<HermiteSimpson>(problem, mesh, std::move(resampled.modes),
+                                           options.smoothing);
+    start = NlpPoint{std::move(resampled.z), {}, {}, {}};
+    ++refinements;
+  }
+  RefinedSolve out;
+  out.nlp = std::move(nlp);
+  out.result = std::move(result);
+  out.refinements = refinements;
+  out.mode_updates = mode_updates;
+  out.iterations = total_iterations;
+  out.notes = std::move(notes);
+  out.timed_out = timed_out;
+  return out;
+}
+
+}  // namespace vsaopt::collocation
