@@ -50,6 +50,8 @@ add_library(vsaopt SHARED
   collocation/ipopt_adapter.cpp
   collocation/refinement_loop.cpp
   collocation/collocation.cpp
+  collocation/arm_transcription.cpp
+  collocation/arm_collocation.cpp
   nlp/kkt_system.cpp
   nlp/slack_form.cpp
   nlp/interior_point.cpp

@@ -12,24 +12,6 @@
 namespace vsaopt::collocation {
 namespace {
 
-/// Times where the motor command crosses the middle of its range (linear interpolation).
-std::vector<double> command_switches(const sim::Trajectory& tr, const model::Range& r) {
-  const double mid = 0.5 * (r.min + r.max);
-  std::vector<double> s;
-  // The command at t_f has no influence on q̇(t_f) (its switching function vanishes there), so
-  // the last point is left out: its value is arbitrary.
-  for (int j = 0; j + 2 < tr.size(); ++j) {
-    const double a = tr.u(j, 0) - mid, b = tr.u(j + 1, 0) - mid;
-    if ((a < 0) != (b < 0) && a != b) {
-      const double t0 = tr.t[static_cast<std::size_t>(j)],
-                   t1 = tr.t[static_cast<std::size_t>(j + 1)];
-      const double t = t0 + (t1 - t0) * a / (a - b);
-      if (t > 0 && t < tr.t.back()) s.push_back(t);
-    }
-  }
-  return s;
-}
-
 constexpr int kSamplesPerInterval = 8;  // even: the midpoints are samples too
 
 }  // namespace
@@ -75,6 +57,23 @@ std::string fmt(const char* format, double v) {
 
 }  // namespace
 
+std::vector<double> command_switches(const sim::Trajectory& tr, int column, const model::Range& r) {
+  const double mid = 0.5 * (r.min + r.max);
+  std::vector<double> s;
+  // The command at t_f has no influence on q̇(t_f) (its switching function vanishes there), so
+  // the last point is left out: its value is arbitrary.
+  for (int j = 0; j + 2 < tr.size(); ++j) {
+    const double a = tr.u(j, column) - mid, b = tr.u(j + 1, column) - mid;
+    if ((a < 0) != (b < 0) && a != b) {
+      const double t0 = tr.t[static_cast<std::size_t>(j)],
+                   t1 = tr.t[static_cast<std::size_t>(j + 1)];
+      const double t = t0 + (t1 - t0) * a / (a - b);
+      if (t > 0 && t < tr.t.back()) s.push_back(t);
+    }
+  }
+  return s;
+}
+
 std::string collocation_unsupported_reason(const ocp::Problem& problem) {
   if (problem.final_time_range && problem.final_time_range->min <= 0.0)
     return "collocation needs a positive lower end of horizon.final_time";
@@ -116,7 +115,7 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
     sol.trajectory = nlp->trajectory(z);
     sol.costates = nlp->costates(result.point.multipliers);
     sol.switching_function = nlp->switching_functions(z, sol.costates).col(0);
-    sol.switch_times = command_switches(sol.trajectory, problem.motor_velocity);
+    sol.switch_times = command_switches(sol.trajectory, 0, problem.motor_velocity);
     sol.first_level =
         sol.trajectory.u(1, 0) >= 0.5 * (problem.motor_velocity.min + problem.motor_velocity.max)
             ? sim::Level::upper

@@ -413,6 +413,40 @@ model::Matrix HermiteSimpson::costates(const Vector& multipliers) const {
   return lambda;
 }
 
+std::vector<double> HermiteSimpson::interval_errors(const Vector& z) const {
+  const double tf = final_time(z);
+  model::Vector scale = model::Vector::Ones(n_);
+  for (int p = 0; p < points_; ++p)
+    scale = scale.cwiseMax(z.segment(x_index(p, 0), n_).cwiseAbs() + model::Vector::Ones(n_));
+  model::Vector fa(n_), fb(n_), f(n_);
+  std::vector<double> errors;
+  for (int k = 0; k < mesh_.intervals(); ++k) {
+    const int a = 2 * k, m = a + 1, b = a + 2;
+    const double h = tf * mesh_.fractions[static_cast<std::size_t>(k)];
+    const auto xa = z.segment(x_index(a, 0), n_), xb = z.segment(x_index(b, 0), n_);
+    const auto ua = z.segment(u_index(a, 0), m_), um = z.segment(u_index(m, 0), m_),
+               ub = z.segment(u_index(b, 0), m_);
+    model_.f(xa, ua, modes_[static_cast<std::size_t>(a)], fa);
+    model_.f(xb, ub, modes_[static_cast<std::size_t>(b)], fb);
+    double worst = 0.0;
+    for (const double s : {0.25, 0.75}) {
+      // Cubic Hermite basis on s ∈ [0, 1] and its derivatives; Lagrange basis on 0, ½, 1.
+      const double h00 = 2 * s * s * s - 3 * s * s + 1, h10 = s * s * s - 2 * s * s + s,
+                   h01 = -2 * s * s * s + 3 * s * s, h11 = s * s * s - s * s;
+      const double d00 = 6 * s * s - 6 * s, d10 = 3 * s * s - 4 * s + 1, d01 = -d00,
+                   d11 = 3 * s * s - 2 * s;
+      const model::Vector x = h00 * xa + h * h10 * fa + h01 * xb + h * h11 * fb;
+      const model::Vector x_dot = (d00 * xa + d01 * xb) / h + d10 * fa + d11 * fb;
+      const model::Vector u =
+          (2 * (s - 0.5) * (s - 1)) * ua + (-4 * s * (s - 1)) * um + (2 * s * (s - 0.5)) * ub;
+      model_.f(x, u, model_.mode_at(x, u), f);
+      worst = std::max(worst, ((x_dot - f).cwiseAbs().cwiseQuotient(scale)).maxCoeff());
+    }
+    errors.push_back(h * worst);
+  }
+  return errors;
+}
+
 model::Matrix HermiteSimpson::switching_functions(const Vector& z,
                                                   const model::Matrix& costates) const {
   model::Matrix s(points_, m_);

@@ -50,11 +50,18 @@ Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh&
 }
 
 /// Intervals whose resolution limits the answer: the motor or stiffness command is off its
-/// bounds or changes bound, a switching function changes sign, or the branch changes.
-std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const sim::Trajectory& tr,
-                                      const model::Matrix& switching) {
+/// bounds or changes bound, a switching function changes sign, or the branch changes; or its
+/// local error estimate exceeds `error_tolerance` (> 0).
+std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const Vector& z,
+                                      const sim::Trajectory& tr, const model::Matrix& switching,
+                                      double error_tolerance) {
   const int N = nlp.mesh().intervals();
   std::vector<bool> flag(static_cast<std::size_t>(N), false);
+  if (error_tolerance > 0.0) {
+    const std::vector<double> errors = nlp.interval_errors(z);
+    for (int k = 0; k < N; ++k)
+      flag[static_cast<std::size_t>(k)] = errors[static_cast<std::size_t>(k)] > error_tolerance;
+  }
   const std::vector<model::Range>& ranges = nlp.problem().input_bounds();
   auto bound_of = [&](double u, const model::Range& r) {
     const double tol = kOnBound * (r.max - r.min);
@@ -77,7 +84,7 @@ std::vector<bool> intervals_to_refine(const HermiteSimpson& nlp, const sim::Traj
       f = ba == 0 || bound_of(tr.u(a + 1, i), r) != ba || bound_of(tr.u(b, i), r) != ba;
       f = f || sa * sm < 0 || sm * sb < 0;
     }
-    flag[static_cast<std::size_t>(k)] = f;
+    if (f) flag[static_cast<std::size_t>(k)] = true;
   }
   return flag;
 }
@@ -113,14 +120,52 @@ NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& se
   return fallback;
 }
 
+/// x and u of a simulated `guess` (over [0, t_f], rows in time order, a switch as two rows at
+/// one time) at the points of `mesh`, linearly interpolated; the branch at each from the model.
+Resampled sample_guess(const Transcription& problem, const Mesh& mesh,
+                       const sim::Trajectory& guess) {
+  const model::Dynamics& model = problem.dynamics();
+  const int n = model.state_dim(), m = model.input_dim();
+  const std::vector<double> tau = mesh.point_fractions();
+  const double tf = guess.t.back();
+  const bool free_final_time = problem.final_time_range().has_value();
+  Resampled out;
+  out.z = Vector::Zero(static_cast<Eigen::Index>(tau.size()) * (n + m) + (free_final_time ? 1 : 0));
+  std::size_t j = 0;
+  for (std::size_t p = 0; p < tau.size(); ++p) {
+    const double t = tau[p] * tf;
+    while (j + 2 < guess.t.size() && guess.t[j + 1] <= t) ++j;
+    const double span = guess.t[j + 1] - guess.t[j];
+    const double w = span > 0.0 ? std::clamp((t - guess.t[j]) / span, 0.0, 1.0) : 1.0;
+    const auto at = static_cast<Eigen::Index>(p) * (n + m);
+    const auto a = static_cast<Eigen::Index>(j);
+    out.z.segment(at, n) = ((1 - w) * guess.x.row(a) + w * guess.x.row(a + 1)).transpose();
+    out.z.segment(at + n, m) = ((1 - w) * guess.u.row(a) + w * guess.u.row(a + 1)).transpose();
+    out.modes.push_back(model.mode_at(out.z.segment(at, n), out.z.segment(at + n, m)));
+  }
+  out.z.segment(0, n) = problem.initial_state();  // exactly, as the bounds fix it
+  if (free_final_time) out.z[out.z.size() - 1] = tf;
+  return out;
+}
+
 }  // namespace
 
 RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
-                            const CollocationOptions& options, const sim::Deadline& deadline) {
+                            const CollocationOptions& options, const sim::Deadline& deadline,
+                            const sim::Trajectory* guess) {
   Mesh mesh = uniform_mesh(options.intervals);
-  auto nlp = std::make_unique<HermiteSimpson>(problem, mesh, rest_modes(*problem, mesh.intervals()),
-                                              options.smoothing);
-  NlpPoint start{nlp->rest_guess(), {}, {}, {}};
+  std::unique_ptr<HermiteSimpson> nlp;
+  NlpPoint start;
+  if (guess) {
+    Resampled first = sample_guess(*problem, mesh, *guess);
+    nlp =
+        std::make_unique<HermiteSimpson>(problem, mesh, std::move(first.modes), options.smoothing);
+    start.z = std::move(first.z);
+  } else {
+    nlp = std::make_unique<HermiteSimpson>(problem, mesh, rest_modes(*problem, mesh.intervals()),
+                                           options.smoothing);
+    start.z = nlp->rest_guess();
+  }
   // The last converged NLP and its result, kept while a re-solve on new branches or a finer
   // mesh runs, so a failed re-solve can fall back on them.
   NlpResult result, accepted_result;
@@ -191,8 +236,9 @@ RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
     if (refinements >= options.refinements) break;
     const sim::Trajectory tr = nlp->trajectory(result.point.z);
     const model::Matrix lambda = nlp->costates(result.point.multipliers);
-    const std::vector<bool> split =
-        intervals_to_refine(*nlp, tr, nlp->switching_functions(result.point.z, lambda));
+    const std::vector<bool> split = intervals_to_refine(
+        *nlp, result.point.z, tr, nlp->switching_functions(result.point.z, lambda),
+        options.error_tolerance);
     const int flagged = static_cast<int>(std::count(split.begin(), split.end(), true));
     if (flagged == 0) break;
     if (mesh.intervals() + flagged * (options.refine_pieces - 1) > options.max_intervals) {

@@ -62,6 +62,28 @@ double arm_objective(const ArmProblem& problem, const chain::ArmModel& arm,
   return o.direction ? o.direction->dot(pm.velocity) : pm.velocity.norm();
 }
 
+model::Vector arm_objective_gradient(const ArmProblem& problem, const chain::ArmModel& arm,
+                                     const model::Vector& x) {
+  model::Vector g = model::Vector::Zero(x.size());
+  const ArmObjective& o = problem.objective;
+  if (o.kind == ArmObjectiveKind::joint_velocity) {
+    g[arm.q_dot_index(o.joint)] = 1.0;
+    return g;
+  }
+  const chain::PointMotion pm = chain::tip_point_motion(problem.arm.chain, arm.link_angles(x),
+                                                        arm.link_velocities(x), o.point);
+  Eigen::Vector3d d = Eigen::Vector3d::Zero();
+  if (o.direction)
+    d = *o.direction;
+  else if (pm.velocity.norm() > 0.0)
+    d = pm.velocity.normalized();  // |v| has no gradient at v = 0; 0 there
+  for (int i = 0; i < arm.dof(); ++i) {
+    g[arm.q_index(i)] = d.dot(pm.velocity_d_q.col(i));
+    g[arm.q_dot_index(i)] = d.dot(pm.jacobian.col(i));
+  }
+  return g;
+}
+
 ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
                          const sim::ControlSchedule& control) {
   const int n = arm.dof();

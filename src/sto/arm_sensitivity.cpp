@@ -60,28 +60,6 @@ ocp::ArmCommand with_flat_switch_times(const ocp::ArmCommand& shape,
   return out;
 }
 
-Vector arm_objective_gradient(const ocp::ArmProblem& problem, const chain::ArmModel& arm,
-                              const Vector& x) {
-  Vector g = Vector::Zero(x.size());
-  const ocp::ArmObjective& o = problem.objective;
-  if (o.kind == ocp::ArmObjectiveKind::joint_velocity) {
-    g[arm.q_dot_index(o.joint)] = 1.0;
-    return g;
-  }
-  const chain::PointMotion pm = chain::tip_point_motion(problem.arm.chain, arm.link_angles(x),
-                                                        arm.link_velocities(x), o.point);
-  Eigen::Vector3d d = Eigen::Vector3d::Zero();
-  if (o.direction)
-    d = *o.direction;
-  else if (pm.velocity.norm() > 0.0)
-    d = pm.velocity.normalized();  // |v| has no gradient at v = 0; 0 there
-  for (int i = 0; i < arm.dof(); ++i) {
-    g[arm.q_index(i)] = d.dot(pm.velocity_d_q.col(i));
-    g[arm.q_dot_index(i)] = d.dot(pm.jacobian.col(i));
-  }
-  return g;
-}
-
 ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
                                               const chain::ArmModel& arm,
                                               const ocp::ArmCommand& command,
@@ -183,7 +161,7 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
   out.objective = ocp::arm_objective(problem, arm, x_final);
   out.gradient = Vector::Zero(total);
   if (with_gradients) {
-    const Vector dj = arm_objective_gradient(problem, arm, x_final);
+    const Vector dj = ocp::arm_objective_gradient(problem, arm, x_final);
     for (int j = 0; j < count; ++j) out.gradient[j] = dj.dot(z.segment(n * (j + 1), n));
   }
   out.phi_max_excess = -std::numeric_limits<double>::infinity();

@@ -102,7 +102,7 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
   out.objective = ocp::arm_objective(problem, arm, x_final);
   out.gradient = Vector::Zero(total);
   if (with_gradients) {
-    const Vector dj = arm_objective_gradient(problem, arm, x_final);
+    const Vector dj = ocp::arm_objective_gradient(problem, arm, x_final);
     for (int c = 0; c < total; ++c) out.gradient[c] = dj.dot(z.segment(n * (c + 1), n));
   }
   out.phi_max_excess = -std::numeric_limits<double>::infinity();

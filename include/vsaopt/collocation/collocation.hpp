@@ -18,6 +18,10 @@ struct CollocationOptions {
   /// switching function changes sign or the branch changes, into `refine_pieces`.
   int refinements = 2;
   int refine_pieces = 4;
+  /// Also split the intervals whose local error estimate (HermiteSimpson::interval_errors,
+  /// relative) exceeds this; 0: off. The arm's collocation sets it: fast whipping motions
+  /// outrun a 100-interval mesh, and the NLP then exploits the error between points.
+  double error_tolerance = 0.0;
   int max_intervals = 2000;   ///< refinement stops before the mesh grows past this
   int max_mode_updates = 12;  ///< re-solves after branch changes of the piecewise model
   /// ρ of the smoothing term ρ Σ |Δu/range|² (hermite_simpson.hpp): a full-range jump costs
@@ -46,6 +50,12 @@ sim::ControlSchedule command_of(const sim::Trajectory& trajectory, const ocp::Pr
 /// The same for any transcription's trajectory, with its input bounds.
 sim::ControlSchedule command_of(const sim::Trajectory& trajectory,
                                 const std::vector<model::Range>& bounds);
+
+/// The times where input `column` of a collocation trajectory crosses the middle of its range
+/// `r` (linear interpolation between points; the last point, whose command has no influence
+/// on the terminal state, left out): a bang-bang reading of the command [s].
+std::vector<double> command_switches(const sim::Trajectory& trajectory, int column,
+                                     const model::Range& r);
 
 /// Why collocation cannot take this problem (empty if it can).
 std::string collocation_unsupported_reason(const ocp::Problem& problem);

@@ -87,6 +87,13 @@ class HermiteSimpson final : public Nlp {
   /// Costate estimates λ(t_j) (row j) from the Simpson-defect multipliers: μ_k ≈ λ(t_{k+½})
   /// (theory.md §9), interpolated to the nodes and extrapolated to the ends.
   model::Matrix costates(const Vector& multipliers) const;
+  /// Per interval: an estimate of the local error of the collocated motion — the residual
+  /// ẋ − f(x, u) of the interval's cubic state interpolant (through x_a, f_a, x_b, f_b; the
+  /// Hermite defect puts x_m on it) and quadratic input at a quarter and three quarters of the
+  /// interval, times its length, each state relative to 1 + its largest |x| along the motion
+  /// (Betts, "Practical Methods for Optimal Control", 2nd ed., §4.7). The defects vanish at the
+  /// points; between them this is what a simulation of the command would drift by.
+  std::vector<double> interval_errors(const Vector& z) const;
   /// ∂H/∂u_i = λᵀ ∂f/∂u_i at every point (row j, column i).
   model::Matrix switching_functions(const Vector& z, const model::Matrix& costates) const;
   /// The branches after a solve: a point whose event constraint is active with a non-zero

@@ -12,6 +12,7 @@
 #include "vsaopt/collocation/hermite_simpson.hpp"
 #include "vsaopt/collocation/transcription.hpp"
 #include "vsaopt/sim/deadline.hpp"
+#include "vsaopt/sim/trajectory.hpp"
 
 namespace vsaopt::collocation {
 
@@ -27,8 +28,10 @@ struct RefinedSolve {
 };
 
 /// Runs the loop with `options` (mesh, refinement, smoothing, NLP solver and settings, progress)
-/// until `deadline`. Throws only what the transcription's constructor throws.
+/// until `deadline`, from rest or, if given, from a simulated `guess` over [0, t_f] (its states
+/// and inputs at the first mesh's points). Throws only what HermiteSimpson's constructor throws.
 RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
-                            const CollocationOptions& options, const sim::Deadline& deadline);
+                            const CollocationOptions& options, const sim::Deadline& deadline,
+                            const sim::Trajectory* guess = nullptr);
 
 }  // namespace vsaopt::collocation

@@ -32,6 +32,11 @@ const char* arm_objective_unit(const ArmObjective& objective);
 /// The objective at the state x [m/s for a tip speed, rad/s for a joint velocity].
 double arm_objective(const ArmProblem& problem, const chain::ArmModel& arm, const model::Vector& x);
 
+/// ∇J(x) of arm_objective: e_q̇ for a joint velocity; for a tip speed along d,
+/// dᵀ ∂v/∂q on the q entries and dᵀ J(q) on the q̇ entries (d = v/|v| for the norm).
+model::Vector arm_objective_gradient(const ArmProblem& problem, const chain::ArmModel& arm,
+                                     const model::Vector& x);
+
 struct ArmSolution {
   Status status = Status::failed;
   std::string message;
@@ -44,8 +49,12 @@ struct ArmSolution {
   Eigen::Vector3d tip_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
   sim::Trajectory trajectory;
   double solve_time_s = 0.0;
-  std::string method = "simulate";  ///< or "switching_time"
+  std::string method = "simulate";  ///< or "switching_time", "collocation"
   int evaluations = 0;              ///< simulations of the arm in all
+  int iterations = 0;               ///< NLP iterations (collocation)
+  /// Collocation: the value of its command simulated by the accurate integrator (NaN where not
+  /// simulated); `objective` is the NLP's.
+  double objective_simulated = std::numeric_limits<double>::quiet_NaN();
   /// ‖∇J − Σ μ_i ∇c_i‖∞ at the answer, over the constraints active there [units of J per s];
   /// NaN where no search ran.
   double kkt_residual = std::numeric_limits<double>::quiet_NaN();

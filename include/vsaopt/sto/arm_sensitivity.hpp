@@ -40,11 +40,6 @@ struct ArmSwitchingEvaluation {
   double phi_max_excess = 0.0;  ///< max over peaks of |φ| − φ_max [rad] (−∞ without limits)
 };
 
-/// ∇J(x) of ocp::arm_objective: e_q̇ for a joint velocity; for a tip speed along d,
-/// dᵀ ∂v/∂q on the q entries and dᵀ J(q) on the q̇ entries (d = v/|v| for the norm).
-model::Vector arm_objective_gradient(const ocp::ArmProblem& problem, const chain::ArmModel& arm,
-                                     const model::Vector& x);
-
 /// Simulates the command over the fixed t_f with the forward sensitivities S_j = ∂x/∂τ_j:
 /// Ṡ_j = (∂f/∂x) S_j after τ_j, S_j(τ_j⁺) = f(x, u⁻) − f(x, u⁺) where joint i's input flips
 /// (eq. (45)'s jump, per input), so ∂J/∂τ_j = ∇Jᵀ S_j(t_f). A peak inside a segment has φ̇ = 0,

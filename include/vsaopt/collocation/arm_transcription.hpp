@@ -1,0 +1,40 @@
+#pragma once
+/// @file
+/// A multi-joint arm's problem (ocp::ArmProblem, issue 16) as a collocation transcription: the
+/// arm's dynamics, every joint's motor command (and stiffness, where its spring is adjustable)
+/// as inputs, one deflection row per limited joint, and the arm's terminal objective (a tip
+/// speed, nonlinear in every q and q̇, or one joint's velocity).
+
+#include "vsaopt/chain/arm_model.hpp"
+#include "vsaopt/collocation/transcription.hpp"
+#include "vsaopt/ocp/arm_problem.hpp"
+
+namespace vsaopt::collocation {
+
+class ArmTranscription final : public Transcription {
+ public:
+  /// Keeps a reference to `problem` (it must outlive this) and builds its own ArmModel.
+  explicit ArmTranscription(const ocp::ArmProblem& problem);
+
+  const model::Dynamics& dynamics() const override { return arm_; }
+  const model::Vector& initial_state() const override { return arm_.initial_state(); }
+  const std::vector<model::Range>& input_bounds() const override { return input_bounds_; }
+  model::Vector rest_input() const override;
+  double final_time() const override { return problem_.final_time; }
+  std::optional<model::Range> final_time_range() const override {
+    return problem_.final_time_range;
+  }
+  const std::vector<DeflectionRow>& deflection_rows() const override { return deflection_rows_; }
+  double terminal(const model::Vector& x, model::Vector* gradient) const override;
+  std::vector<int> terminal_curvature_states() const override;
+
+  const chain::ArmModel& arm() const { return arm_; }
+
+ private:
+  const ocp::ArmProblem& problem_;
+  chain::ArmModel arm_;
+  std::vector<model::Range> input_bounds_;
+  std::vector<DeflectionRow> deflection_rows_;
+};
+
+}  // namespace vsaopt::collocation

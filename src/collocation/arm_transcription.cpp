@@ -1,0 +1,52 @@
+#include "vsaopt/collocation/arm_transcription.hpp"
+
+#include <algorithm>
+
+#include "vsaopt/ocp/arm_evaluate.hpp"
+
+namespace vsaopt::collocation {
+
+ArmTranscription::ArmTranscription(const ocp::ArmProblem& problem)
+    : problem_(problem), arm_(problem.model()) {
+  for (int i = 0; i < arm_.dof(); ++i) {
+    const model::JointModel& joint = arm_.joint(i);
+    const model::JointParams& params = joint.params();
+    input_bounds_.push_back(problem.motor_velocity[static_cast<std::size_t>(i)]);
+    if (params.spring.adjustable) input_bounds_.push_back(*params.spring.adjustable);
+    if (params.deflection_limit.limited())
+      deflection_rows_.push_back({arm_.state_offset(i) + joint.theta_index(), arm_.q_index(i),
+                                  params.spring.adjustable ? arm_.input_offset(i) + 1 : -1,
+                                  params.spring.preset(), params.deflection_limit});
+  }
+}
+
+model::Vector ArmTranscription::rest_input() const {
+  model::Vector u(arm_.input_dim());
+  for (int i = 0; i < arm_.dof(); ++i) {
+    const int at = arm_.input_offset(i);
+    const auto& bound = [&](int j) { return input_bounds_[static_cast<std::size_t>(j)]; };
+    u[at] = std::clamp(0.0, bound(at).min, bound(at).max);  // the motor at rest
+    if (arm_.joint(i).input_dim() > 1)                      // the stiffness at its preset
+      u[at + 1] =
+          std::clamp(arm_.joint(i).params().spring.preset(), bound(at + 1).min, bound(at + 1).max);
+  }
+  return u;
+}
+
+double ArmTranscription::terminal(const model::Vector& x, model::Vector* gradient) const {
+  if (gradient) *gradient = ocp::arm_objective_gradient(problem_, arm_, x);
+  return ocp::arm_objective(problem_, arm_, x);
+}
+
+std::vector<int> ArmTranscription::terminal_curvature_states() const {
+  if (problem_.objective.kind == ocp::ArmObjectiveKind::joint_velocity) return {};
+  std::vector<int> states;
+  for (int i = 0; i < arm_.dof(); ++i) {
+    states.push_back(arm_.q_index(i));
+    states.push_back(arm_.q_dot_index(i));
+  }
+  std::sort(states.begin(), states.end());
+  return states;
+}
+
+}  // namespace vsaopt::collocation
