@@ -56,6 +56,7 @@ add_library(vsaopt SHARED
   nlp/slack_form.cpp
   nlp/interior_point.cpp
   solve/solve.cpp
+  solve/arm_solve.cpp
   sweep/sweep.cpp
   repro/paper_setups.cpp
   repro/figures.cpp

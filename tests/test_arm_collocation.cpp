@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 
 #include "support/joint_variants.hpp"
@@ -56,7 +57,7 @@ TEST(ArmCollocation, AOneLinkArmGivesTheSingleJointsCollocation) {
 
 TEST(ArmCollocation, AResolvedAnswerReSimulatesToItsValueAndIsNotBelowSwitchingTime) {
   // A seeded random two-link arm with velocity-source motors and no deflection limits, whose
-  // answer is found in ~6 s here. Seen when written: collocation 14.5983 m/s (256 intervals),
+  // answer is found in ~6 s here. Seen when written: collocation 14.5983 m/s (simulated 14.5983),
   // switching-time optimization 13.98 m/s (its global phase's switch counts).
   std::mt19937 rng(11);
   ocp::ArmProblem p = testing::random_arm(rng, false, 2);
@@ -72,6 +73,8 @@ TEST(ArmCollocation, AResolvedAnswerReSimulatesToItsValueAndIsNotBelowSwitchingT
   const ocp::ArmSolution t = sto::solve_arm_switching_time(p, so);
   ASSERT_EQ(t.status, ocp::Status::converged) << t.message;
   EXPECT_GE(c.objective_simulated, t.objective - 1e-3 * std::abs(t.objective));
+  std::printf("collocation %.8g m/s (simulated %.8g), switching-time %.8g m/s\n", c.objective,
+              c.objective_simulated, t.objective);
   // Each joint's bang-bang reading has its first level and switch times inside (0, t_f).
   ASSERT_EQ(c.command.switch_times.size(), 2u);
   for (const auto& times : c.command.switch_times)

@@ -181,19 +181,20 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
         << ranged.err;
   }
-  // solve takes an arm by switching-time optimization only, so far: other methods exit 3.
-  EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation").status,
-            3);
+  // solve takes an arm by auto, switching_time or collocation: other methods exit 3.
+  EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method pmp").status, 3);
 }
 
-// `vsaopt solve` of an arm within a budget of 2 s (the whole global phase takes ~1 min): the best
+// `vsaopt solve --method switching_time` of an arm within a budget of 2 s (the whole global phase
+// takes ~1 min): the best
 // command so far, status time_limit, exit 0, a summary with each joint's switch times that
 // `simulate` reproduces.
 TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
   const auto dir = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_solve";
   std::filesystem::remove_all(dir);
-  const testing::CliRun r =
-      testing::run("solve " + kExamples + "two_link_throw.yaml --max-time 2 --out " + dir.string());
+  const testing::CliRun r = testing::run(
+      "solve " + kExamples + "two_link_throw.yaml --method switching_time --max-time 2 --out " +
+      dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("time_limit"), std::string::npos) << r.out;
   std::ifstream in(dir / "summary.json");
@@ -221,6 +222,31 @@ TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
   const nlohmann::json k = nlohmann::json::parse(again.out);
   EXPECT_NEAR(k["objective"].get<double>(), j["objective"].get<double>(),
               1e-9 * std::abs(j["objective"].get<double>()));
+}
+
+// `vsaopt solve --method collocation` of an arm within 3 s: exit 0, a summary whose command is
+// the sampled one (its crossings a reading), whose objective is what the command does when
+// simulated, and a trajectory of the collocation points.
+TEST(ArmSimulate, CollocationWithinABudgetReportsItsSimulatedCommand) {
+  const auto dir = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_collocation";
+  std::filesystem::remove_all(dir);
+  const testing::CliRun r =
+      testing::run("solve " + kExamples +
+                   "two_link_throw.yaml --method collocation --max-time 3 --out " + dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::ifstream in(dir / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["method"], "collocation");
+  EXPECT_EQ(j["command"], "sampled");
+  EXPECT_GT(j["iterations"].get<int>(), 0);
+  ASSERT_TRUE(j["objective_simulated"].is_number()) << j.dump(2);
+  if (j["status"] == "time_limit" || j["status"] == "max_iterations")
+    EXPECT_EQ(j["objective"].get<double>(), j["objective_simulated"].get<double>());
+  else
+    EXPECT_NEAR(j["objective"].get<double>(), j["objective_simulated"].get<double>(),
+                1e-4 * std::abs(j["objective"].get<double>()));
+  EXPECT_TRUE(std::filesystem::exists(dir / "trajectory.csv"));
+  EXPECT_NE(r.out.find("NLP iterations"), std::string::npos) << r.out;
 }
 
 }  // namespace

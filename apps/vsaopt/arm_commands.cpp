@@ -15,7 +15,7 @@
 #include "vsaopt/io/outputs.hpp"
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
-#include "vsaopt/sto/arm_switching_time.hpp"
+#include "vsaopt/solve/arm_solve.hpp"
 
 namespace vsaopt::cli {
 namespace {
@@ -130,37 +130,50 @@ int run_solve_arm(const std::string& text, const std::string& file,
                   const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time) {
   // Bad input first (the file, a misspelt method: exit 2), then what arms cannot do yet (3).
-  const ocp::ArmProblem problem = parse_arm(text, file);
+  ocp::ArmProblem problem = parse_arm(text, file);
   for (const auto& [key, value] : settings) {
-    if (key == "solver.method" && !ocp::solver_method_from_string(value))
+    const auto method = ocp::solver_method_from_string(value);
+    if (key == "solver.method" && !method)
       throw io::InputError(
           "--method", 0, "",
           "expected auto, pmp, switching_time, nelder_mead or collocation, got '" + value + "'");
-    if (key != "solver.method" || value != "switching_time")
+    if (key != "solver.method")
       throw io::UnsupportedProblem(io::source_name(file) +
-                                   ": a multi-joint arm is solved by switching_time only so far, "
-                                   "without --set (got " +
-                                   key + "=" + value + ")");
+                                   ": a multi-joint arm takes no --set yet (got " + key + "=" +
+                                   value + ")");
+    problem.solver.method = *method;
   }
   if (!out_dir.empty()) io::check_output_folder(out_dir);
-  if (const std::string why = sto::arm_solver_unsupported_reason(problem); !why.empty())
+  if (const std::string why = solve::arm_unsupported_reason(problem, problem.solver.method);
+      !why.empty())
     throw io::UnsupportedProblem(io::source_name(file) + ": " + why);
-  sto::ArmStoOptions options;
-  options.switches = problem.solver.switches;
-  options.shooting_intervals = problem.solver.shooting_intervals;
   const double budget = max_time.empty() ? problem.solver.max_time : parse_max_time(max_time);
-  options.run.deadline = sim::Deadline::after(budget);
-  std::cerr << "vsaopt solve: arm switching-time optimization ("
-            << (options.shooting_intervals > 0
-                    ? "direct shooting on " + std::to_string(options.shooting_intervals) +
-                          " intervals, then "
-                    : std::string())
-            << (options.switches.empty() ? "one switch per joint and more while the best grows"
-                                         : "the file's switch counts")
-            << "), budget " << budget << " s ...\n";
+  ocp::RunControl run;
+  run.deadline = sim::Deadline::after(budget);
+  const std::string shooting = problem.solver.shooting_intervals > 0
+                                   ? "direct shooting on " +
+                                         std::to_string(problem.solver.shooting_intervals) +
+                                         " intervals, then "
+                                   : std::string();
+  const std::string counts = problem.solver.switches.empty()
+                                 ? "one switch per joint and more while the best grows"
+                                 : "the file's switch counts";
+  std::string plan;
+  switch (problem.solver.method) {
+    case ocp::SolverMethod::collocation:
+      plan = "collocation (Hermite-Simpson, refined by the local error)";
+      break;
+    case ocp::SolverMethod::switching_time:
+      plan = "switching-time optimization (" + shooting + counts + ")";
+      break;
+    default:
+      plan = "auto: collocation, then switching-time optimization from its reading (" + shooting +
+             counts + ")";
+  }
+  std::cerr << "vsaopt solve: arm " << plan << ", budget " << budget << " s ...\n";
   ProgressLine line("vsaopt solve");
-  options.run.progress = line.callback();
-  const ocp::ArmSolution sol = sto::solve_arm_switching_time(problem, options);
+  run.progress = line.callback();
+  const ocp::ArmSolution sol = solve::solve_arm(problem, run);
   return emit(problem, problem.model(), sol, json, out_dir);
 }
 

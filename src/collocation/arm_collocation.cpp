@@ -68,6 +68,11 @@ CollocationOptions arm_collocation_defaults() {
   CollocationOptions o;
   o.error_tolerance = 1e-5;
   o.refinements = 5;
+  // Halves, not quarters: on the two-link example quarters grew the mesh 100 → 400 → 1207
+  // intervals (~2 s per IPOPT iteration there) and ended at 13.9 m/s within 120 s; halves
+  // reached 383 intervals and 17.0 m/s.
+  o.refine_pieces = 2;
+  o.max_intervals = 1000;
   return o;
 }
 
@@ -84,7 +89,8 @@ std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem) {
 }
 
 ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
-                                       const CollocationOptions& options) {
+                                       const CollocationOptions& options,
+                                       const sim::Trajectory* guess) {
   const auto started = std::chrono::steady_clock::now();
   ocp::ArmSolution sol;
   sol.method = "collocation";
@@ -98,12 +104,21 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
     const chain::ArmModel& arm = transcription->arm();
     const std::vector<model::Range>& bounds = transcription->input_bounds();
     const sim::Deadline deadline = problem.simulation.deadline.earlier(options.run.deadline);
-    ocp::ArmProblem guessing = problem;
-    guessing.simulation.deadline = deadline;
-    const ocp::ArmSolution guess = best_constant_command(guessing, arm, problem.final_time);
-    const RefinedSolve run =
-        solve_refining(transcription, options, deadline,
-                       guess.status == ocp::Status::converged ? &guess.trajectory : nullptr);
+    ocp::ArmSolution constant;
+    if (!guess) {
+      ocp::ArmProblem guessing = problem;
+      guessing.simulation.deadline = deadline;
+      constant = best_constant_command(guessing, arm, problem.final_time);
+      if (constant.status == ocp::Status::converged) guess = &constant.trajectory;
+    }
+    CollocationOptions reporting = options;  // progress in the objective's unit
+    if (options.run.progress)
+      reporting.run.progress = [&options, &problem](const ocp::Progress& p) {
+        ocp::Progress q = p;
+        q.unit = ocp::arm_objective_unit(problem.objective);
+        options.run.progress(q);
+      };
+    const RefinedSolve run = solve_refining(transcription, reporting, deadline, guess);
     const HermiteSimpson& nlp = *run.nlp;
     const NlpResult& result = run.result;
     sol.iterations = run.iterations;

@@ -154,12 +154,14 @@ ocp::ArmObjective read_objective(MapReader& top, const chain::RigidChain& chain)
   return o;
 }
 
-/// solver: {method: switching_time, switches: N | {NAME: N, …} | auto, shooting_intervals,
-/// max_time}.
+/// solver: {method: auto | switching_time | collocation, switches: N | {NAME: N, …} | auto,
+/// shooting_intervals, max_time}.
 ocp::ArmSolver read_arm_solver(MapReader s, const chain::RigidChain& chain) {
   s.expect_keys({"method", "switches", "shooting_intervals", "max_time"});
   ocp::ArmSolver out;
-  if (s.has("method")) (void)s.word("method", {"switching_time"});
+  if (s.has("method"))
+    out.method = *ocp::solver_method_from_string(
+        s.word("method", {"auto", "switching_time", "collocation"}));
   if (s.has("switches")) {
     const YAML::Node n = s.node()["switches"];
     if (n.IsMap()) {

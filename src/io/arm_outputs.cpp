@@ -28,6 +28,9 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
       p.objective.kind == ocp::ArmObjectiveKind::tip_speed ? "tip_speed" : "joint_velocity";
   j["objective_unit"] = unit_of(p.objective);
   j["final_time"] = s.final_time;
+  // A collocation answer's command is sampled (trajectory.csv's u columns); its switch times
+  // are the mid-range crossings, a reading, not the command itself.
+  j["command"] = s.method == "collocation" ? "sampled" : "bang_bang";
   nlohmann::json joints = nlohmann::json::array();
   for (std::size_t i = 0; i < p.arm.chain.bodies.size(); ++i) {
     nlohmann::json joint;
@@ -51,6 +54,10 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
   }
   j["solve_time_s"] = s.solve_time_s;
   j["evaluations"] = s.evaluations;
+  j["iterations"] = s.iterations;
+  j["objective_simulated"] = std::isfinite(s.objective_simulated)
+                                 ? nlohmann::json(s.objective_simulated)
+                                 : nlohmann::json(nullptr);
   j["kkt_residual"] =
       std::isfinite(s.kkt_residual) ? nlohmann::json(s.kkt_residual) : nlohmann::json(nullptr);
   j["shooting_objective"] = std::isfinite(s.shooting_objective)
@@ -59,6 +66,7 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
   j["units"] = {{"objective", unit_of(p.objective)},
                 {"kkt_residual", std::string(unit_of(p.objective)) + "/s"},
                 {"shooting_objective", unit_of(p.objective)},
+                {"objective_simulated", unit_of(p.objective)},
                 {"final_time", "s"},
                 {"switch_times", "s"},
                 {"max_abs_deflection", "rad"},
@@ -135,21 +143,24 @@ std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution
                   s.max_abs_deflection[i]);
     row(i == 0 ? "deflection" : "", buf);
   }
+  const bool sampled = s.method == "collocation";
   for (std::size_t i = 0; i < s.command.switch_times.size(); ++i) {
     std::string times;
     for (double t : s.command.switch_times[i]) {
       std::snprintf(buf, sizeof buf, "%s%.6g", times.empty() ? "" : ", ", t);
       times += buf;
     }
-    row(i == 0 ? "switches" : "", p.arm.chain.bodies[i].joint + ": " +
-                                      level_name(s.command.first[i]) + " first" +
-                                      (times.empty() ? "" : "; " + times + " s"));
+    row(i == 0 ? (sampled ? "crossings" : "switches") : "",
+        p.arm.chain.bodies[i].joint + ": " + level_name(s.command.first[i]) + " first" +
+            (times.empty() ? "" : "; " + times + " s"));
   }
   std::snprintf(buf, sizeof buf, "%.6g s", s.final_time);
   row("t_f", buf);
-  if (s.evaluations > 0) {
+  if (s.evaluations > 0 || s.iterations > 0) {
+    std::string work;
+    if (s.iterations > 0) work = std::to_string(s.iterations) + " NLP iterations, ";
     std::snprintf(buf, sizeof buf, "%d simulations in %.3g s", s.evaluations, s.solve_time_s);
-    row("work", buf);
+    row("work", work + buf);
   }
   if (std::isfinite(s.shooting_objective)) {
     std::snprintf(buf, sizeof buf, "%.6g %s (direct shooting, a lower bound)", s.shooting_objective,

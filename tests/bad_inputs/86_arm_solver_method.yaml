@@ -8,4 +8,4 @@ robot:
     elbow: {motor: {model: velocity_source}, spring: {model: linear, stiffness: 20}}
 control: {motor_velocity: 8}
 horizon: {final_time: 0.5}
-solver: {method: collocation}
+solver: {method: nelder_mead}

@@ -15,7 +15,7 @@
 namespace vsaopt::collocation {
 
 /// The arm's defaults: the mesh is refined by the local error as well (error_tolerance 1e-5,
-/// 5 rounds), since fast whipping motions outrun a 100-interval mesh and the NLP then exploits
+/// 5 rounds of halving, at most 1000 intervals), since fast whipping motions outrun a 100-interval mesh and the NLP then exploits
 /// the error between its points (seen on random arms: NLP values 1.4–2.5× what their
 /// commands do when simulated).
 CollocationOptions arm_collocation_defaults();
@@ -30,8 +30,11 @@ std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem);
 /// reading (mid-range crossings) is the answer's `command`. Where the simulated value falls
 /// short of the NLP's by more than 1e-4 relative, the mesh did not resolve the motion: the
 /// simulated value is the answer, with status max_iterations (the refinement ran out), and the
-/// message says so. Never throws.
+/// message says so. The first NLP starts from `guess` (a simulation over [0, t_f], e.g. another
+/// method's answer) or, without one, from the best command that holds every motor at one of its
+/// bounds. Never throws.
 ocp::ArmSolution solve_arm_collocation(
-    const ocp::ArmProblem& problem, const CollocationOptions& options = arm_collocation_defaults());
+    const ocp::ArmProblem& problem, const CollocationOptions& options = arm_collocation_defaults(),
+    const sim::Trajectory* guess = nullptr);
 
 }  // namespace vsaopt::collocation

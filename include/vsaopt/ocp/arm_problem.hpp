@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "vsaopt/chain/arm_model.hpp"
+#include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt::ocp {
@@ -27,6 +28,9 @@ struct ArmObjective {
 
 /// `solver:` of an arm file: how `vsaopt solve` searches (sto::ArmStoOptions).
 struct ArmSolver {
+  /// auto (collocation, then switching-time optimization from its reading; solve/arm_solve.hpp),
+  /// switching_time or collocation.
+  SolverMethod method = SolverMethod::automatic;
   /// Switches per joint; empty: the global phase's counts (one per joint, more while it pays).
   std::vector<int> switches;
   int shooting_intervals = 40;  ///< direct shooting's grid (0: no shooting)

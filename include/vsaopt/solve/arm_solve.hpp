@@ -1,0 +1,28 @@
+#pragma once
+/// @file
+/// Solving a multi-joint arm's problem (issue 16) by the method its `solver:` names: what
+/// `vsaopt solve ARM.yaml` runs. `auto` (the default) is collocation, then switching-time
+/// optimization with collocation's bang-bang reading among its starts, and the better of the
+/// two answers.
+
+#include <string>
+
+#include "vsaopt/ocp/arm_evaluate.hpp"
+#include "vsaopt/ocp/problem.hpp"
+#include "vsaopt/ocp/run_control.hpp"
+
+namespace vsaopt::solve {
+
+/// Why `method` cannot take this arm's problem (empty if it can): methods other than auto,
+/// switching_time and collocation; what those refuse (sto::arm_solver_unsupported_reason,
+/// collocation::arm_collocation_unsupported_reason).
+std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMethod method);
+
+/// Solves by problem.solver.method within problem.solver's options and `run` (its deadline and
+/// progress; the problem's own simulation deadline applies as well). `auto` gives collocation
+/// 40 % of the budget and switching-time optimization the rest; a collocation answer counts
+/// only where its simulated command keeps every deflection limit to kDirectDeflectionTolerance,
+/// and then by its simulated value. The message says what each part found. Never throws.
+ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& run = {});
+
+}  // namespace vsaopt::solve

@@ -1,0 +1,137 @@
+#include "vsaopt/solve/arm_solve.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+#include "vsaopt/collocation/arm_collocation.hpp"
+#include "vsaopt/solve/solve.hpp"
+#include "vsaopt/sto/arm_switching_time.hpp"
+
+namespace vsaopt::solve {
+namespace {
+
+/// The share of an `auto` budget collocation gets; switching-time optimization, whose global
+/// phase is the longer search (docs/performance.md), gets the rest.
+constexpr double kCollocationShare = 0.4;
+
+sto::ArmStoOptions sto_options(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
+  sto::ArmStoOptions o;
+  o.switches = problem.solver.switches;
+  o.shooting_intervals = problem.solver.shooting_intervals;
+  o.run = run;
+  return o;
+}
+
+collocation::CollocationOptions collocation_options(const ocp::RunControl& run) {
+  collocation::CollocationOptions o = collocation::arm_collocation_defaults();
+  o.run = run;
+  return o;
+}
+
+/// Whether an answer has a command worth comparing: a local optimum, or the best point of a
+/// search cut short by its budget or an iteration cap (not: infeasible, failed).
+bool has_command(const ocp::ArmSolution& s) {
+  return ocp::answered(s.status) || s.status == ocp::Status::max_iterations ||
+         s.status == ocp::Status::time_limit;
+}
+
+/// Whether a collocation answer's simulated command keeps every deflection limit.
+bool keeps_limits(const ocp::ArmSolution& s) {
+  for (double e : s.deflection_excess)
+    if (e > kDirectDeflectionTolerance) return false;
+  return true;
+}
+
+std::string value_of(const ocp::ArmProblem& problem, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.8g %s", v, ocp::arm_objective_unit(problem.objective));
+  return buf;
+}
+
+/// Collocation, then switching-time optimization from its reading; the better answer.
+ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
+  const sim::Deadline deadline = problem.simulation.deadline.earlier(run.deadline);
+  ocp::RunControl first = run;
+  first.deadline = deadline.never()
+                       ? deadline
+                       : sim::Deadline::after(kCollocationShare * deadline.remaining_s());
+  ocp::ArmSolution c = collocation::solve_arm_collocation(problem, collocation_options(first));
+  const bool c_usable = has_command(c) && std::isfinite(c.objective_simulated);
+  sto::ArmStoOptions so = sto_options(problem, run);
+  so.run.deadline = deadline;
+  if (c_usable) so.starts.push_back(c.command);
+  ocp::ArmSolution t = sto::solve_arm_switching_time(problem, so);
+
+  std::string summary = "auto: collocation " +
+                        (c_usable ? value_of(problem, c.objective_simulated) + " simulated"
+                                  : std::string("no answer")) +
+                        " (" + std::string(ocp::to_string(c.status)) + ")";
+  const bool c_keeps = c_usable && keeps_limits(c);
+  if (c_usable && !c_keeps)
+    summary += ", not compared: its command exceeds a deflection limit between points";
+  summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
+             std::string(ocp::to_string(t.status)) + ")";
+  const bool collocation_wins = c_keeps && (!has_command(t) || c.objective_simulated > t.objective);
+  const double time = c.solve_time_s + t.solve_time_s;
+  ocp::ArmSolution out = collocation_wins ? std::move(c) : std::move(t);
+  const ocp::ArmSolution& other = collocation_wins ? t : c;
+  if (collocation_wins) {
+    out.objective = out.objective_simulated;  // what its command does
+    out.shooting_objective = other.shooting_objective;
+    out.kkt_residual = other.kkt_residual;
+  } else {
+    out.iterations = other.iterations;
+  }
+  out.evaluations += other.evaluations;
+  out.solve_time_s = time;
+  if (other.status == ocp::Status::time_limit && ocp::answered(out.status))
+    out.status = ocp::Status::time_limit;  // the search was cut short
+  out.message = summary + "; returned: " + out.method + "'s answer; " + out.message;
+  return out;
+}
+
+}  // namespace
+
+std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMethod method) {
+  switch (method) {
+    case ocp::SolverMethod::switching_time:
+      return sto::arm_solver_unsupported_reason(problem);
+    case ocp::SolverMethod::collocation:
+      return collocation::arm_collocation_unsupported_reason(problem);
+    case ocp::SolverMethod::automatic: {
+      std::string why = collocation::arm_collocation_unsupported_reason(problem);
+      return why.empty() ? sto::arm_solver_unsupported_reason(problem) : why;
+    }
+    default:
+      return "a multi-joint arm is solved by auto, switching_time or collocation, not " +
+             std::string(ocp::to_string(method));
+  }
+}
+
+ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
+  const ocp::SolverMethod method = problem.solver.method;
+  if (std::string why = arm_unsupported_reason(problem, method); !why.empty()) {
+    ocp::ArmSolution refused;
+    refused.method = std::string(ocp::to_string(method));
+    refused.message = std::move(why);
+    return refused;  // status failed
+  }
+  try {
+    if (method == ocp::SolverMethod::switching_time)
+      return sto::solve_arm_switching_time(problem, sto_options(problem, run));
+    if (method == ocp::SolverMethod::collocation) {
+      ocp::RunControl bounded = run;
+      bounded.deadline = problem.simulation.deadline.earlier(run.deadline);
+      return collocation::solve_arm_collocation(problem, collocation_options(bounded));
+    }
+    return solve_auto(problem, run);
+  } catch (const std::exception& e) {
+    ocp::ArmSolution failed;
+    failed.method = std::string(ocp::to_string(method));
+    failed.message = e.what();
+    return failed;
+  }
+}
+
+}  // namespace vsaopt::solve
