@@ -9,25 +9,13 @@
 #include <random>
 
 #include "support/joint_variants.hpp"
+#include "support/one_link_arm.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/collocation/arm_collocation.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
 namespace vsaopt {
 namespace {
-
-/// The single joint `joint` (no gravity) as a one-link planar arm of the same inertia.
-ocp::ArmProblem one_link(const model::JointParams& joint, double t_f) {
-  ocp::ArmProblem p;
-  p.source = "test";
-  p.arm.chain = chain::planar_chain({{"only", 0.3, 0.5, 0.1, joint.link_inertia - 0.5 * 0.1 * 0.1}},
-                                    Eigen::Vector3d::Zero());
-  p.arm.joints = {joint};
-  p.motor_velocity = {{-1.0, 1.0}};
-  p.final_time = t_f;
-  p.objective.kind = ocp::ArmObjectiveKind::joint_velocity;
-  return p;
-}
 
 TEST(ArmCollocation, AOneLinkArmGivesTheSingleJointsCollocation) {
   for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
@@ -48,7 +36,8 @@ TEST(ArmCollocation, AOneLinkArmGivesTheSingleJointsCollocation) {
     options.refinements = 0;
     options.resimulate = false;
     const ocp::Solution a = collocation::solve_collocation(single, options);
-    const ocp::ArmSolution b = collocation::solve_arm_collocation(one_link(joint, 0.9), options);
+    const ocp::ArmSolution b =
+        collocation::solve_arm_collocation(testing::one_link_arm(joint, 0.9), options);
     ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
     ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
     EXPECT_NEAR(b.objective, a.objective, 1e-7 * std::abs(a.objective));

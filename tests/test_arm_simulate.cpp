@@ -15,6 +15,7 @@
 
 #include "support/cli_run.hpp"
 #include "support/joint_variants.hpp"
+#include "support/one_link_arm.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/ocp/arm_evaluate.hpp"
 #include "vsaopt/ocp/solution.hpp"
@@ -23,18 +24,6 @@ namespace vsaopt {
 namespace {
 
 const std::string kExamples = VSAOPT_SOURCE_DIR "/examples/";
-
-/// The single joint `joint` (no gravity) as a one-link planar arm of the same inertia.
-ocp::ArmProblem one_link(const model::JointParams& joint, double t_f) {
-  ocp::ArmProblem p;
-  p.arm.chain = chain::planar_chain({{"only", 0.3, 0.5, 0.1, joint.link_inertia - 0.5 * 0.1 * 0.1}},
-                                    Eigen::Vector3d::Zero());
-  p.arm.joints = {joint};
-  p.motor_velocity = {{-1.0, 1.0}};
-  p.final_time = t_f;
-  p.objective.kind = ocp::ArmObjectiveKind::joint_velocity;
-  return p;
-}
 
 TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
   for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
@@ -51,7 +40,7 @@ TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
     const std::vector<double> tau = {0.2, 0.5};
     const ocp::Solution a = ocp::evaluate(single, single.model(),
                                           sim::bang_bang(tau, sim::Level::lower, -1.0, 1.0, 0.9));
-    ocp::ArmProblem arm_problem = one_link(joint, 0.9);
+    ocp::ArmProblem arm_problem = testing::one_link_arm(joint, 0.9);
     arm_problem.simulation = single.simulation;
     const chain::ArmModel arm = arm_problem.model();
     const ocp::ArmSolution b = ocp::evaluate_arm(

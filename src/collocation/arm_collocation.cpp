@@ -133,11 +133,7 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
       sol.trajectory = nlp.trajectory(z);
       sol.command = bang_bang_reading(sol.trajectory, arm, bounds);
       const char* unit = ocp::arm_objective_unit(problem.objective);
-      std::string message = "Hermite-Simpson (" + std::string(result.solver) + " NLP solver), " +
-                            std::to_string(nlp.mesh().intervals()) + " intervals after " +
-                            std::to_string(run.refinements) + " refinement(s), " +
-                            std::to_string(run.mode_updates) + " branch update(s)" + run.notes;
-      if (!result.message.empty()) message += "; " + result.message;
+      std::string message = run.describe();
       if (options.resimulate) {
         ocp::ArmProblem at_final_time = problem;
         at_final_time.final_time = sol.final_time;

@@ -99,7 +99,6 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
     RefinedSolve run = solve_refining(transcription, options, deadline);
     const std::unique_ptr<HermiteSimpson>& nlp = run.nlp;
     const NlpResult& result = run.result;
-    const Mesh& mesh = nlp->mesh();
     const bool timed_out = run.timed_out;
     const int total_iterations = run.iterations;
     sol.iterations = total_iterations;
@@ -129,11 +128,7 @@ ocp::Solution solve_with_margin(const ocp::Problem& problem, const CollocationOp
     }
     sol.max_abs_deflection = max_phi;
     sol.deflection_excess = excess;
-    std::string message = "Hermite-Simpson (" + std::string(result.solver) + " NLP solver), " +
-                          std::to_string(mesh.intervals()) + " intervals after " +
-                          std::to_string(run.refinements) + " refinement(s), " +
-                          std::to_string(run.mode_updates) + " branch update(s)" + run.notes;
-    if (!result.message.empty()) message += "; " + result.message;
+    std::string message = run.describe();
     if (options.resimulate) {
       const auto command = command_of(sol.trajectory, problem);
       ocp::Problem bounded = problem;

@@ -150,6 +150,15 @@ Resampled sample_guess(const Transcription& problem, const Mesh& mesh,
 
 }  // namespace
 
+std::string RefinedSolve::describe() const {
+  std::string d = "Hermite-Simpson (" + std::string(result.solver) + " NLP solver), " +
+                  std::to_string(nlp->mesh().intervals()) + " intervals after " +
+                  std::to_string(refinements) + " refinement(s), " + std::to_string(mode_updates) +
+                  " branch update(s)" + notes;
+  if (!result.message.empty()) d += "; " + result.message;
+  return d;
+}
+
 RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
                             const CollocationOptions& options, const sim::Deadline& deadline,
                             const sim::Trajectory* guess) {

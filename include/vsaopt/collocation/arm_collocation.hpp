@@ -15,9 +15,9 @@
 namespace vsaopt::collocation {
 
 /// The arm's defaults: the mesh is refined by the local error as well (error_tolerance 1e-5,
-/// 5 rounds of halving, at most 1000 intervals), since fast whipping motions outrun a 100-interval mesh and the NLP then exploits
-/// the error between its points (seen on random arms: NLP values 1.4–2.5× what their
-/// commands do when simulated).
+/// 5 rounds of halving, at most 1000 intervals), since fast whipping motions outrun a 100-interval
+/// mesh and the NLP then exploits the error between its points (seen on random arms: NLP
+/// values 1.4–2.5× what their commands do when simulated).
 CollocationOptions arm_collocation_defaults();
 
 /// Why the arm's collocation cannot take this problem (empty if it can): joint ranges and PD

@@ -25,6 +25,10 @@ struct RefinedSolve {
   int iterations = 0;  ///< NLP iterations over every solve
   std::string notes;   ///< "; …" remarks: a re-solve that failed, refinement stopped early
   bool timed_out = false;
+
+  /// "Hermite-Simpson (IPOPT NLP solver), N intervals after r refinement(s), b branch
+  /// update(s)", the notes and the NLP solver's message: the start of an answer's message.
+  std::string describe() const;
 };
 
 /// Runs the loop with `options` (mesh, refinement, smoothing, NLP solver and settings, progress)
