@@ -148,8 +148,8 @@ int run_solve_arm(const std::string& text, const std::string& file,
       !why.empty())
     throw io::UnsupportedProblem(io::source_name(file) + ": " + why);
   const double budget = max_time.empty() ? problem.solver.max_time : parse_max_time(max_time);
+  problem.solver.max_time = budget;  // --max-time replaces the file's
   ocp::RunControl run;
-  run.deadline = sim::Deadline::after(budget);
   const std::string shooting = problem.solver.shooting_intervals > 0
                                    ? "direct shooting on " +
                                          std::to_string(problem.solver.shooting_intervals) +

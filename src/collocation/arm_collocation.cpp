@@ -109,6 +109,7 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
       ocp::ArmProblem guessing = problem;
       guessing.simulation.deadline = deadline;
       constant = best_constant_command(guessing, arm, problem.final_time);
+      sol.evaluations = 1 << arm.dof();
       if (constant.status == ocp::Status::converged) guess = &constant.trajectory;
     }
     CollocationOptions reporting = options;  // progress in the objective's unit
@@ -141,7 +142,7 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
             run.timed_out ? ocp::report_deadline(deadline) : deadline;
         const ocp::ArmSolution check =
             ocp::evaluate_arm(at_final_time, arm, command_of(sol.trajectory, bounds));
-        sol.evaluations = 1;
+        sol.evaluations += 1;
         if (check.status == ocp::Status::converged) {
           sol.objective_simulated = check.objective;
           sol.max_abs_deflection = check.max_abs_deflection;
@@ -155,8 +156,7 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
         }
       }
       if (std::isfinite(sol.objective_simulated) && !run.timed_out &&
-          sol.objective - sol.objective_simulated >
-              kResolved * std::max(1.0, std::abs(sol.objective))) {
+          sol.objective - sol.objective_simulated > kResolved * std::abs(sol.objective) + 1e-12) {
         // The NLP's value is not what its command does: report what the command does.
         message += with_number("; the mesh did not resolve the motion: the NLP's %.8g %s",
                                sol.objective, unit) +

@@ -437,8 +437,11 @@ std::vector<double> HermiteSimpson::interval_errors(const Vector& z) const {
                    d11 = 3 * s * s - 2 * s;
       const model::Vector x = h00 * xa + h * h10 * fa + h01 * xb + h * h11 * fb;
       const model::Vector x_dot = (d00 * xa + d01 * xb) / h + d10 * fa + d11 * fb;
+      // Clamped as command_of clamps what a simulation of the command integrates.
       const model::Vector u =
-          (2 * (s - 0.5) * (s - 1)) * ua + (-4 * s * (s - 1)) * um + (2 * s * (s - 0.5)) * ub;
+          ((2 * (s - 0.5) * (s - 1)) * ua + (-4 * s * (s - 1)) * um + (2 * s * (s - 0.5)) * ub)
+              .cwiseMax(u_lo_)
+              .cwiseMin(u_hi_);
       model_.f(x, u, model_.mode_at(x, u), f);
       worst = std::max(worst, ((x_dot - f).cwiseAbs().cwiseQuotient(scale)).maxCoeff());
     }

@@ -165,6 +165,10 @@ RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
   Mesh mesh = uniform_mesh(options.intervals);
   std::unique_ptr<HermiteSimpson> nlp;
   NlpPoint start;
+  const int n = problem->dynamics().state_dim(), m = problem->dynamics().input_dim();
+  if (guess && (guess->size() < 2 || guess->x.cols() != n || guess->u.cols() != m ||
+                guess->x.rows() != guess->size() || guess->u.rows() != guess->size()))
+    guess = nullptr;  // not a simulation of this problem: start at rest
   if (guess) {
     Resampled first = sample_guess(*problem, mesh, *guess);
     nlp =

@@ -37,11 +37,16 @@ bool has_command(const ocp::ArmSolution& s) {
 }
 
 /// Whether a collocation answer's simulated command keeps every deflection limit.
-bool keeps_limits(const ocp::ArmSolution& s) {
+bool keeps_limits(const ocp::ArmSolution& s, double tolerance) {
   for (double e : s.deflection_excess)
-    if (e > kDirectDeflectionTolerance) return false;
+    if (e > tolerance) return false;
   return true;
 }
+
+/// A bang-bang answer keeps the limits within the arm switching-time solver's own rule (ten
+/// constraint tolerances, theory.md §13): a search cut short by the deadline may end on a point
+/// outside them, with status time_limit rather than infeasible.
+constexpr double kBangBangDeflectionTolerance = 1e-8;
 
 std::string value_of(const ocp::ArmProblem& problem, double v) {
   char buf[64];
@@ -67,26 +72,27 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                         (c_usable ? value_of(problem, c.objective_simulated) + " simulated"
                                   : std::string("no answer")) +
                         " (" + std::string(ocp::to_string(c.status)) + ")";
-  const bool c_keeps = c_usable && keeps_limits(c);
+  const bool c_keeps = c_usable && keeps_limits(c, kDirectDeflectionTolerance);
   if (c_usable && !c_keeps)
     summary += ", not compared: its command exceeds a deflection limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
              std::string(ocp::to_string(t.status)) + ")";
-  const bool collocation_wins = c_keeps && (!has_command(t) || c.objective_simulated > t.objective);
+  const bool t_keeps = has_command(t) && keeps_limits(t, kBangBangDeflectionTolerance);
+  const bool collocation_wins = c_keeps && (!t_keeps || c.objective_simulated > t.objective);
   const double time = c.solve_time_s + t.solve_time_s;
   ocp::ArmSolution out = collocation_wins ? std::move(c) : std::move(t);
   const ocp::ArmSolution& other = collocation_wins ? t : c;
   if (collocation_wins) {
-    out.objective = out.objective_simulated;  // what its command does
-    out.shooting_objective = other.shooting_objective;
-    out.kkt_residual = other.kkt_residual;
+    out.objective = out.objective_simulated;            // what its command does
+    out.shooting_objective = other.shooting_objective;  // a lower bound, whoever found it
+    // The switching-time search ran to the end of the budget without beating it.
+    if (other.status == ocp::Status::time_limit && ocp::answered(out.status))
+      out.status = ocp::Status::time_limit;
   } else {
-    out.iterations = other.iterations;
+    out.iterations = other.iterations;  // the NLP work spent on the way
   }
   out.evaluations += other.evaluations;
   out.solve_time_s = time;
-  if (other.status == ocp::Status::time_limit && ocp::answered(out.status))
-    out.status = ocp::Status::time_limit;  // the search was cut short
   out.message = summary + "; returned: " + out.method + "'s answer; " + out.message;
   return out;
 }
@@ -109,15 +115,17 @@ std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMe
   }
 }
 
-ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
+ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& call) {
   const ocp::SolverMethod method = problem.solver.method;
-  if (std::string why = arm_unsupported_reason(problem, method); !why.empty()) {
-    ocp::ArmSolution refused;
-    refused.method = std::string(ocp::to_string(method));
-    refused.message = std::move(why);
-    return refused;  // status failed
-  }
+  ocp::RunControl run = call;  // the file's budget, or the call's if earlier
+  run.deadline = sim::Deadline::after(problem.solver.max_time).earlier(call.deadline);
   try {
+    if (std::string why = arm_unsupported_reason(problem, method); !why.empty()) {
+      ocp::ArmSolution refused;
+      refused.method = std::string(ocp::to_string(method));
+      refused.message = std::move(why);
+      return refused;  // status failed
+    }
     if (method == ocp::SolverMethod::switching_time)
       return sto::solve_arm_switching_time(problem, sto_options(problem, run));
     if (method == ocp::SolverMethod::collocation) {

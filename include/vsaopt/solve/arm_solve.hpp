@@ -18,8 +18,9 @@ namespace vsaopt::solve {
 /// collocation::arm_collocation_unsupported_reason).
 std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMethod method);
 
-/// Solves by problem.solver.method within problem.solver's options and `run` (its deadline and
-/// progress; the problem's own simulation deadline applies as well). `auto` gives collocation
+/// Solves by problem.solver.method within problem.solver's options (its max_time too) and `run`
+/// (its deadline, if earlier, and progress; the problem's own simulation deadline applies as
+/// well). `auto` gives collocation
 /// 40 % of the budget and switching-time optimization the rest; a collocation answer counts
 /// only where its simulated command keeps every deflection limit to kDirectDeflectionTolerance,
 /// and then by its simulated value. The message says what each part found. Never throws.
