@@ -34,8 +34,8 @@ struct ArmSolver {
   /// Switches per joint; empty: the global phase's counts (one per joint, more while it pays).
   std::vector<int> switches;
   int shooting_intervals = 40;  ///< direct shooting's grid (0: no shooting)
-  /// The wall-clock budget of one solve [s]: longer than a single joint's 60 s, since a
-  /// two-link throw's search takes ~1.5 min here (docs/performance.md).
+  /// The wall-clock budget of one solve [s]: longer than a single joint's 60 s, since the
+  /// two-link example's auto solve uses ~4.6 min of it here (docs/performance.md).
   double max_time = kDefaultMaxTime;
 #if defined(__SANITIZE_ADDRESS__)
   static constexpr double kDefaultMaxTime = 20 * 300.0;
