@@ -213,15 +213,23 @@ TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
               1e-9 * std::abs(j["objective"].get<double>()));
 }
 
-// `vsaopt solve --method collocation` of an arm within 3 s: exit 0, a summary whose command is
-// the sampled one (its crossings a reading), whose objective is what the command does when
-// simulated, and a trajectory of the collocation points.
+// `vsaopt solve --method collocation` of an arm within 3 s (60 s under ASan): exit 0, a summary
+// whose command is the sampled one (its crossings a reading), whose objective is what the command
+// does when simulated, and a trajectory of the collocation points.
 TEST(ArmSimulate, CollocationWithinABudgetReportsItsSimulatedCommand) {
+  // The answer is simulated within 10 % of the budget past its deadline (ocp::report_deadline):
+  // 0.3 s of a 3 s budget is 20 times what the simulation takes here, but not enough under
+  // AddressSanitizer, where it stopped at t = 0.06 s of 0.5 (so 6 s of a 60 s budget there).
+#ifdef VSAOPT_SANITIZER_BUILD
+  const std::string budget = "60";
+#else
+  const std::string budget = "3";
+#endif
   const auto dir = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_collocation";
   std::filesystem::remove_all(dir);
   const testing::CliRun r =
-      testing::run("solve " + kExamples +
-                   "two_link_throw.yaml --method collocation --max-time 3 --out " + dir.string());
+      testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation --max-time " +
+                   budget + " --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   std::ifstream in(dir / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(in);
