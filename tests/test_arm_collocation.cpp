@@ -52,6 +52,15 @@ TEST(ArmCollocation, AResolvedAnswerReSimulatesToItsValueAndIsNotBelowSwitchingT
   ocp::ArmProblem p = testing::random_arm(rng, false, 2);
   for (auto& j : p.arm.joints) j.motor.kind = model::MotorKind::velocity_source;
   p.final_time = 0.25;
+#ifdef VSAOPT_SANITIZER_BUILD
+  // There the full refinement and the switching-time comparison took 185 s: one round of
+  // refinement exercises the same code for the memory checks; the release build checks values.
+  collocation::CollocationOptions once = collocation::arm_collocation_defaults();
+  once.refinements = 1;
+  const ocp::ArmSolution quick = collocation::solve_arm_collocation(p, once);
+  EXPECT_TRUE(std::isfinite(quick.objective_simulated)) << quick.message;
+  return;
+#endif
   const ocp::ArmSolution c = collocation::solve_arm_collocation(p);
   ASSERT_EQ(c.status, ocp::Status::converged) << c.message;
   // The local error estimate held every interval to 1e-5: the NLP's motion is the simulated

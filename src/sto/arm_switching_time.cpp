@@ -561,7 +561,7 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
           evaluate_arm_switching(problem, arm, s.best.command, check, true);
       if (e.ok) sol.kkt_residual = kkt_residual(problem, s.best.command, e);
       double excess = -std::numeric_limits<double>::infinity();
-      for (double e : sol.deflection_excess) excess = std::max(excess, e);
+      for (double joint_excess : sol.deflection_excess) excess = std::max(excess, joint_excess);
       auto say = [&](const std::string& m) {
         sol.message = sol.message.empty() ? m : m + "; " + sol.message;
       };
