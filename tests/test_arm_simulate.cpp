@@ -213,15 +213,16 @@ TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
               1e-9 * std::abs(j["objective"].get<double>()));
 }
 
-// `vsaopt solve --method collocation` of an arm within 3 s (60 s under ASan): exit 0, a summary
+// `vsaopt solve --method collocation` of an arm within 3 s (10 s under ASan): exit 0, a summary
 // whose command is the sampled one (its crossings a reading), whose objective is what the command
 // does when simulated, and a trajectory of the collocation points.
 TEST(ArmSimulate, CollocationWithinABudgetReportsItsSimulatedCommand) {
   // The answer is simulated within 10 % of the budget past its deadline (ocp::report_deadline):
-  // 0.3 s of a 3 s budget is 20 times what the simulation takes here, but not enough under
-  // AddressSanitizer, where it stopped at t = 0.06 s of 0.5 (so 6 s of a 60 s budget there).
+  // enough here, not under AddressSanitizer, where the sampled command's simulation (a
+  // breakpoint every 1/8 interval) reached t = 0.06 s of 0.5 in 0.3 s and 0.40 s in 6 s. There
+  // the answer must say that its command was not simulated.
 #ifdef VSAOPT_SANITIZER_BUILD
-  const std::string budget = "60";
+  const std::string budget = "10";
 #else
   const std::string budget = "3";
 #endif
@@ -236,6 +237,15 @@ TEST(ArmSimulate, CollocationWithinABudgetReportsItsSimulatedCommand) {
   EXPECT_EQ(j["method"], "collocation");
   EXPECT_EQ(j["command"], "sampled");
   EXPECT_GT(j["iterations"].get<int>(), 0);
+#ifdef VSAOPT_SANITIZER_BUILD
+  if (!j["objective_simulated"].is_number()) {
+    EXPECT_EQ(j["status"], "time_limit");
+    EXPECT_NE(j["message"].get<std::string>().find("simulating the command failed"),
+              std::string::npos)
+        << j["message"];
+    return;
+  }
+#endif
   ASSERT_TRUE(j["objective_simulated"].is_number()) << j.dump(2);
   if (j["status"] == "time_limit" || j["status"] == "max_iterations")
     EXPECT_EQ(j["objective"].get<double>(), j["objective_simulated"].get<double>());
