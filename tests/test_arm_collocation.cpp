@@ -1,6 +1,7 @@
 // The arm's collocation (issue 16): a one-link arm's NLP is the single joint's, a resolved answer
 // re-simulates to its value and is not below switching-time optimization on a seeded random
-// arm, and what it cannot constrain yet is refused.
+// arm, the deflection back-off keeps a limit between the points, and what it cannot constrain
+// yet is refused.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include "support/one_link_arm.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/collocation/arm_collocation.hpp"
+#include "vsaopt/collocation/arm_transcription.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
 namespace vsaopt {
@@ -77,6 +79,56 @@ TEST(ArmCollocation, AResolvedAnswerReSimulatesToItsValueAndIsNotBelowSwitchingT
   ASSERT_EQ(c.command.switch_times.size(), 2u);
   for (const auto& times : c.command.switch_times)
     for (double s : times) EXPECT_TRUE(s > 0.0 && s < p.final_time) << s;
+}
+
+TEST(ArmCollocation, TheBackOffKeepsTheDeflectionLimitBetweenThePoints) {
+  // A seeded random two-link arm whose shoulder deflection rides its limit. Seen when written:
+  // without the back-off the resolved answer (15.126935 m/s) overshoots the limit between its
+  // points by 3.1e-6 rad when simulated; with it the points keep 3.3e-5 rad inside and the
+  // command 2.6e-5 rad inside, at 15.12664 m/s (2e-5 relative less).
+  std::mt19937 rng(7);
+  const ocp::ArmProblem p = testing::random_arm(rng, true, 2);
+  const collocation::ArmTranscription transcription(p);
+  ASSERT_FALSE(transcription.deflection_rows().empty());
+  auto simulated = [&](const ocp::ArmSolution& s) {  // the command, by the accurate integrator
+    ocp::ArmProblem at = p;
+    at.final_time = s.final_time;
+    return ocp::evaluate_arm(at, transcription.arm(),
+                             collocation::command_of(s.trajectory, transcription.input_bounds()));
+  };
+  collocation::CollocationOptions options = collocation::arm_collocation_defaults();
+#ifdef VSAOPT_SANITIZER_BUILD
+  options.refinements = 1;  // the back-off's code once, for the memory checks (~10 s in release)
+#else
+  // The premise: without the back-off (no simulation between meshes) the answer's command
+  // leaves the limit between the points.
+  collocation::CollocationOptions plain = options;
+  plain.resimulate = false;
+  const ocp::ArmSolution over = collocation::solve_arm_collocation(p, plain);
+  ASSERT_EQ(over.status, ocp::Status::converged) << over.message;
+  const ocp::ArmSolution over_simulated = simulated(over);
+  ASSERT_EQ(over_simulated.status, ocp::Status::converged) << over_simulated.message;
+  EXPECT_GT(over_simulated.deflection_excess[0], ocp::kDeflectionTolerance);
+#endif
+  const ocp::ArmSolution s = collocation::solve_arm_collocation(p, options);
+  ASSERT_TRUE(std::isfinite(s.objective_simulated)) << s.message;
+  EXPECT_NE(s.message.find("kept inside the deflection limits"), std::string::npos) << s.message;
+  // The answer's own deflection report and an independent simulation of its command agree, and
+  // both keep every limit (the simulation's peaks are exact: φ̇ is watched).
+  const ocp::ArmSolution again = simulated(s);
+  ASSERT_EQ(again.status, ocp::Status::converged) << again.message;
+  for (std::size_t i = 0; i < s.deflection_excess.size(); ++i) {
+    EXPECT_LE(s.deflection_excess[i], ocp::kDeflectionTolerance) << "joint " << i;
+    EXPECT_LE(again.deflection_excess[i], ocp::kDeflectionTolerance) << "joint " << i;
+  }
+#ifndef VSAOPT_SANITIZER_BUILD
+  ASSERT_EQ(s.status, ocp::Status::converged) << s.message;
+  // Resolved as before (the error estimate's 1e-5), and the margin costs about what it moves the
+  // limit by, relative: far below 1e-3.
+  EXPECT_NEAR(s.objective_simulated, s.objective, 1e-5 * std::abs(s.objective)) << s.message;
+  EXPECT_LT(s.objective_simulated, over_simulated.objective);
+  EXPECT_GT(s.objective_simulated, over_simulated.objective * (1.0 - 1e-3));
+#endif
 }
 
 TEST(ArmCollocation, RefusesJointRangesItCannotYetKeep) {

@@ -226,7 +226,7 @@ TEST(CrossCheck, GlobalPhaseBeatsBruteForceAndCollocationOnRandomProblems) {
         excess = col.deflection_excess;
       }
     }
-    if (!(excess <= solve::kDirectDeflectionTolerance)) direct = std::nan("");
+    if (!(excess <= ocp::kDirectDeflectionTolerance)) direct = std::nan("");
     if (std::isfinite(direct)) {
       ++direct_compared;
       reference = std::max(reference, direct);

@@ -88,30 +88,83 @@ std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem) {
   return "";
 }
 
-ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
-                                       const CollocationOptions& options,
-                                       const sim::Trajectory* guess) {
-  const auto started = std::chrono::steady_clock::now();
+namespace {
+
+/// The margin that keeps a deflection row's points inside its limit by 1.5 times the overshoot
+/// of the motion between them, seen in the simulated command of an NLP built with `margin`: the
+/// overshoot is the simulated `excess` plus that margin. Where that is negative the limit is not
+/// active and needs none (−∞: no limit).
+double backed_off(double margin, double excess) {
+  return std::isfinite(excess) ? std::max(0.0, 1.5 * (excess + margin)) : 0.0;
+}
+
+/// Rounds of back-off after the refinement: where the simulated command still exceeds a joint's
+/// deflection limit between points, the NLP is solved again from its last solution and mesh with
+/// the margins backed off once more. Within the refinement every new mesh gets them anyway
+/// (theory.md §13); one or two rounds after it suffice.
+constexpr int kBackOffs = 4;
+
+bool exceeds_a_limit(const ocp::ArmSolution& s) {
+  for (double e : s.deflection_excess)
+    if (e > ocp::kDeflectionTolerance) return true;
+  return false;
+}
+
+double largest_excess(const ocp::ArmSolution& s) {
+  double worst = 0.0;
+  for (double e : s.deflection_excess) worst = std::max(worst, e);
+  return worst;
+}
+
+/// The margins of the next NLP: each of `nlp`'s rows backed off by the excess of its joint in
+/// `excess` (per joint, from a simulation of nlp's command).
+std::vector<double> next_margins(const HermiteSimpson& nlp, const ArmTranscription& arm,
+                                 const std::vector<double>& excess) {
+  std::vector<double> margins;
+  const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    margins.push_back(backed_off(
+        rows[r].margin, excess.at(static_cast<std::size_t>(arm.deflection_row_joints()[r]))));
+  return margins;
+}
+
+/// The joints whose points the NLP kept inside their limits, and by how much.
+std::string margins_note(const HermiteSimpson& nlp, const ArmTranscription& arm,
+                         const ocp::ArmProblem& problem) {
+  std::string note;
+  const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
+  for (std::size_t r = 0; r < rows.size(); ++r)
+    if (rows[r].margin > 0.0)
+      note +=
+          (note.empty() ? "" : ", ") +
+          problem.arm.chain.bodies[static_cast<std::size_t>(arm.deflection_row_joints()[r])].joint +
+          with_number(" by %.3g %s", rows[r].margin, "rad");
+  return note.empty() ? note
+                      : "; the points kept inside the deflection limits (" + note +
+                            ") so that the motion between them keeps them";
+}
+
+/// One run of the refinement loop on `transcription` (its margins as they stand, updated before
+/// every refinement from the simulated command), until `deadline`, from `guess` on `mesh`
+/// (replaced by the mesh it ended on): the answer as solve_arm_collocation describes it.
+ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOptions& options,
+                            const sim::Deadline& deadline,
+                            const std::shared_ptr<ArmTranscription>& transcription,
+                            const sim::Trajectory* guess, Mesh& mesh) {
   ocp::ArmSolution sol;
   sol.method = "collocation";
   sol.final_time = problem.final_time;
   try {
-    if (std::string why = arm_collocation_unsupported_reason(problem); !why.empty()) {
-      sol.message = std::move(why);
-      return sol;  // status failed
-    }
-    const auto transcription = std::make_shared<ArmTranscription>(problem);
     const chain::ArmModel& arm = transcription->arm();
     const std::vector<model::Range>& bounds = transcription->input_bounds();
-    const sim::Deadline deadline = problem.simulation.deadline.earlier(options.run.deadline);
-    ocp::ArmSolution constant;
-    if (!guess) {
-      ocp::ArmProblem guessing = problem;
-      guessing.simulation.deadline = deadline;
-      constant = best_constant_command(guessing, arm, problem.final_time);
-      sol.evaluations = 1 << arm.dof();
-      if (constant.status == ocp::Status::converged) guess = &constant.trajectory;
-    }
+    // What the NLP's command does, by the accurate integrator.
+    auto simulate = [&](const HermiteSimpson& nlp, const Vector& z, const sim::Deadline& until) {
+      ocp::ArmProblem at_final_time = problem;
+      at_final_time.final_time = nlp.final_time(z);
+      at_final_time.simulation.deadline = until;
+      ++sol.evaluations;
+      return ocp::evaluate_arm(at_final_time, arm, command_of(nlp.trajectory(z), bounds));
+    };
     CollocationOptions reporting = options;  // progress in the objective's unit
     if (options.run.progress)
       reporting.run.progress = [&options, &problem](const ocp::Progress& p) {
@@ -119,59 +172,124 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
         q.unit = ocp::arm_objective_unit(problem.objective);
         options.run.progress(q);
       };
-    const RefinedSolve run = solve_refining(transcription, reporting, deadline, guess);
+    RefiningStart start{guess, &mesh, {}};
+    if (options.resimulate && !transcription->deflection_rows().empty())
+      start.before_refining = [&](const HermiteSimpson& nlp, const Vector& z) {
+        const ocp::ArmSolution check = simulate(nlp, z, deadline);
+        if (check.status == ocp::Status::converged)
+          transcription->set_deflection_margins(
+              next_margins(nlp, *transcription, check.deflection_excess));
+      };
+    const RefinedSolve run = solve_refining(transcription, reporting, deadline, start);
     const HermiteSimpson& nlp = *run.nlp;
+    mesh = nlp.mesh();
     const NlpResult& result = run.result;
     sol.iterations = run.iterations;
     sol.status = run.timed_out ? ocp::Status::time_limit : result.status;
     if (result.point.z.size() != nlp.variable_count()) {
       sol.message =
           result.message.empty() ? "collocation: the NLP solver returned no point" : result.message;
-    } else {
-      const Vector& z = result.point.z;
-      sol.final_time = nlp.final_time(z);
-      sol.objective = nlp.final_objective(z);
-      sol.trajectory = nlp.trajectory(z);
-      sol.command = bang_bang_reading(sol.trajectory, arm, bounds);
-      const char* unit = ocp::arm_objective_unit(problem.objective);
-      std::string message = run.describe();
-      if (options.resimulate) {
-        ocp::ArmProblem at_final_time = problem;
-        at_final_time.final_time = sol.final_time;
-        at_final_time.simulation.deadline =
-            run.timed_out ? ocp::report_deadline(deadline) : deadline;
-        const ocp::ArmSolution check =
-            ocp::evaluate_arm(at_final_time, arm, command_of(sol.trajectory, bounds));
-        sol.evaluations += 1;
-        if (check.status == ocp::Status::converged) {
-          sol.objective_simulated = check.objective;
-          sol.max_abs_deflection = check.max_abs_deflection;
-          sol.deflection_excess = check.deflection_excess;
-          sol.tip_position = check.tip_position;
-          sol.tip_velocity = check.tip_velocity;
-          message += with_number("; the command simulated: %.8g %s", check.objective, unit);
-          if (!check.message.empty()) message += "; " + check.message;
-        } else {
-          message += "; simulating the command failed: " + check.message;
-        }
-      }
-      if (std::isfinite(sol.objective_simulated) && !run.timed_out &&
-          sol.objective - sol.objective_simulated > kResolved * std::abs(sol.objective) + 1e-12) {
-        // The NLP's value is not what its command does: report what the command does.
-        message += with_number("; the mesh did not resolve the motion: the NLP's %.8g %s",
-                               sol.objective, unit) +
-                   " is not reached, the simulated value is the answer";
-        sol.objective = sol.objective_simulated;
-        if (sol.status == ocp::Status::converged) sol.status = ocp::Status::max_iterations;
-      }
-      if (run.timed_out) {
-        // The iterate need not satisfy its defects: the simulated command is what it is worth.
-        if (std::isfinite(sol.objective_simulated)) sol.objective = sol.objective_simulated;
-        message += "; stopped at the time limit after " + std::to_string(run.iterations) +
-                   " NLP iterations";
-      }
-      sol.message = message;
+      return sol;
     }
+    const Vector& z = result.point.z;
+    sol.final_time = nlp.final_time(z);
+    sol.objective = nlp.final_objective(z);
+    sol.trajectory = nlp.trajectory(z);
+    sol.command = bang_bang_reading(sol.trajectory, arm, bounds);
+    const char* unit = ocp::arm_objective_unit(problem.objective);
+    std::string message = run.describe() + margins_note(nlp, *transcription, problem);
+    if (options.resimulate) {
+      const ocp::ArmSolution check =
+          simulate(nlp, z, run.timed_out ? ocp::report_deadline(deadline) : deadline);
+      if (check.status == ocp::Status::converged) {
+        sol.objective_simulated = check.objective;
+        sol.max_abs_deflection = check.max_abs_deflection;
+        sol.deflection_excess = check.deflection_excess;
+        sol.tip_position = check.tip_position;
+        sol.tip_velocity = check.tip_velocity;
+        message += with_number("; the command simulated: %.8g %s", check.objective, unit);
+        if (!check.message.empty()) message += "; " + check.message;
+        // The next round's margins, should there be one.
+        transcription->set_deflection_margins(
+            next_margins(nlp, *transcription, check.deflection_excess));
+      } else {
+        message += "; simulating the command failed: " + check.message;
+      }
+    }
+    if (std::isfinite(sol.objective_simulated) && !run.timed_out &&
+        sol.objective - sol.objective_simulated > kResolved * std::abs(sol.objective) + 1e-12) {
+      // The NLP's value is not what its command does: report what the command does.
+      message += with_number("; the mesh did not resolve the motion: the NLP's %.8g %s",
+                             sol.objective, unit) +
+                 " is not reached, the simulated value is the answer";
+      sol.objective = sol.objective_simulated;
+      if (sol.status == ocp::Status::converged) sol.status = ocp::Status::max_iterations;
+    }
+    if (run.timed_out) {
+      // The iterate need not satisfy its defects: the simulated command is what it is worth.
+      if (std::isfinite(sol.objective_simulated)) sol.objective = sol.objective_simulated;
+      message +=
+          "; stopped at the time limit after " + std::to_string(run.iterations) + " NLP iterations";
+    }
+    sol.message = message;
+  } catch (const std::exception& e) {
+    sol.status = ocp::Status::failed;
+    sol.message = std::string("collocation: ") + e.what();
+  }
+  return sol;
+}
+
+}  // namespace
+
+ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
+                                       const CollocationOptions& options,
+                                       const sim::Trajectory* guess) {
+  const auto started = std::chrono::steady_clock::now();
+  ocp::ArmSolution sol;
+  sol.method = "collocation";
+  sol.final_time = problem.final_time;
+  if (std::string why = arm_collocation_unsupported_reason(problem); !why.empty()) {
+    sol.message = std::move(why);
+    return sol;  // status failed
+  }
+  try {
+    const auto transcription = std::make_shared<ArmTranscription>(problem);
+    const sim::Deadline deadline = problem.simulation.deadline.earlier(options.run.deadline);
+    int evaluations = 0;
+    ocp::ArmSolution constant;
+    if (!guess) {
+      ocp::ArmProblem guessing = problem;
+      guessing.simulation.deadline = deadline;
+      constant = best_constant_command(guessing, transcription->arm(), problem.final_time);
+      evaluations = 1 << transcription->arm().dof();
+      if (constant.status == ocp::Status::converged) guess = &constant.trajectory;
+    }
+    Mesh mesh = uniform_mesh(options.intervals);
+    sol = solve_once(problem, options, deadline, transcription, guess, mesh);
+    int iterations = sol.iterations;
+    evaluations += sol.evaluations;
+    for (int round = 0;
+         round < kBackOffs && options.resimulate && std::isfinite(sol.objective_simulated) &&
+         exceeds_a_limit(sol) && !deadline.passed();
+         ++round) {
+      const sim::Trajectory last = sol.trajectory;  // on `mesh`; the margins are backed off
+      ocp::ArmSolution next = solve_once(problem, options, deadline, transcription, &last, mesh);
+      iterations += next.iterations;
+      evaluations += next.evaluations;
+      if (!std::isfinite(next.objective_simulated)) break;  // the previous answer stands
+      sol = std::move(next);
+    }
+    if (std::isfinite(sol.objective_simulated) &&
+        largest_excess(sol) > ocp::kDirectDeflectionTolerance && ocp::answered(sol.status)) {
+      // Not an answer that keeps the problem's limits (its command is still a start for others).
+      sol.status = ocp::Status::infeasible;
+      sol.message +=
+          with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
+                      largest_excess(sol), "rad") +
+          " after the back-off";
+    }
+    sol.iterations = iterations;
+    sol.evaluations = evaluations;
   } catch (const std::exception& e) {
     sol.status = ocp::Status::failed;
     sol.message = std::string("collocation: ") + e.what();

@@ -13,11 +13,18 @@ ArmTranscription::ArmTranscription(const ocp::ArmProblem& problem)
     const model::JointParams& params = joint.params();
     input_bounds_.push_back(problem.motor_velocity[static_cast<std::size_t>(i)]);
     if (params.spring.adjustable) input_bounds_.push_back(*params.spring.adjustable);
-    if (params.deflection_limit.limited())
+    if (params.deflection_limit.limited()) {
       deflection_rows_.push_back({arm_.state_offset(i) + joint.theta_index(), arm_.q_index(i),
                                   params.spring.adjustable ? arm_.input_offset(i) + 1 : -1,
                                   params.spring.preset(), params.deflection_limit});
+      row_joint_.push_back(i);
+    }
   }
+}
+
+void ArmTranscription::set_deflection_margins(const std::vector<double>& margins) {
+  for (std::size_t r = 0; r < deflection_rows_.size(); ++r)
+    deflection_rows_[r].margin = margins.at(r);
 }
 
 model::Vector ArmTranscription::rest_input() const {

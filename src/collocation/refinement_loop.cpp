@@ -15,39 +15,11 @@ constexpr double kOnBound = 1e-3;
 /// A switching function below this fraction of its largest magnitude counts as zero.
 constexpr double kNegligibleSwitching = 1e-4;
 
-/// The starting point on `to` taken from a solution on `from`: x and u interpolated linearly in
-/// time between the old points; the branch from the model at each interpolated point.
+/// A starting point on a mesh: the NLP variables and the branch of each point.
 struct Resampled {
   Vector z;
   std::vector<model::Mode> modes;
 };
-
-Resampled resample(const HermiteSimpson& from, const Vector& z_from, const Mesh& to_mesh) {
-  const model::Dynamics& model = from.problem().dynamics();
-  const int n = model.state_dim(), m = model.input_dim();
-  const std::vector<double> old_tau = from.mesh().point_fractions();
-  const std::vector<double> new_tau = to_mesh.point_fractions();
-  const int points = static_cast<int>(new_tau.size());
-  const bool free_final_time = from.final_time_index() >= 0;  // then t_f is the last variable
-  Resampled out;
-  out.z = Vector::Zero(points * (n + m) + (free_final_time ? 1 : 0));
-  std::size_t j = 0;
-  for (std::size_t p = 0; p < new_tau.size(); ++p) {
-    const double t = new_tau[p];
-    while (j + 2 < old_tau.size() && old_tau[j + 1] <= t) ++j;
-    const double w = std::clamp((t - old_tau[j]) / (old_tau[j + 1] - old_tau[j]), 0.0, 1.0);
-    const int pi = static_cast<int>(p);
-    const int a = static_cast<int>(j), b = a + 1;
-    for (int i = 0; i < n + m; ++i)
-      out.z[pi * (n + m) + i] = (1 - w) * z_from[a * (n + m) + i] + w * z_from[b * (n + m) + i];
-    // The branch the interpolated point is on; where that is inconsistent with the dynamics the
-    // re-solve fails and the driver keeps the coarser solution.
-    out.modes.push_back(
-        model.mode_at(out.z.segment(pi * (n + m), n), out.z.segment(pi * (n + m) + n, m)));
-  }
-  if (free_final_time) out.z[points * (n + m)] = z_from[from.final_time_index()];
-  return out;
-}
 
 /// Intervals whose resolution limits the answer: the motor or stiffness command is off its
 /// bounds or changes bound, a switching function changes sign, or the branch changes; or its
@@ -120,8 +92,11 @@ NlpResult solve_nlp(const Nlp& nlp, const NlpPoint& start, const NlpSettings& se
   return fallback;
 }
 
-/// x and u of a simulated `guess` (over [0, t_f], rows in time order, a switch as two rows at
-/// one time) at the points of `mesh`, linearly interpolated; the branch at each from the model.
+/// x and u of `guess` (over [0, t_f], rows in time order, a switch as two rows at one time) at
+/// the points of `mesh`, linearly interpolated; the branch at each from the model. `guess` is a
+/// simulation (the first start) or a coarser mesh's solution (a refinement's start); where the
+/// branch is inconsistent with the dynamics the re-solve fails and the driver keeps the coarser
+/// solution.
 Resampled sample_guess(const Transcription& problem, const Mesh& mesh,
                        const sim::Trajectory& guess) {
   const model::Dynamics& model = problem.dynamics();
@@ -161,8 +136,9 @@ std::string RefinedSolve::describe() const {
 
 RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
                             const CollocationOptions& options, const sim::Deadline& deadline,
-                            const sim::Trajectory* guess) {
-  Mesh mesh = uniform_mesh(options.intervals);
+                            const RefiningStart& from) {
+  Mesh mesh = from.mesh ? *from.mesh : uniform_mesh(options.intervals);
+  const sim::Trajectory* guess = from.guess;
   std::unique_ptr<HermiteSimpson> nlp;
   NlpPoint start;
   const int n = problem->dynamics().state_dim(), m = problem->dynamics().input_dim();
@@ -259,8 +235,9 @@ RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
                " intervals (max_intervals)";
       break;
     }
+    if (from.before_refining) from.before_refining(*nlp, result.point.z);
     Mesh finer = refine(mesh, split, options.refine_pieces);
-    Resampled resampled = resample(*nlp, result.point.z, finer);
+    Resampled resampled = sample_guess(*problem, finer, nlp->trajectory(result.point.z));
     mesh = std::move(finer);
     accepted = std::move(nlp);
     nlp = std::make_unique<HermiteSimpson>(problem, mesh, std::move(resampled.modes),

@@ -62,7 +62,10 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                        ? deadline
                        : sim::Deadline::after(kCollocationShare * deadline.remaining_s());
   ocp::ArmSolution c = collocation::solve_arm_collocation(problem, collocation_options(first));
-  const bool c_usable = has_command(c) && std::isfinite(c.objective_simulated);
+  // An answer marked infeasible (its command still exceeds a limit after the back-off) is not
+  // compared, but its reading is still a good start for the bang-bang search.
+  const bool c_usable = (has_command(c) || c.status == ocp::Status::infeasible) &&
+                        std::isfinite(c.objective_simulated);
   sto::ArmStoOptions so = sto_options(problem, run);
   so.run.deadline = deadline;
   if (c_usable) so.starts.push_back(c.command);
@@ -72,7 +75,7 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                         (c_usable ? value_of(problem, c.objective_simulated) + " simulated"
                                   : std::string("no answer")) +
                         " (" + std::string(ocp::to_string(c.status)) + ")";
-  const bool c_keeps = c_usable && keeps_limits(c, kDirectDeflectionTolerance);
+  const bool c_keeps = c_usable && keeps_limits(c, ocp::kDirectDeflectionTolerance);
   if (c_usable && !c_keeps)
     summary += ", not compared: its command exceeds a deflection limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
@@ -128,11 +131,8 @@ ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl
     }
     if (method == ocp::SolverMethod::switching_time)
       return sto::solve_arm_switching_time(problem, sto_options(problem, run));
-    if (method == ocp::SolverMethod::collocation) {
-      ocp::RunControl bounded = run;
-      bounded.deadline = problem.simulation.deadline.earlier(run.deadline);
-      return collocation::solve_arm_collocation(problem, collocation_options(bounded));
-    }
+    if (method == ocp::SolverMethod::collocation)
+      return collocation::solve_arm_collocation(problem, collocation_options(run));
     return solve_auto(problem, run);
   } catch (const std::exception& e) {
     ocp::ArmSolution failed;

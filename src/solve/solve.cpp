@@ -42,7 +42,7 @@ ocp::Solution by_collocation(const ocp::Problem& problem, const ocp::RunControl&
 /// A collocation answer the joint can use: its command, simulated, keeps the limit.
 bool usable_direct(const ocp::Solution& s) {
   return ocp::answered(s.status) && std::isfinite(s.objective_simulated) &&
-         s.deflection_excess <= kDirectDeflectionTolerance;
+         s.deflection_excess <= ocp::kDirectDeflectionTolerance;
 }
 
 /// `auto` on a one-input joint: the switching-time global phase, and collocation where a

@@ -30,11 +30,19 @@ class ArmTranscription final : public Transcription {
 
   const chain::ArmModel& arm() const { return arm_; }
 
+  /// The joint (chain index) of each deflection row.
+  const std::vector<int>& deflection_row_joints() const { return row_joint_; }
+  /// Keeps the points of deflection row r `margins[r]` [rad] inside its limit
+  /// (DeflectionRow::margin). NLPs built after the call see the new rows; those built before
+  /// keep theirs.
+  void set_deflection_margins(const std::vector<double>& margins);
+
  private:
   const ocp::ArmProblem& problem_;
   chain::ArmModel arm_;
   std::vector<model::Range> input_bounds_;
   std::vector<DeflectionRow> deflection_rows_;
+  std::vector<int> row_joint_;  ///< the joint of each deflection row
 };
 
 }  // namespace vsaopt::collocation

@@ -72,6 +72,8 @@ class HermiteSimpson final : public Nlp {
   const Transcription& problem() const { return *problem_; }
   const Mesh& mesh() const { return mesh_; }
   const std::vector<model::Mode>& modes() const { return modes_; }
+  /// The deflection rows this NLP was built with (the transcription's at construction).
+  const std::vector<DeflectionRow>& deflection_rows() const { return deflection_rows_; }
   int points() const { return points_; }
   int x_index(int point, int i) const { return point * stride_ + i; }
   int u_index(int point, int j) const { return point * stride_ + n_ + j; }

@@ -5,6 +5,7 @@
 /// the new branches (warm); then split the intervals that limit the answer and solve again,
 /// keeping the last converged NLP when a re-solve fails or runs out of time.
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -31,11 +32,23 @@ struct RefinedSolve {
   std::string describe() const;
 };
 
+/// Where the loop starts, and what it may change between meshes.
+struct RefiningStart {
+  /// States and inputs over [0, t_f] read at the first mesh's points: a simulation or an
+  /// earlier solution. Null: the system at rest.
+  const sim::Trajectory* guess = nullptr;
+  /// The first mesh (an earlier solve's, to continue from it). Null: options.intervals uniform
+  /// intervals.
+  const Mesh* mesh = nullptr;
+  /// Called with each converged NLP and its point before its mesh is refined; it may change the
+  /// transcription, which the next NLP is built from (the arm's deflection back-off).
+  std::function<void(const HermiteSimpson&, const Vector&)> before_refining;
+};
+
 /// Runs the loop with `options` (mesh, refinement, smoothing, NLP solver and settings, progress)
-/// until `deadline`, from rest or, if given, from a simulated `guess` over [0, t_f] (its states
-/// and inputs at the first mesh's points). Throws only what HermiteSimpson's constructor throws.
+/// until `deadline`, from `start`. Throws only what HermiteSimpson's constructor throws.
 RefinedSolve solve_refining(const std::shared_ptr<const Transcription>& problem,
                             const CollocationOptions& options, const sim::Deadline& deadline,
-                            const sim::Trajectory* guess = nullptr);
+                            const RefiningStart& start = {});
 
 }  // namespace vsaopt::collocation

@@ -14,14 +14,17 @@
 
 namespace vsaopt::collocation {
 
-/// One deflection path constraint at every point (eq. 14, 44): |x[theta] − x[q]| ≤ φ_max(s),
-/// with s the input `stiffness_input`, or the fixed `stiffness` where that is −1.
+/// One deflection path constraint at every point (eq. 14, 44): |x[theta] − x[q]| ≤ φ_max(s) −
+/// margin, with s the input `stiffness_input`, or the fixed `stiffness` where that is −1. The
+/// margin is a back-off: the points stay that far inside the limit so that the motion between
+/// them keeps it too (arm_collocation.cpp).
 struct DeflectionRow {
   int theta = 0;  ///< index of θ in the state
   int q = 0;      ///< index of q in the state
   int stiffness_input = -1;
   double stiffness = 0.0;
   model::DeflectionLimit limit;
+  double margin = 0.0;  ///< [rad], ≥ 0
 };
 
 class Transcription {

@@ -65,6 +65,14 @@ struct Solution {
 /// physical meaning, far above the simulation's error.
 inline constexpr double kDeflectionTolerance = 1e-9;
 
+/// How far a collocation command, simulated, may exceed the deflection limit between its
+/// collocation points and still count as keeping it when `auto` compares it with a bang-bang
+/// command [rad]. Collocation keeps the limit at its points only; between them the default
+/// meshes overshoot by 2e-6 (QA throw) to 4e-4 rad (torque-limited PD motor). 1e-4 rad (0.006°)
+/// is below any physical meaning of a spring's range; the excess is reported with the answer
+/// (`deflection_excess`), and larger ones are not compared.
+inline constexpr double kDirectDeflectionTolerance = 1e-4;
+
 /// Six significant digits, for messages: an excess of 1.3e-9 rad reads as that, not 0.000000.
 std::string short_number(double v);
 /// How far a returned motion may leave the joint range [rad]: 1e-6 rad (issue 15's bound),

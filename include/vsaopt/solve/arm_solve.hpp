@@ -22,8 +22,9 @@ std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMe
 /// (its deadline, if earlier, and progress; the problem's own simulation deadline applies as
 /// well). `auto` gives collocation
 /// 40 % of the budget and switching-time optimization the rest; a collocation answer counts
-/// only where its simulated command keeps every deflection limit to kDirectDeflectionTolerance,
-/// and then by its simulated value. The message says what each part found. Never throws.
+/// only where its simulated command keeps every deflection limit to
+/// ocp::kDirectDeflectionTolerance, and then by its simulated value. The message says what each
+/// part found. Never throws.
 ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& run = {});
 
 }  // namespace vsaopt::solve

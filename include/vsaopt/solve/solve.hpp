@@ -11,14 +11,6 @@
 
 namespace vsaopt::solve {
 
-/// How far a collocation command, simulated, may exceed the deflection limit between its
-/// collocation points and still count as keeping it when `auto` compares it with a bang-bang
-/// command [rad]. Collocation keeps the limit at its points only; between them the default
-/// meshes overshoot by 2e-6 (QA throw) to 4e-4 rad (torque-limited PD motor). 1e-4 rad (0.006°)
-/// is below any physical meaning of a spring's range; the excess is reported with the answer
-/// (`deflection_excess`), and larger ones are not compared.
-inline constexpr double kDirectDeflectionTolerance = 1e-4;
-
 /// The method `solver.method` resolves to: `auto` is `pmp` for linear joints without a
 /// deflection limit, `switching_time` for other one-input joints, `collocation` for two inputs
 /// (the stiffness as a control); nullopt, with the reason in `why`, where the requested method
