@@ -252,6 +252,11 @@ TEST(Hitting, SwitchingTimeBeatsABruteForceGridOnRandomJoints) {
     p.final_time_range = model::Range{0.05, p.final_time};
     // Every other case hits backwards (s = −1): the first arc's level toward it is the lower.
     p.objective = hit_at((c % 2 == 0 ? 1.0 : -1.0) * uniform(0.3, 0.7) * v * p.final_time);
+#ifdef VSAOPT_SANITIZER_BUILD
+    // There the six cases took 86 s: one without and one with a deflection limit exercise the
+    // same code for the memory checks (drawn as in release); the release build checks values.
+    if (c != 0 && c != 3) continue;
+#endif
     SCOPED_TRACE("case " + std::to_string(c) + ": motor " + std::to_string(c % 3) + ", position " +
                  std::to_string(p.objective.position));
     for (int n : {1, 2}) {
@@ -269,7 +274,11 @@ TEST(Hitting, SwitchingTimeBeatsABruteForceGridOnRandomJoints) {
       expect_hit_at_end(p, s);
     }
   }
+#ifndef VSAOPT_SANITIZER_BUILD
   EXPECT_GE(compared, 10);  // of 12: a grid with no command in time would skip one
+#else
+  EXPECT_GE(compared, 1);  // of 4 (the count is the release build's check)
+#endif
 }
 
 TEST(HittingGradients, AMissContinuesValueAndHitTimeSmoothly) {

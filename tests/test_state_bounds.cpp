@@ -187,6 +187,11 @@ TEST(StateBounds, SwitchingTimesKeepThemOnRandomJointsAndBeatABruteForceGrid) {
       ASSERT_GT(fastest, 1.05 * v) << "the clip should make θ̇ overshoot the command";
       p.joint.motor.velocity_limit = v + tighter * (fastest - v);
     }
+#ifdef VSAOPT_SANITIZER_BUILD
+    // There the six cases took 376 s: one of each kind exercises the same code for the memory
+    // checks (drawn as in release, so they are the same cases); the release build checks values.
+    if (c != 0 && c != 4) continue;
+#endif
     SCOPED_TRACE("case " + std::to_string(c) + (range ? ": range" : ": velocity limit"));
     for (int n : {1, 2}) {
       const double brute = brute_force(p, n, n == 1 ? 60 : 16, 8);
@@ -217,8 +222,12 @@ TEST(StateBounds, SwitchingTimesKeepThemOnRandomJointsAndBeatABruteForceGrid) {
     // The bounds bind: the bounded optimum is slower than the free one.
     if (chosen.objective < free.objective - 1e-3 * free.objective) ++active;
   }
+#ifndef VSAOPT_SANITIZER_BUILD
   EXPECT_GE(compared, 10);  // of 12
   EXPECT_GE(active, 5);     // of 6: bounds at 50–80 % of the free swing nearly always bind
+#else
+  EXPECT_GE(compared, 1);  // of 4 (the counts are the release build's check)
+#endif
 }
 
 }  // namespace
