@@ -122,9 +122,14 @@ std::vector<double> next_margins(const HermiteSimpson& nlp, const ArmTranscripti
                                  const std::vector<double>& excess) {
   std::vector<double> margins;
   const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    margins.push_back(backed_off(
-        rows[r].margin, excess.at(static_cast<std::size_t>(arm.deflection_row_joints()[r]))));
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    // At most half the limit (at the preset stiffness): a margin that grew past it because the
+    // overshoot did not shrink would leave the NLP no room.
+    const double cap = 0.5 * rows[r].limit.at(rows[r].stiffness);
+    margins.push_back(std::min(
+        cap, backed_off(rows[r].margin,
+                        excess.at(static_cast<std::size_t>(arm.deflection_row_joints()[r])))));
+  }
   return margins;
 }
 
@@ -248,11 +253,11 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
   ocp::ArmSolution sol;
   sol.method = "collocation";
   sol.final_time = problem.final_time;
-  if (std::string why = arm_collocation_unsupported_reason(problem); !why.empty()) {
-    sol.message = std::move(why);
-    return sol;  // status failed
-  }
   try {
+    if (std::string why = arm_collocation_unsupported_reason(problem); !why.empty()) {
+      sol.message = std::move(why);
+      return sol;  // status failed
+    }
     const auto transcription = std::make_shared<ArmTranscription>(problem);
     const sim::Deadline deadline = problem.simulation.deadline.earlier(options.run.deadline);
     int evaluations = 0;
@@ -276,17 +281,22 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
       ocp::ArmSolution next = solve_once(problem, options, deadline, transcription, &last, mesh);
       iterations += next.iterations;
       evaluations += next.evaluations;
-      if (!std::isfinite(next.objective_simulated)) break;  // the previous answer stands
+      // A round whose first NLP failed or ran out of time returns an unfinished point: it
+      // replaces the answer only if it keeps the limits better. Otherwise the answer stands.
+      if (!std::isfinite(next.objective_simulated) ||
+          !(ocp::answered(next.status) || largest_excess(next) < largest_excess(sol)))
+        break;
       sol = std::move(next);
     }
     if (std::isfinite(sol.objective_simulated) &&
-        largest_excess(sol) > ocp::kDirectDeflectionTolerance && ocp::answered(sol.status)) {
-      // Not an answer that keeps the problem's limits (its command is still a start for others).
-      sol.status = ocp::Status::infeasible;
+        largest_excess(sol) > ocp::kDirectDeflectionTolerance) {
       sol.message +=
           with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
                       largest_excess(sol), "rad") +
           " after the back-off";
+      // Not an answer that keeps the problem's limits (its command is still a start for
+      // others); an unfinished one (time_limit, max_iterations) says so by its status already.
+      if (ocp::answered(sol.status)) sol.status = ocp::Status::infeasible;
     }
     sol.iterations = iterations;
     sol.evaluations = evaluations;

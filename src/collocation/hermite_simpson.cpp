@@ -208,7 +208,9 @@ void HermiteSimpson::constraints(const Vector& z, Vector& g) const {
     for (int d = 0; d < rows; ++d) {
       const DeflectionRow& row = deflection_rows_[static_cast<std::size_t>(d)];
       const double phi = z[x_index(p, row.theta)] - z[x_index(p, row.q)];
-      const double limit = row.limit.at(stiffness_of(row, z, p)) - row.margin;
+      // Not at p = 0: the start is fixed (at rest, perhaps holding gravity), and a margin
+      // there could exclude it.
+      const double limit = row.limit.at(stiffness_of(row, z, p)) - (p > 0 ? row.margin : 0.0);
       g[path_row0_ + 2 * (p * rows + d)] = phi - limit;
       g[path_row0_ + 2 * (p * rows + d) + 1] = phi + limit;
     }

@@ -75,7 +75,8 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                         (c_usable ? value_of(problem, c.objective_simulated) + " simulated"
                                   : std::string("no answer")) +
                         " (" + std::string(ocp::to_string(c.status)) + ")";
-  const bool c_keeps = c_usable && keeps_limits(c, ocp::kDirectDeflectionTolerance);
+  const bool c_keeps = has_command(c) && std::isfinite(c.objective_simulated) &&
+                       keeps_limits(c, ocp::kDirectDeflectionTolerance);
   if (c_usable && !c_keeps)
     summary += ", not compared: its command exceeds a deflection limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +

@@ -31,11 +31,13 @@ std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem);
 /// short of the NLP's by more than 1e-4 relative, the mesh did not resolve the motion: the
 /// simulated value is the answer, with status max_iterations (the refinement ran out), and the
 /// message says so. Where the simulated command exceeds a joint's deflection limit between the
-/// points, that joint's points are kept inside it by 1.5 times the excess and the NLP solved
-/// again from the last solution (up to 4 rounds, the message says by how much); an answer still
-/// over a limit by more than ocp::kDirectDeflectionTolerance gets status infeasible. The first
-/// NLP starts from `guess` (a simulation over [0, t_f], e.g. another method's answer) or,
-/// without one, from the best command that holds every motor at one of its bounds. Never throws.
+/// points, that joint's points are kept inside it by 1.5 times the overshoot (at most half the
+/// limit): before every refinement, and after it by solving again from the last solution (up to 4
+/// rounds, the message says by how much); an answer still over a limit by more than
+/// ocp::kDirectDeflectionTolerance says so, and gets status infeasible if it had converged (an
+/// unfinished one keeps time_limit or max_iterations). The first NLP starts from `guess` (a
+/// simulation over [0, t_f], e.g. another method's answer) or, without one, from the best command
+/// that holds every motor at one of its bounds. Never throws.
 ocp::ArmSolution solve_arm_collocation(
     const ocp::ArmProblem& problem, const CollocationOptions& options = arm_collocation_defaults(),
     const sim::Trajectory* guess = nullptr);
