@@ -104,18 +104,6 @@ double backed_off(double margin, double excess) {
 /// (theory.md §13); one or two rounds after it suffice.
 constexpr int kBackOffs = 4;
 
-bool exceeds_a_limit(const ocp::ArmSolution& s) {
-  for (double e : s.deflection_excess)
-    if (e > ocp::kDeflectionTolerance) return true;
-  return false;
-}
-
-double largest_excess(const ocp::ArmSolution& s) {
-  double worst = 0.0;
-  for (double e : s.deflection_excess) worst = std::max(worst, e);
-  return worst;
-}
-
 /// The margins of the next NLP: each of `nlp`'s rows backed off by the excess of its joint in
 /// `excess` (per joint, from a simulation of nlp's command).
 std::vector<double> next_margins(const HermiteSimpson& nlp, const ArmTranscription& arm,
@@ -275,7 +263,7 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
     evaluations += sol.evaluations;
     for (int round = 0;
          round < kBackOffs && options.resimulate && std::isfinite(sol.objective_simulated) &&
-         exceeds_a_limit(sol) && !deadline.passed();
+         sol.largest_deflection_excess() > ocp::kDeflectionTolerance && !deadline.passed();
          ++round) {
       const sim::Trajectory last = sol.trajectory;  // on `mesh`; the margins are backed off
       ocp::ArmSolution next = solve_once(problem, options, deadline, transcription, &last, mesh);
@@ -284,15 +272,16 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
       // A round whose first NLP failed or ran out of time returns an unfinished point: it
       // replaces the answer only if it keeps the limits better. Otherwise the answer stands.
       if (!std::isfinite(next.objective_simulated) ||
-          !(ocp::answered(next.status) || largest_excess(next) < largest_excess(sol)))
+          !(ocp::answered(next.status) ||
+            next.largest_deflection_excess() < sol.largest_deflection_excess()))
         break;
       sol = std::move(next);
     }
     if (std::isfinite(sol.objective_simulated) &&
-        largest_excess(sol) > ocp::kDirectDeflectionTolerance) {
+        sol.largest_deflection_excess() > ocp::kDirectDeflectionTolerance) {
       sol.message +=
           with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
-                      largest_excess(sol), "rad") +
+                      sol.largest_deflection_excess(), "rad") +
           " after the back-off";
       // Not an answer that keeps the problem's limits (its command is still a start for
       // others); an unfinished one (time_limit, max_iterations) says so by its status already.

@@ -84,6 +84,12 @@ model::Vector arm_objective_gradient(const ArmProblem& problem, const chain::Arm
   return g;
 }
 
+double ArmSolution::largest_deflection_excess() const {
+  double worst = 0.0;
+  for (double e : deflection_excess) worst = std::max(worst, e);
+  return worst;
+}
+
 ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
                          const sim::ControlSchedule& control) {
   const int n = arm.dof();

@@ -36,13 +36,6 @@ bool has_command(const ocp::ArmSolution& s) {
          s.status == ocp::Status::time_limit;
 }
 
-/// Whether a collocation answer's simulated command keeps every deflection limit.
-bool keeps_limits(const ocp::ArmSolution& s, double tolerance) {
-  for (double e : s.deflection_excess)
-    if (e > tolerance) return false;
-  return true;
-}
-
 /// A bang-bang answer keeps the limits within the arm switching-time solver's own rule (ten
 /// constraint tolerances, theory.md §13): a search cut short by the deadline may end on a point
 /// outside them, with status time_limit rather than infeasible.
@@ -76,12 +69,13 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                                   : std::string("no answer")) +
                         " (" + std::string(ocp::to_string(c.status)) + ")";
   const bool c_keeps = has_command(c) && std::isfinite(c.objective_simulated) &&
-                       keeps_limits(c, ocp::kDirectDeflectionTolerance);
+                       c.largest_deflection_excess() <= ocp::kDirectDeflectionTolerance;
   if (c_usable && !c_keeps)
     summary += ", not compared: its command exceeds a deflection limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
              std::string(ocp::to_string(t.status)) + ")";
-  const bool t_keeps = has_command(t) && keeps_limits(t, kBangBangDeflectionTolerance);
+  const bool t_keeps =
+      has_command(t) && t.largest_deflection_excess() <= kBangBangDeflectionTolerance;
   const bool collocation_wins = c_keeps && (!t_keeps || c.objective_simulated > t.objective);
   const double time = c.solve_time_s + t.solve_time_s;
   ocp::ArmSolution out = collocation_wins ? std::move(c) : std::move(t);

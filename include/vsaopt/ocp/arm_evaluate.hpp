@@ -61,6 +61,10 @@ struct ArmSolution {
   /// The value direct shooting reached (sto/arm_shooting.hpp), an independent lower bound on
   /// the optimum where it kept the limits; NaN where it did not run.
   double shooting_objective = std::numeric_limits<double>::quiet_NaN();
+
+  /// The largest of deflection_excess, or 0 where every joint keeps its limit (or none was
+  /// simulated) [rad]: the answer keeps the limits to a tolerance t ≥ 0 iff this is ≤ t.
+  double largest_deflection_excess() const;
 };
 
 /// Simulates `control` from the arm's start (the problem's simulation options) and summarizes
