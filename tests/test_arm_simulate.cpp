@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -12,6 +13,8 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "support/cli_run.hpp"
 #include "support/joint_variants.hpp"
@@ -211,20 +214,83 @@ TEST(ArmSimulate, SolveWithinABudgetReportsTheBestCommandSoFar) {
   const nlohmann::json k = nlohmann::json::parse(again.out);
   EXPECT_NEAR(k["objective"].get<double>(), j["objective"].get<double>(),
               1e-9 * std::abs(j["objective"].get<double>()));
+  // The summary itself is a command: the same simulation as the flags (both carry the times to
+  // the last bit: JSON and %.17g round-trip a double), without copying them out by hand.
+  const testing::CliRun from_file =
+      testing::run("simulate " + kExamples + "two_link_throw.yaml --json --command " +
+                   (dir / "summary.json").string());
+  ASSERT_EQ(from_file.status, 0) << from_file.err;
+  const nlohmann::json f = nlohmann::json::parse(from_file.out);
+  EXPECT_EQ(f["objective"].get<double>(), k["objective"].get<double>());
+  EXPECT_EQ(f["joints"], k["joints"]);
 }
 
-// `vsaopt solve --method collocation` of an arm within 3 s (10 s under ASan): exit 0, a summary
+// `simulate --command FILE`: every wrong form of the file is one line naming the file and the
+// entry, exit 2, nothing written.
+TEST(ArmSimulate, EveryWrongCommandFileIsOneLineNamingTheEntry) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "vsaopt_arm_command_files";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::vector<std::pair<std::string, std::string>> files = {
+      {"not json", "expected JSON"},
+      {R"({"final_time": 0.7, "joints": []})", "final_time: the command is for t_f = 0.7 s"},
+      {R"({"command": "sampled", "joints": []})", "command: a collocation answer"},
+      {R"({"switch_times": [0.1]})", "joints: expected a list of joints"},
+      {R"({"joints": [{"name": "wrist"}]})", "joints[0].name: 'wrist' is not a joint"},
+      {R"({"joints": [{"name": "elbow"}, {"name": "elbow"}]})", "joints[1].name: joint 'elbow'"},
+      {R"({"joints": [{"name": "elbow", "switch_times": [0.3, 0.2]}]})",
+       "joints[0].switch_times: joint 'elbow': expected increasing times"},
+      {R"({"joints": [{"name": "elbow", "switch_times": "0.1"}]})",
+       "joints[0].switch_times: expected a list of times"},
+      {R"({"joints": [{"name": "elbow", "first_level": "mid"}]})",
+       "joints[0].first_level: joint 'elbow': expected upper or lower"}};
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const fs::path file = dir / ("command_" + std::to_string(k) + ".json");
+    std::ofstream(file) << files[k].first;
+    const fs::path out = dir / ("out_" + std::to_string(k));
+    const testing::CliRun bad =
+        testing::run("simulate " + kExamples + "two_link_throw.yaml " + "--command " +
+                     file.string() + " --out " + out.string());
+    EXPECT_EQ(bad.status, 2) << files[k].first << ": " << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_NE(bad.err.find(file.string() + ": " + files[k].second), std::string::npos) << bad.err;
+    EXPECT_FALSE(fs::exists(out)) << files[k].first;
+  }
+  // A joint the file leaves out does not switch and starts on its upper level, as with flags.
+  const fs::path partial = dir / "partial.json";
+  std::ofstream(partial) << R"({"joints": [{"name": "elbow", "switch_times": [0.3]}]})";
+  const testing::CliRun a = testing::run(
+      "simulate " + kExamples + "two_link_throw.yaml --json --command " + partial.string());
+  const testing::CliRun b = testing::run("simulate " + kExamples +
+                                         "two_link_throw.yaml --json --switch-times 'elbow=0.3'");
+  ASSERT_EQ(a.status, 0) << a.err;
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(nlohmann::json::parse(a.out)["objective"], nlohmann::json::parse(b.out)["objective"]);
+  // The whole command comes from one place; a single joint has no --command yet.
+  for (const std::string& args :
+       {"two_link_throw.yaml --command " + partial.string() + " --switch-times 'elbow=0.1'",
+        "case_d.yaml --command " + partial.string()}) {
+    const testing::CliRun r = testing::run("simulate " + kExamples + args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find("--command: "), std::string::npos) << r.err;
+  }
+}
+
+// `vsaopt solve --method collocation` of an arm within 6 s (10 s under ASan): exit 0, a summary
 // whose command is the sampled one (its crossings a reading), whose objective is what the command
 // does when simulated, and a trajectory of the collocation points.
 TEST(ArmSimulate, CollocationWithinABudgetReportsItsSimulatedCommand) {
   // The answer is simulated within 10 % of the budget past its deadline (ocp::report_deadline):
   // enough here, not under AddressSanitizer, where the sampled command's simulation (a
   // breakpoint every 1/8 interval) reached t = 0.06 s of 0.5 in 0.3 s and 0.40 s in 6 s. There
-  // the answer must say that its command was not simulated.
+  // the answer must say that its command was not simulated. In release that simulation takes
+  // 0.15–0.35 s on the 2-core machines this runs on (a 3 s budget's 0.3 s failed 1 run in 3 on
+  // the slower one): 6 s leaves it 0.6 s.
 #ifdef VSAOPT_SANITIZER_BUILD
   const std::string budget = "10";
 #else
-  const std::string budget = "3";
+  const std::string budget = "6";
 #endif
   const auto dir = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_collocation";
   std::filesystem::remove_all(dir);

@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <sstream>
 
 #include "progress_line.hpp"
@@ -48,6 +51,25 @@ std::map<std::string, std::string> per_joint(const std::string& text, const char
   return out;
 }
 
+/// Joint `joint`'s part of a command: switch times that increase inside (0, t_f) and the first
+/// level "upper" or "lower" (empty: upper). `source` names where they came from, `key` (if any)
+/// the joint's entry there.
+void add_joint_command(ocp::ArmCommand& c, const ocp::ArmProblem& p, const std::string& joint,
+                       const std::vector<double>& tau, const std::string& level,
+                       const std::string& source, const std::string& key) {
+  for (std::size_t k = 0; k < tau.size(); ++k)
+    if (!(tau[k] > 0.0 && tau[k] < p.final_time) || (k > 0 && !(tau[k] > tau[k - 1])))
+      throw io::InputError(source, 0, key.empty() ? key : key + ".switch_times",
+                           "joint '" + joint + "': expected increasing times inside (0, t_f = " +
+                               ocp::short_number(p.final_time) + " s), got " +
+                               ocp::short_number(tau[k]) + " s");
+  if (!level.empty() && level != "upper" && level != "lower")
+    throw io::InputError(source, 0, key.empty() ? key : key + ".first_level",
+                         "joint '" + joint + "': expected upper or lower, got '" + level + "'");
+  c.switch_times.push_back(tau);
+  c.first.push_back(level == "lower" ? sim::Level::lower : sim::Level::upper);
+}
+
 ocp::ArmCommand command_of(const ocp::ArmProblem& p, const std::string& switch_times,
                            const std::string& first_level) {
   const chain::RigidChain& chain = p.arm.chain;
@@ -63,21 +85,90 @@ ocp::ArmCommand command_of(const ocp::ArmProblem& p, const std::string& switch_t
       std::string item;
       while (std::getline(in, item, ',')) {
         const auto t = io::parse_quantity(item, io::Dimension::time);
-        if (!t || !(*t > 0.0 && *t < p.final_time) || (!tau.empty() && !(*t > tau.back())))
-          throw io::InputError(
-              "--switch-times", 0, "",
-              "joint '" + b.joint + "': expected increasing times inside (0, t_f = " +
-                  ocp::short_number(p.final_time) + " s" + "), got '" + item + "'");
+        if (!t)
+          throw io::InputError("--switch-times", 0, "",
+                               "joint '" + b.joint + "': expected a time, got '" + item + "'");
         tau.push_back(*t);
       }
     }
-    c.switch_times.push_back(tau);
+    add_joint_command(c, p, b.joint, tau, "", "--switch-times", "");
     std::string level = one_level ? first_level : "";
     if (const auto it = levels.find(b.joint); it != levels.end()) level = it->second;
     if (!level.empty() && level != "upper" && level != "lower")
       throw io::InputError("--first-level", 0, "",
                            "joint '" + b.joint + "': expected upper or lower, got '" + level + "'");
-    c.first.push_back(level == "lower" ? sim::Level::lower : sim::Level::upper);
+    c.first.back() = level == "lower" ? sim::Level::lower : sim::Level::upper;
+  }
+  return c;
+}
+
+/// The bang-bang command in a summary.json of an earlier solve or simulate of this arm (or a
+/// file of the same form): `joints`, each with `name`, `switch_times` [s] and `first_level`.
+/// A joint the file leaves out does not switch and starts on its upper level, as with the
+/// flags. Refused: a sampled (collocation) command, whose switch times are only a reading, and
+/// a command for another horizon.
+ocp::ArmCommand command_from_file(const ocp::ArmProblem& p, const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw io::InputError(path, 0, "", "cannot read the command file");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw io::InputError(path, 0, "",
+                         "expected JSON (a summary.json), got: " + std::string(e.what()));
+  }
+  if (!j.is_object() || !j.contains("joints") || !j["joints"].is_array())
+    throw io::InputError(path, 0, "joints",
+                         "expected a list of joints with switch_times and first_level (the "
+                         "summary.json of an arm)");
+  if (j.contains("command") && j["command"] == "sampled")
+    throw io::InputError(path, 0, "command",
+                         "a collocation answer's command is sampled (trajectory.csv's u "
+                         "columns) and its switch_times only a reading; pass them with "
+                         "--switch-times to simulate that reading");
+  if (j.contains("final_time") && j["final_time"].is_number()) {
+    const double t_f = j["final_time"].get<double>();
+    if (std::abs(t_f - p.final_time) > 1e-12 * std::max(1.0, p.final_time))
+      throw io::InputError(path, 0, "final_time",
+                           "the command is for t_f = " + ocp::short_number(t_f) +
+                               " s, the problem's is " + ocp::short_number(p.final_time) + " s");
+  }
+  const std::vector<std::string> names = p.arm.chain.joint_names();
+  struct Given {
+    std::vector<double> tau;
+    std::string level, key;
+  };
+  std::map<std::string, Given> given;
+  for (std::size_t k = 0; k < j["joints"].size(); ++k) {
+    const nlohmann::json& joint = j["joints"][k];
+    const std::string key = "joints[" + std::to_string(k) + "]";
+    if (!joint.is_object() || !joint.contains("name") || !joint["name"].is_string())
+      throw io::InputError(path, 0, key + ".name", "expected the joint's name");
+    const std::string name = joint["name"].get<std::string>();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw io::InputError(path, 0, key + ".name", "'" + name + "' is not a joint of the arm");
+    if (given.count(name))
+      throw io::InputError(path, 0, key + ".name", "joint '" + name + "' is listed twice");
+    std::vector<double> tau;
+    if (joint.contains("switch_times")) {
+      const nlohmann::json& times = joint["switch_times"];
+      if (!times.is_array() ||
+          !std::all_of(times.begin(), times.end(), [](const auto& t) { return t.is_number(); }))
+        throw io::InputError(path, 0, key + ".switch_times", "expected a list of times in s");
+      for (const auto& t : times) tau.push_back(t.get<double>());
+    }
+    std::string level;
+    if (joint.contains("first_level")) {
+      if (!joint["first_level"].is_string())
+        throw io::InputError(path, 0, key + ".first_level", "expected upper or lower");
+      level = joint["first_level"].get<std::string>();
+    }
+    given[name] = {tau, level, key};
+  }
+  ocp::ArmCommand c;
+  for (const std::string& name : names) {
+    const Given& g = given[name];  // a joint left out: no switches, upper first
+    add_joint_command(c, p, name, g.tau, g.level, path, g.key);
   }
   return c;
 }
@@ -109,14 +200,20 @@ int run_check_arm(const std::string& text, const std::string& file) {
 }
 
 int run_simulate_arm(const std::string& text, const std::string& file,
-                     const std::string& switch_times, const std::string& first_level, bool json,
-                     const std::string& out_dir, const std::string& max_time) {
+                     const std::string& switch_times, const std::string& first_level,
+                     const std::string& command_file, bool json, const std::string& out_dir,
+                     const std::string& max_time) {
   ocp::ArmProblem problem = parse_arm(text, file);
   if (!max_time.empty())
     problem.simulation.deadline = sim::Deadline::after(parse_max_time(max_time));
+  if (!command_file.empty() && !(switch_times.empty() && first_level.empty()))
+    throw io::InputError("--command", 0, "",
+                         "takes the whole command: not with --switch-times or --first-level");
+  const ocp::ArmCommand command = command_file.empty()
+                                      ? command_of(problem, switch_times, first_level)
+                                      : command_from_file(problem, command_file);
   if (!out_dir.empty()) io::check_output_folder(out_dir);
   const chain::ArmModel arm = problem.model();
-  const ocp::ArmCommand command = command_of(problem, switch_times, first_level);
   const auto start = std::chrono::steady_clock::now();
   ocp::ArmSolution sol = ocp::evaluate_arm(
       problem, arm, ocp::arm_bang_bang(problem, arm, command, problem.final_time));

@@ -12,18 +12,20 @@ int run_check_arm(const std::string& text, const std::string& file);
 
 /// Simulates one bang-bang command per joint: `switch_times` "NAME=T1,T2;NAME=T3" (a joint
 /// left out does not switch), `first_level` "upper", "lower" or "NAME=upper;NAME=lower"
-/// (default upper). Prints the report (or the JSON with `json`), writes summary.json and
-/// trajectory.csv into `out_dir` if given. Returns the exit status.
+/// (default upper) — or, with `command_file`, the command of a summary.json (its `joints`'
+/// switch_times and first_level). Prints the report (or the JSON with `json`), writes
+/// summary.json and trajectory.csv into `out_dir` if given. Returns the exit status.
 int run_simulate_arm(const std::string& text, const std::string& file,
-                     const std::string& switch_times, const std::string& first_level, bool json,
-                     const std::string& out_dir, const std::string& max_time);
+                     const std::string& switch_times, const std::string& first_level,
+                     const std::string& command_file, bool json, const std::string& out_dir,
+                     const std::string& max_time);
 
-/// Solves the arm by switching-time optimization (sto::solve_arm_switching_time) with a progress
+/// Solves the arm by solve::solve_arm (auto, switching_time or collocation) with a progress
 /// line on stderr; prints the report (or the JSON with `json`), writes summary.json and
 /// trajectory.csv into `out_dir` if given. `max_time` (empty: the file's solver.max_time)
 /// bounds the solve. `settings` (--set, --method) are checked after the file: a misspelt
-/// method is bad input, anything but solver.method=switching_time is unsupported for arms so
-/// far (io::UnsupportedProblem). Returns the exit status.
+/// method is bad input, any other key is unsupported for arms so far (io::UnsupportedProblem).
+/// Returns the exit status.
 int run_solve_arm(const std::string& text, const std::string& file,
                   const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time);

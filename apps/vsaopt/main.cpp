@@ -144,6 +144,7 @@ int run_check(const std::string& file) {
 struct SimulateFlags {
   std::string switch_times;
   std::string first_level;
+  std::string command_file;
   std::string stiffness;
   std::string rest_until;
 };
@@ -157,9 +158,13 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
       throw io::InputError(f.stiffness.empty() ? "--rest-until" : "--stiffness", 0, "",
                            "not for a multi-joint arm (its command: --switch-times "
                            "NAME=T1,T2;NAME=T3 and --first-level)");
-    return cli::run_simulate_arm(text, file, f.switch_times, f.first_level, out.json, out.out_dir,
-                                 max_time);
+    return cli::run_simulate_arm(text, file, f.switch_times, f.first_level, f.command_file,
+                                 out.json, out.out_dir, max_time);
   }
+  if (!f.command_file.empty())
+    throw io::InputError("--command", 0, "",
+                         "for a multi-joint arm so far; a single joint's command: --switch-times "
+                         "T1,T2 --first-level upper|lower");
   const ocp::Problem problem = parse_with_flags(text, file, max_time);
   check_out(out.out_dir);
   const model::JointModel model = problem.model();
@@ -400,6 +405,11 @@ int main(int argc, char** argv) {
       ->type_name("T1,T2,...|resonant");
   // (upper or lower; for an arm also NAME=upper;NAME=lower, checked where it is read)
   simulate->add_option("--first-level", sim_flags.first_level, "Bound of the first arc");
+  simulate
+      ->add_option("--command", sim_flags.command_file,
+                   "An arm's bang-bang command from a summary.json (its joints' switch_times "
+                   "and first_level), in place of --switch-times and --first-level")
+      ->type_name("SUMMARY.json");
   simulate
       ->add_option("--rest-until", sim_flags.rest_until,
                    "Hold u = 0 on [0, T) before the first arc (as solve's rest_until)")
