@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "support/joint_variants.hpp"
 #include "support/one_link_arm.hpp"
@@ -128,6 +130,43 @@ TEST(ArmCollocation, TheBackOffKeepsTheDeflectionLimitBetweenThePoints) {
   EXPECT_NEAR(s.objective_simulated, s.objective, 1e-5 * std::abs(s.objective)) << s.message;
   EXPECT_LT(s.objective_simulated, over_simulated.objective);
   EXPECT_GT(s.objective_simulated, over_simulated.objective * (1.0 - 1e-3));
+#endif
+}
+
+// On meshes too coarse to resolve the motion (4 and 8 intervals, no refinement) the back-off
+// cannot always keep the limits between the points: such an answer is never `converged`, and
+// its message says by how much its command exceeds a limit (theory.md §13). Seen when written:
+// 7 of the 16 exceed, by 0.03–1.31 rad: six `max_iterations` (the mesh did not resolve them)
+// and one `infeasible` (seed 6 on 4 intervals: the NLP resolved on its mesh, the back-off's
+// rounds could not bring its command inside), the path an answered solve over a limit takes.
+TEST(ArmCollocation, AnAnswerOverALimitSaysSoAndIsNeverConverged) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  const std::vector<int> seeds = {8};
+#else
+  const std::vector<int> seeds = {1, 2, 3, 4, 5, 6, 7, 8};
+#endif
+  int over = 0, infeasible = 0;
+  for (int seed : seeds)
+    for (int intervals : {4, 8}) {
+      std::mt19937 rng(static_cast<unsigned>(seed));
+      const ocp::ArmProblem p = testing::random_arm(rng, true, 2);
+      collocation::CollocationOptions options = collocation::arm_collocation_defaults();
+      options.intervals = intervals;
+      options.refinements = 0;
+      const ocp::ArmSolution s = collocation::solve_arm_collocation(p, options);
+      SCOPED_TRACE("seed " + std::to_string(seed) + ", " + std::to_string(intervals) +
+                   " intervals: " + std::string(ocp::to_string(s.status)) + ", " + s.message);
+      ASSERT_TRUE(std::isfinite(s.objective_simulated));
+      if (s.largest_deflection_excess() <= ocp::kDirectDeflectionTolerance) continue;
+      ++over;
+      infeasible += s.status == ocp::Status::infeasible;
+      EXPECT_NE(s.status, ocp::Status::converged);
+      EXPECT_NE(s.message.find("the simulated command still exceeds a deflection limit by"),
+                std::string::npos);
+    }
+  EXPECT_GT(over, 0);  // the premise: some of these answers do exceed a limit
+#ifndef VSAOPT_SANITIZER_BUILD
+  EXPECT_GT(infeasible, 0);  // and one of them was an answer, not a search cut short
 #endif
 }
 
