@@ -1,7 +1,7 @@
 # A planar two-link arm with series-elastic joints, read from a URDF (issue 16). The shoulder's
 # spring is the softer one (proximal joints store energy first, the whip). Gravity acts in the
-# arm's plane, along -y. Read it with `vsaopt check`; simulating and solving arms is the next
-# part of issue 16.
+# arm's plane, along -y. Read it with `vsaopt check`, run a command with `vsaopt simulate`,
+# solve it with `vsaopt solve` (docs/file-format.md, "Multi-joint arms").
 name: two-link-throw
 robot:
   urdf: two_link_throw.urdf     # relative to this file

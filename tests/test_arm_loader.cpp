@@ -4,15 +4,20 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <random>
 #include <string>
+#include <utility>
 
 #include "support/cli_run.hpp"
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt {
 namespace {
@@ -181,6 +186,44 @@ TEST(ArmLoader, AVelocitySourcesLimitNarrowsItsCommand) {
   EXPECT_EQ(p.motor_velocity[0].max, 8.0);
   EXPECT_EQ(p.motor_velocity[1].max, 5.0);
   EXPECT_EQ(p.motor_velocity[1].min, -5.0);
+}
+
+// `solve --set KEY=VALUE` on an arm: the key is set in the file's text and read by the loader,
+// as for a joint (sweep::with_settings_text): the setting changes only what it names, and a bad
+// key or value is one line naming the file, the setting and the key, exit 2.
+TEST(ArmLoader, SetChangesOnlyItsKeyAndIsCheckedLikeTheFile) {
+  std::ifstream in(kExamples + "two_link_throw.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const ocp::ArmProblem file = io::parse_arm_problem(text, "two_link_throw.yaml", kExamples);
+  const sweep::SetText set =
+      sweep::with_settings_text(text, "two_link_throw.yaml",
+                                {{"robot.joints.shoulder.spring.stiffness", "60"},
+                                 {"control.motor_velocity.elbow", "5 rad/s"}});
+  EXPECT_EQ(set.label,
+            "robot.joints.shoulder.spring.stiffness=60, control.motor_velocity.elbow=5 rad/s");
+  const ocp::ArmProblem changed = io::parse_arm_problem(set.text, "two_link_throw.yaml", kExamples);
+  EXPECT_EQ(changed.arm.joints[0].spring.stiffness, 60.0);
+  EXPECT_EQ(changed.motor_velocity[1].max, 5.0);
+  // Everything else as in the file.
+  EXPECT_EQ(changed.arm.joints[1].spring.stiffness, file.arm.joints[1].spring.stiffness);
+  EXPECT_EQ(changed.motor_velocity[0].max, file.motor_velocity[0].max);
+  EXPECT_EQ(changed.arm.joints[0].motor.torque_limit, file.arm.joints[0].motor.torque_limit);
+  EXPECT_EQ(changed.final_time, file.final_time);
+  EXPECT_EQ(changed.arm.chain.bodies.size(), file.arm.chain.bodies.size());
+  EXPECT_EQ(changed.arm.chain.bodies[1].mass, file.arm.chain.bodies[1].mass);
+  for (const auto& [setting, said] :
+       {std::pair{std::string("robot.joints.shoulder.spring.stiffnes=60"),
+                  std::string("unknown key")},
+        {"robot.joints.shoulder.spring.stiffness=-3", "expected a positive number [N m/rad]"},
+        {"control.motor_velocity.wrist=3", "wrist"}}) {
+    const testing::CliRun bad =
+        testing::run("solve " + kExamples + "two_link_throw.yaml --set " + setting);
+    EXPECT_EQ(bad.status, 2) << setting << ": " << bad.err;
+    EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
+    EXPECT_NE(bad.err.find("two_link_throw.yaml [" + setting + "]"), std::string::npos) << bad.err;
+    EXPECT_NE(bad.err.find(said), std::string::npos) << bad.err;
+    EXPECT_TRUE(bad.out.empty()) << bad.out;
+  }
 }
 
 TEST(ArmLoader, CheckReadsAnArmAndSweepRefusesItWithExitThree) {

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "progress_line.hpp"
@@ -19,16 +20,24 @@
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
 #include "vsaopt/solve/arm_solve.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::cli {
 namespace {
 
 constexpr int kExitFailed = 1;
 
-ocp::ArmProblem parse_arm(const std::string& text, const std::string& file) {
+/// The arm in `text`, read from `file` (its URDF relative to the file's folder); messages name
+/// the file, and `label` (settings applied to the text) if given.
+ocp::ArmProblem parse_arm(const std::string& text, const std::string& file,
+                          const std::string& label = "") {
   const std::string folder =
       file == "-" ? std::string(".") : std::filesystem::path(file).parent_path().string();
-  return io::parse_arm_problem(text, io::source_name(file), folder.empty() ? "." : folder);
+  const std::string source = io::source_name(file);
+  ocp::ArmProblem p = io::parse_arm_problem(
+      text, label.empty() ? source : source + " [" + label + "]", folder.empty() ? "." : folder);
+  p.source = source;
+  return p;
 }
 
 /// "NAME=VALUE;NAME=VALUE" into a map, every NAME a joint of the arm.
@@ -227,19 +236,27 @@ int run_solve_arm(const std::string& text, const std::string& file,
                   const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time) {
   // Bad input first (the file, a misspelt method: exit 2), then what arms cannot do yet (3).
-  ocp::ArmProblem problem = parse_arm(text, file);
+  ocp::ArmProblem problem = parse_arm(text, file);  // the file itself must be valid
+  // --set KEY=VALUE through the loader, as for a joint (sweep::with_settings): every value is
+  // checked by the file's own rules.
+  std::vector<std::pair<std::string, std::string>> keys;
+  std::optional<ocp::SolverMethod> method;
   for (const auto& [key, value] : settings) {
-    const auto method = ocp::solver_method_from_string(value);
-    if (key == "solver.method" && !method)
+    if (key != "solver.method") {
+      keys.emplace_back(key, value);
+      continue;
+    }
+    method = ocp::solver_method_from_string(value);
+    if (!method)
       throw io::InputError(
           "--method", 0, "",
           "expected auto, pmp, switching_time, nelder_mead or collocation, got '" + value + "'");
-    if (key != "solver.method")
-      throw io::UnsupportedProblem(io::source_name(file) +
-                                   ": a multi-joint arm takes no --set yet (got " + key + "=" +
-                                   value + ")");
-    problem.solver.method = *method;
   }
+  if (!keys.empty()) {
+    const sweep::SetText set = sweep::with_settings_text(text, io::source_name(file), keys);
+    problem = parse_arm(set.text, file, set.label);
+  }
+  if (method) problem.solver.method = *method;
   if (!out_dir.empty()) io::check_output_folder(out_dir);
   if (const std::string why = solve::arm_unsupported_reason(problem, problem.solver.method);
       !why.empty())

@@ -23,9 +23,10 @@ int run_simulate_arm(const std::string& text, const std::string& file,
 /// Solves the arm by solve::solve_arm (auto, switching_time or collocation) with a progress
 /// line on stderr; prints the report (or the JSON with `json`), writes summary.json and
 /// trajectory.csv into `out_dir` if given. `max_time` (empty: the file's solver.max_time)
-/// bounds the solve. `settings` (--set, --method) are checked after the file: a misspelt
-/// method is bad input, any other key is unsupported for arms so far (io::UnsupportedProblem).
-/// Returns the exit status.
+/// bounds the solve. `settings` (--set, --method) are checked after the file: solver.method
+/// against the method names, every other key set in the file's text and read by the loader
+/// (sweep::with_settings_text), so a bad key or value is bad input as in the file. Returns the
+/// exit status.
 int run_solve_arm(const std::string& text, const std::string& file,
                   const std::vector<std::pair<std::string, std::string>>& settings, bool json,
                   const std::string& out_dir, const std::string& max_time);

@@ -112,10 +112,10 @@ Axis parse_axis(const std::string& spec) {
   return axis;
 }
 
-ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
+SetText with_settings_text(const std::string& problem_text, const std::string& source,
                            const std::vector<std::pair<std::string, std::string>>& settings) {
   YAML::Node root = YAML::Load(problem_text);
-  std::string label;
+  SetText out;
   for (const auto& [key, value] : settings) {
     YAML::Node node = root;
     for (const std::string& part : split(key, '.')) {
@@ -125,11 +125,18 @@ ocp::Problem with_settings(const std::string& problem_text, const std::string& s
       node.reset(child);
     }
     node = value;
-    label += (label.empty() ? "" : ", ") + key + "=" + value;
+    out.label += (out.label.empty() ? "" : ", ") + key + "=" + value;
   }
-  YAML::Emitter out;
-  out << root;
-  ocp::Problem p = io::parse_problem(out.c_str(), source + " [" + label + "]");
+  YAML::Emitter emitter;
+  emitter << root;
+  out.text = emitter.c_str();
+  return out;
+}
+
+ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
+                           const std::vector<std::pair<std::string, std::string>>& settings) {
+  const SetText set = with_settings_text(problem_text, source, settings);
+  ocp::Problem p = io::parse_problem(set.text, source + " [" + set.label + "]");
   p.source = source;
   return p;
 }

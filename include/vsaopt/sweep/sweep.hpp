@@ -27,6 +27,18 @@ struct Axis {
 /// written, for the loader to check. Throws io::InputError naming "--set" for anything else.
 Axis parse_axis(const std::string& spec);
 
+/// A problem text with settings applied: the YAML with each (key path, value) set, and the
+/// settings as the label "KEY=VALUE, …" that messages about it carry.
+struct SetText {
+  std::string text;
+  std::string label;
+};
+
+/// Sets each (key path, value) in the problem text (a joint's or an arm's); throws
+/// io::InputError naming `source` and the key for a path through a value that is not a map.
+SetText with_settings_text(const std::string& problem_text, const std::string& source,
+                           const std::vector<std::pair<std::string, std::string>>& settings);
+
 /// The problem text with each (key path, value) set, parsed and validated by the loader: one
 /// sweep point, or `vsaopt solve --set`. Messages name `source` and the settings.
 ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
