@@ -1,4 +1,5 @@
 # Built by the `fuzz` preset only (clang, libFuzzer, ASan + UBSan).
 add_executable(fuzz_problem_loader fuzz_problem_loader.cpp)
-target_link_libraries(fuzz_problem_loader PRIVATE vsaopt)
+# The library's core (src/CMakeLists.txt): the loaders and what they call, not the solvers.
+target_link_libraries(fuzz_problem_loader PRIVATE vsaopt_core)
 target_link_options(fuzz_problem_loader PRIVATE -fsanitize=fuzzer)

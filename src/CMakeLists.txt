@@ -1,4 +1,10 @@
-add_library(vsaopt SHARED
+# The library in two layers. The core — the model, the simulator, the problem, the arm's chain
+# and input/output: everything that reads, checks, reports and simulates a problem — and the
+# solvers (PMP, switching-time optimization, collocation and its NLP solver, the dispatch,
+# sweeps, the paper's reproduction) on top of it. The core calls nothing of the solvers, and the
+# fuzz build compiles only the core (vsaopt_core below, ~40 % of the library's compile time):
+# a core file that calls a solver breaks that build's link.
+set(VSAOPT_CORE_SOURCES
   model/state_layout.cpp
   model/joint_params.cpp
   model/monotone_cubic.cpp
@@ -24,6 +30,22 @@ add_library(vsaopt SHARED
   ocp/run_control.cpp
   ocp/solution.cpp
   ocp/arm_evaluate.cpp
+  chain/rigid_chain.cpp
+  chain/rigid_body_dynamics.cpp
+  chain/urdf_chain.cpp
+  chain/arm_model.cpp
+  io/input_error.cpp
+  io/units.cpp
+  io/yaml_reader.cpp
+  io/problem_loader.cpp
+  io/arm_loader.cpp
+  io/arm_outputs.cpp
+  io/outputs.cpp
+  io/atomic_files.cpp
+  io/plots.cpp
+  io/report.cpp
+)
+set(VSAOPT_SOLVER_SOURCES
   pmp/resonant_law.cpp
   pmp/modal_switching.cpp
   pmp/linear_costates.cpp
@@ -40,10 +62,6 @@ add_library(vsaopt SHARED
   sto/switching_time.cpp
   sto/stiffness_adjustment.cpp
   sto/velocity_window.cpp
-  chain/rigid_chain.cpp
-  chain/rigid_body_dynamics.cpp
-  chain/urdf_chain.cpp
-  chain/arm_model.cpp
   collocation/mesh.cpp
   collocation/joint_transcription.cpp
   collocation/hermite_simpson.cpp
@@ -62,17 +80,8 @@ add_library(vsaopt SHARED
   repro/figures.cpp
   repro/figures_collocation.cpp
   repro/paper_run.cpp
-  io/input_error.cpp
-  io/units.cpp
-  io/yaml_reader.cpp
-  io/problem_loader.cpp
-  io/arm_loader.cpp
-  io/arm_outputs.cpp
-  io/outputs.cpp
-  io/atomic_files.cpp
-  io/plots.cpp
-  io/report.cpp
 )
+add_library(vsaopt SHARED ${VSAOPT_CORE_SOURCES} ${VSAOPT_SOLVER_SOURCES})
 add_library(vsaopt::vsaopt ALIAS vsaopt)
 
 # The commit and the errata list, for the reproduction report. Configure re-runs when either
@@ -97,16 +106,27 @@ foreach(f .git/HEAD .git/refs/heads/main .git/packed-refs .git/index)
   endif()
 endforeach()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${git_watch})
-target_include_directories(vsaopt PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# What the library and the fuzz build's core both compile with.
+function(vsaopt_compile_settings target)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_include_directories(${target} PUBLIC
+    $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+  target_compile_options(${target} PRIVATE ${VSAOPT_WARNINGS})
+  target_link_libraries(${target}
+    PUBLIC Eigen3::Eigen
+    PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
+            NLopt::nlopt PkgConfig::IPOPT TBB::tbb SUNDIALS::cvodes_shared
+            SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
+            SUNDIALS::sunlinsoldense_shared urdfdom::urdfdom_model)
+endfunction()
+vsaopt_compile_settings(vsaopt)
 set_target_properties(vsaopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                         EXPORT_NAME vsaopt)
-target_include_directories(vsaopt PUBLIC
-  $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(vsaopt PUBLIC cxx_std_20)
-target_compile_options(vsaopt PRIVATE ${VSAOPT_WARNINGS})
-target_link_libraries(vsaopt
-  PUBLIC Eigen3::Eigen
-  PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-          NLopt::nlopt PkgConfig::IPOPT TBB::tbb SUNDIALS::cvodes_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunmatrixdense_shared SUNDIALS::sunlinsoldense_shared urdfdom::urdfdom_model)
+
+if(VSAOPT_BUILD_FUZZERS)
+  # The loader's fuzz target needs the core only (fuzz/CMakeLists.txt).
+  add_library(vsaopt_core STATIC ${VSAOPT_CORE_SOURCES})
+  vsaopt_compile_settings(vsaopt_core)
+endif()
