@@ -1,9 +1,10 @@
 # The library in two layers. The core — the model, the simulator, the problem, the arm's chain
 # and input/output: everything that reads, checks, reports and simulates a problem — and the
 # solvers (PMP, switching-time optimization, collocation and its NLP solver, the dispatch,
-# sweeps, the paper's reproduction) on top of it. The core calls nothing of the solvers, and the
-# fuzz build compiles only the core (vsaopt_core below, ~40 % of the library's compile time):
-# a core file that calls a solver breaks that build's link.
+# sweeps, the paper's reproduction) on top of it. The core calls no solver code (io's paper
+# report and plots take repro/'s result types, from headers only) and links none of NLopt, IPOPT
+# and TBB. The fuzz build compiles only the core (vsaopt_core below, ~40 % of the library's
+# compile time) and links all of it: a core file that calls a solver breaks that build's link.
 set(VSAOPT_CORE_SOURCES
   model/state_layout.cpp
   model/joint_params.cpp
@@ -116,12 +117,12 @@ function(vsaopt_compile_settings target)
   target_compile_options(${target} PRIVATE ${VSAOPT_WARNINGS})
   target_link_libraries(${target}
     PUBLIC Eigen3::Eigen
-    PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers
-            NLopt::nlopt PkgConfig::IPOPT TBB::tbb SUNDIALS::cvodes_shared
+    PRIVATE yaml-cpp nlohmann_json::nlohmann_json Boost::headers SUNDIALS::cvodes_shared
             SUNDIALS::nvecserial_shared SUNDIALS::sunmatrixdense_shared
             SUNDIALS::sunlinsoldense_shared urdfdom::urdfdom_model)
 endfunction()
 vsaopt_compile_settings(vsaopt)
+target_link_libraries(vsaopt PRIVATE NLopt::nlopt PkgConfig::IPOPT TBB::tbb)  # the solvers' own
 set_target_properties(vsaopt PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}
                                         EXPORT_NAME vsaopt)
 
