@@ -234,17 +234,32 @@ TEST(ArmSimulate, EveryWrongCommandFileIsOneLineNamingTheEntry) {
   fs::create_directories(dir);
   const std::vector<std::pair<std::string, std::string>> files = {
       {"not json", "expected JSON"},
-      {R"({"final_time": 0.7, "joints": []})", "final_time: the command is for t_f = 0.7 s"},
-      {R"({"command": "sampled", "joints": []})", "command: a collocation answer"},
+      {R"({"final_time": 0.7, "joints": [{"name": "elbow", "first_level": "lower"}]})",
+       "final_time: the command is for t_f = 0.7 s"},
+      {R"({"command": "sampled", "joints": [{"name": "elbow", "switch_times": [0.2]}]})",
+       "command: a collocation answer"},
       {R"({"switch_times": [0.1]})", "joints: expected a list of joints"},
       {R"({"joints": [{"name": "wrist"}]})", "joints[0].name: 'wrist' is not a joint"},
-      {R"({"joints": [{"name": "elbow"}, {"name": "elbow"}]})", "joints[1].name: joint 'elbow'"},
+      {R"({"joints": [{"name": "elbow", "first_level": "lower"}, {"name": "elbow", "first_level": "upper"}]})",
+       "joints[1].name: joint 'elbow'"},
       {R"({"joints": [{"name": "elbow", "switch_times": [0.3, 0.2]}]})",
-       "joints[0].switch_times: joint 'elbow': expected increasing times"},
+       "joints[0].switch_times[1]: joint 'elbow': expected increasing times"},
       {R"({"joints": [{"name": "elbow", "switch_times": "0.1"}]})",
        "joints[0].switch_times: expected a list of times"},
       {R"({"joints": [{"name": "elbow", "first_level": "mid"}]})",
-       "joints[0].first_level: joint 'elbow': expected upper or lower"}};
+       "joints[0].first_level: joint 'elbow': expected upper or lower"},
+      {R"({"final_time": 1e400, "joints": []})", "expected JSON"},  // beyond a double
+      {R"({"final_time": "0.5 s", "joints": [{"name": "elbow"}]})", "final_time: expected"},
+      {R"({"joints": []})", "joints: expected a list of joints"},
+      {R"({"status": "failed", "joints": [{"name": "elbow"}]})", "status: a failed answer"},
+      {R"({"joints": [{"name": "elbow"}]})", "joints[0]: joint 'elbow' holds no command"},
+      {R"({"joints": ["elbow"]})", "joints[0].name: expected the joint's name"},
+      {R"({"joints": [{"name": "elbow", "switch_times": [0.1, "0.2"]}]})",
+       "joints[0].switch_times: expected a list of times"},
+      {R"({"joints": [{"name": "elbow", "switch_times": [0.1, 0.5]}]})",
+       "joints[0].switch_times[1]: joint 'elbow': expected increasing times inside (0, t_f = 0.5 "
+       "s), got 0.5 s"},
+      {R"({"joints": [{"name": "a\nb"}]})", "joints[0].name: 'a?b' is not a joint"}};
   for (std::size_t k = 0; k < files.size(); ++k) {
     const fs::path file = dir / ("command_" + std::to_string(k) + ".json");
     std::ofstream(file) << files[k].first;
@@ -270,6 +285,7 @@ TEST(ArmSimulate, EveryWrongCommandFileIsOneLineNamingTheEntry) {
   // The whole command comes from one place; a single joint has no --command yet.
   for (const std::string& args :
        {"two_link_throw.yaml --command " + partial.string() + " --switch-times 'elbow=0.1'",
+        "two_link_throw.yaml --command " + partial.string() + " --first-level lower",
         "case_d.yaml --command " + partial.string()}) {
     const testing::CliRun r = testing::run("simulate " + kExamples + args);
     EXPECT_EQ(r.status, 2) << args << ": " << r.err;

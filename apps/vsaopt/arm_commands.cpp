@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -60,21 +61,33 @@ std::map<std::string, std::string> per_joint(const std::string& text, const char
   return out;
 }
 
+/// Where part of a command came from, for its messages: the flag or file, and the entry in it.
+struct Origin {
+  std::string source, key;
+};
+
+/// A time in a message, to the digits that tell it from a neighbouring one [s].
+std::string seconds(double t) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.15g s", t);
+  return buf;
+}
+
 /// Joint `joint`'s part of a command: switch times that increase inside (0, t_f) and the first
-/// level "upper" or "lower" (empty: upper). `source` names where they came from, `key` (if any)
-/// the joint's entry there.
+/// level "upper" or "lower" (empty: upper), each checked against where it came from.
 void add_joint_command(ocp::ArmCommand& c, const ocp::ArmProblem& p, const std::string& joint,
                        const std::vector<double>& tau, const std::string& level,
-                       const std::string& source, const std::string& key) {
+                       const Origin& times, const Origin& first) {
   for (std::size_t k = 0; k < tau.size(); ++k)
     if (!(tau[k] > 0.0 && tau[k] < p.final_time) || (k > 0 && !(tau[k] > tau[k - 1])))
-      throw io::InputError(source, 0, key.empty() ? key : key + ".switch_times",
-                           "joint '" + joint + "': expected increasing times inside (0, t_f = " +
-                               ocp::short_number(p.final_time) + " s), got " +
-                               ocp::short_number(tau[k]) + " s");
+      throw io::InputError(
+          times.source, 0, times.key.empty() ? "" : times.key + "[" + std::to_string(k) + "]",
+          "joint " + io::quoted(joint) + ": expected increasing times inside (0, t_f = " +
+              seconds(p.final_time) + "), got " + seconds(tau[k]));
   if (!level.empty() && level != "upper" && level != "lower")
-    throw io::InputError(source, 0, key.empty() ? key : key + ".first_level",
-                         "joint '" + joint + "': expected upper or lower, got '" + level + "'");
+    throw io::InputError(
+        first.source, 0, first.key,
+        "joint " + io::quoted(joint) + ": expected upper or lower, got " + io::quoted(level));
   c.switch_times.push_back(tau);
   c.first.push_back(level == "lower" ? sim::Level::lower : sim::Level::upper);
 }
@@ -96,51 +109,52 @@ ocp::ArmCommand command_of(const ocp::ArmProblem& p, const std::string& switch_t
         const auto t = io::parse_quantity(item, io::Dimension::time);
         if (!t)
           throw io::InputError("--switch-times", 0, "",
-                               "joint '" + b.joint + "': expected a time, got '" + item + "'");
+                               "joint '" + b.joint + "': expected a time, got " + io::quoted(item));
         tau.push_back(*t);
       }
     }
-    add_joint_command(c, p, b.joint, tau, "", "--switch-times", "");
     std::string level = one_level ? first_level : "";
     if (const auto it = levels.find(b.joint); it != levels.end()) level = it->second;
-    if (!level.empty() && level != "upper" && level != "lower")
-      throw io::InputError("--first-level", 0, "",
-                           "joint '" + b.joint + "': expected upper or lower, got '" + level + "'");
-    c.first.back() = level == "lower" ? sim::Level::lower : sim::Level::upper;
+    add_joint_command(c, p, b.joint, tau, level, {"--switch-times", ""}, {"--first-level", ""});
   }
   return c;
 }
 
 /// The bang-bang command in a summary.json of an earlier solve or simulate of this arm (or a
-/// file of the same form): `joints`, each with `name`, `switch_times` [s] and `first_level`.
-/// A joint the file leaves out does not switch and starts on its upper level, as with the
-/// flags. Refused: a sampled (collocation) command, whose switch times are only a reading, and
-/// a command for another horizon.
+/// file of the same form): `joints`, each with `name` and its `switch_times` [s] and
+/// `first_level` (either may be left out: no switches, upper). A joint the file leaves out does
+/// not switch and starts on its upper level, as with the flags. Refused: a failed answer (no
+/// command), a sampled (collocation) command, whose switch times are only a reading, and a
+/// command for another horizon.
 ocp::ArmCommand command_from_file(const ocp::ArmProblem& p, const std::string& path) {
   std::ifstream in(path);
   if (!in) throw io::InputError(path, 0, "", "cannot read the command file");
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // not JSON, or a number beyond a double
     throw io::InputError(path, 0, "",
                          "expected JSON (a summary.json), got: " + std::string(e.what()));
   }
-  if (!j.is_object() || !j.contains("joints") || !j["joints"].is_array())
+  if (!j.is_object() || !j.contains("joints") || !j["joints"].is_array() || j["joints"].empty())
     throw io::InputError(path, 0, "joints",
                          "expected a list of joints with switch_times and first_level (the "
                          "summary.json of an arm)");
+  if (j.contains("status") && j["status"] == "failed")
+    throw io::InputError(path, 0, "status", "a failed answer holds no command");
   if (j.contains("command") && j["command"] == "sampled")
     throw io::InputError(path, 0, "command",
                          "a collocation answer's command is sampled (trajectory.csv's u "
                          "columns) and its switch_times only a reading; pass them with "
                          "--switch-times to simulate that reading");
-  if (j.contains("final_time") && j["final_time"].is_number()) {
+  if (j.contains("final_time")) {
+    if (!j["final_time"].is_number())
+      throw io::InputError(path, 0, "final_time", "expected the command's horizon in s");
     const double t_f = j["final_time"].get<double>();
     if (std::abs(t_f - p.final_time) > 1e-12 * std::max(1.0, p.final_time))
       throw io::InputError(path, 0, "final_time",
-                           "the command is for t_f = " + ocp::short_number(t_f) +
-                               " s, the problem's is " + ocp::short_number(p.final_time) + " s");
+                           "the command is for t_f = " + seconds(t_f) + ", the problem's is " +
+                               seconds(p.final_time));
   }
   const std::vector<std::string> names = p.arm.chain.joint_names();
   struct Given {
@@ -155,9 +169,12 @@ ocp::ArmCommand command_from_file(const ocp::ArmProblem& p, const std::string& p
       throw io::InputError(path, 0, key + ".name", "expected the joint's name");
     const std::string name = joint["name"].get<std::string>();
     if (std::find(names.begin(), names.end(), name) == names.end())
-      throw io::InputError(path, 0, key + ".name", "'" + name + "' is not a joint of the arm");
+      throw io::InputError(path, 0, key + ".name", io::quoted(name) + " is not a joint of the arm");
     if (given.count(name))
       throw io::InputError(path, 0, key + ".name", "joint '" + name + "' is listed twice");
+    if (!joint.contains("switch_times") && !joint.contains("first_level"))
+      throw io::InputError(path, 0, key,
+                           "joint '" + name + "' holds no command (switch_times, first_level)");
     std::vector<double> tau;
     if (joint.contains("switch_times")) {
       const nlohmann::json& times = joint["switch_times"];
@@ -177,7 +194,9 @@ ocp::ArmCommand command_from_file(const ocp::ArmProblem& p, const std::string& p
   ocp::ArmCommand c;
   for (const std::string& name : names) {
     const Given& g = given[name];  // a joint left out: no switches, upper first
-    add_joint_command(c, p, name, g.tau, g.level, path, g.key);
+    add_joint_command(c, p, name, g.tau, g.level,
+                      {path, g.key.empty() ? "" : g.key + ".switch_times"},
+                      {path, g.key.empty() ? "" : g.key + ".first_level"});
   }
   return c;
 }

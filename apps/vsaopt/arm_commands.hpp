@@ -1,5 +1,5 @@
 #pragma once
-// `vsaopt check` and `vsaopt simulate` of a multi-joint arm (issue 16).
+// `vsaopt check`, `vsaopt simulate` and `vsaopt solve` of a multi-joint arm (issue 16).
 
 #include <string>
 #include <utility>
@@ -12,9 +12,10 @@ int run_check_arm(const std::string& text, const std::string& file);
 
 /// Simulates one bang-bang command per joint: `switch_times` "NAME=T1,T2;NAME=T3" (a joint
 /// left out does not switch), `first_level` "upper", "lower" or "NAME=upper;NAME=lower"
-/// (default upper) — or, with `command_file`, the command of a summary.json (its `joints`'
-/// switch_times and first_level). Prints the report (or the JSON with `json`), writes
-/// summary.json and trajectory.csv into `out_dir` if given. Returns the exit status.
+/// (default upper) — or, with `command_file` (not with either of them), the command of a
+/// summary.json (its `joints`' switch_times and first_level; a sampled collocation command, a
+/// failed answer and another t_f are bad input). Prints the report (or the JSON with `json`),
+/// writes summary.json and trajectory.csv into `out_dir` if given. Returns the exit status.
 int run_simulate_arm(const std::string& text, const std::string& file,
                      const std::string& switch_times, const std::string& first_level,
                      const std::string& command_file, bool json, const std::string& out_dir,

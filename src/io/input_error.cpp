@@ -14,4 +14,11 @@ std::string InputError::format(const std::string& file, int line, const std::str
   return out;
 }
 
+std::string quoted(const std::string& text) {
+  std::string s = text.size() > 40 ? text.substr(0, 37) + "..." : text;
+  for (char& ch : s)
+    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
+  return "'" + s + "'";
+}
+
 }  // namespace vsaopt::io

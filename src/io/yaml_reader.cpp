@@ -14,11 +14,7 @@ std::string describe(const YAML::Node& node) {
   if (!node.IsDefined() || node.IsNull()) return "nothing";
   if (node.IsMap()) return "a map";
   if (node.IsSequence()) return "a list";
-  std::string s = node.Scalar();
-  if (s.size() > 40) s = s.substr(0, 37) + "...";
-  for (char& ch : s)  // messages are one printable line, whatever the file held
-    if (static_cast<unsigned char>(ch) < 0x20 || static_cast<unsigned char>(ch) >= 0x7f) ch = '?';
-  return "'" + s + "'";
+  return quoted(node.Scalar());  // messages are one printable line, whatever the file held
 }
 
 namespace {

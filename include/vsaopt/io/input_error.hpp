@@ -23,6 +23,10 @@ class InputError : public std::runtime_error {
   int line_;
 };
 
+/// `text` as it may appear in a one-line message: in quotes, at most 40 characters, control and
+/// non-ASCII bytes shown as '?' — whatever a file held.
+std::string quoted(const std::string& text);
+
 /// A valid problem that a command cannot take yet (the CLI exits 3 with what()).
 class UnsupportedProblem : public std::runtime_error {
  public:
