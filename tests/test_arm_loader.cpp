@@ -224,6 +224,16 @@ TEST(ArmLoader, SetChangesOnlyItsKeyAndIsCheckedLikeTheFile) {
     EXPECT_NE(bad.err.find(said), std::string::npos) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
+  // A valid setting reaches the solve: a PD motor velocity limit, which the arm's solvers do not
+  // take yet, is refused with exit 3 (the file alone solves), and --method still applies.
+  const testing::CliRun limited =
+      testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation --set " +
+                   "robot.joints.shoulder.motor.velocity_limit=5");
+  EXPECT_EQ(limited.status, 3) << limited.err;
+  EXPECT_NE(limited.err.find("motor velocity limits are not yet constraints of the arm's "
+                             "collocation"),
+            std::string::npos)
+      << limited.err;
 }
 
 TEST(ArmLoader, CheckReadsAnArmAndSweepRefusesItWithExitThree) {
