@@ -44,6 +44,13 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
       const double e = s.deflection_excess[i];
       joint["deflection_excess"] = std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(nullptr);
     }
+    // Null for a joint without that bound, as deflection_excess.
+    auto excess = [](const std::vector<double>& e, std::size_t k) {
+      return std::isfinite(e[k]) ? nlohmann::json(e[k]) : nlohmann::json(nullptr);
+    };
+    if (i < s.range_excess.size()) joint["range_excess"] = excess(s.range_excess, i);
+    if (i < s.motor_velocity_excess.size())
+      joint["motor_velocity_excess"] = excess(s.motor_velocity_excess, i);
     joints.push_back(joint);
   }
   j["joints"] = joints;
@@ -71,6 +78,8 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
                 {"switch_times", "s"},
                 {"max_abs_deflection", "rad"},
                 {"deflection_excess", "rad"},
+                {"range_excess", "rad"},
+                {"motor_velocity_excess", "rad/s"},
                 {"tip.position", "m"},
                 {"tip.velocity", "m/s"},
                 {"solve_time_s", "s"}};

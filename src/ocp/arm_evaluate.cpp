@@ -90,24 +90,59 @@ double ArmSolution::largest_deflection_excess() const {
   return worst;
 }
 
+double ArmSolution::limit_violation(const chain::ArmModel& arm, double deflection_tolerance) const {
+  double worst = 0.0;
+  for (double e : deflection_excess) worst = std::max(worst, e / deflection_tolerance);
+  for (double e : range_excess) worst = std::max(worst, e / kRangeTolerance);
+  for (std::size_t i = 0; i < motor_velocity_excess.size(); ++i)
+    if (const auto& v = arm.joint(static_cast<int>(i)).params().motor.velocity_limit)
+      worst = std::max(worst, motor_velocity_excess[i] / (kMotorVelocityTolerance * *v));
+  return worst;
+}
+
+namespace {
+
+/// `options` with the watches that locate every joint's extremes between output rows: φ̇ of
+/// each joint (its deflection peaks), q̇ of a joint with a range, θ̈ of a PD motor with a
+/// velocity limit.
+sim::SimOptions watching_extremes(const chain::ArmModel& arm, sim::SimOptions options) {
+  options.watch = nullptr;
+  options.more_watches.clear();
+  auto add = [&options](sim::WatchFunction w) {
+    if (!options.watch)
+      options.watch = std::move(w);
+    else
+      options.more_watches.push_back(std::move(w));
+  };
+  for (int i = 0; i < arm.dof(); ++i) {
+    const model::JointModel& j = arm.joint(i);
+    auto joint_x = [&arm, i](const model::Vector& x) {
+      return x.segment(arm.state_offset(i), arm.joint(i).state_dim());
+    };
+    auto joint_u = [&arm, i](const model::Vector& u) {
+      return u.segment(arm.input_offset(i), arm.joint(i).input_dim());
+    };
+    add([&arm, i, joint_x, joint_u](const model::Vector& x, const model::Vector& u) {
+      return arm.joint(i).deflection_rate(joint_x(x), joint_u(u));
+    });
+    if (j.params().link.range) {
+      const int iv = arm.q_dot_index(i);
+      add([iv](const model::Vector& x, const model::Vector&) { return x[iv]; });
+    }
+    if (j.bounds_motor_velocity())
+      add([&arm, i, joint_x, joint_u](const model::Vector& x, const model::Vector& u) {
+        return arm.joint(i).motor_acceleration(joint_x(x), joint_u(u));
+      });
+  }
+  return options;
+}
+
+}  // namespace
+
 ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
                          const sim::ControlSchedule& control) {
   const int n = arm.dof();
-  sim::SimOptions options = problem.simulation;
-  // One watch per joint on its φ̇: its deflection peaks are located, not sampled.
-  options.watch = nullptr;
-  options.more_watches.clear();
-  for (int i = 0; i < n; ++i) {
-    sim::WatchFunction rate = [&arm, i](const model::Vector& x, const model::Vector& u) {
-      const model::JointModel& j = arm.joint(i);
-      return j.deflection_rate(x.segment(arm.state_offset(i), j.state_dim()),
-                               u.segment(arm.input_offset(i), j.input_dim()));
-    };
-    if (i == 0)
-      options.watch = rate;
-    else
-      options.more_watches.push_back(rate);
-  }
+  const sim::SimOptions options = watching_extremes(arm, problem.simulation);
   ArmSolution sol;
   sol.final_time = control.final_time();
   const sim::SimResult run = sim::simulate(arm, arm.initial_state(), control, options);
@@ -126,18 +161,25 @@ ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
     sol.tip_position = pm.position;
     sol.tip_velocity = pm.velocity;
   }
-  sol.max_abs_deflection.assign(static_cast<std::size_t>(n), 0.0);
-  sol.deflection_excess.assign(static_cast<std::size_t>(n),
-                               -std::numeric_limits<double>::infinity());
+  const auto joints = static_cast<std::size_t>(n);
+  const double none = -std::numeric_limits<double>::infinity();
+  sol.max_abs_deflection.assign(joints, 0.0);
+  sol.deflection_excess.assign(joints, none);
+  sol.range_excess.assign(joints, none);
+  sol.motor_velocity_excess.assign(joints, none);
   auto visit = [&](double t, const model::Vector& x) {
     const model::Vector u = control.at(t);
     for (int i = 0; i < n; ++i) {
       const model::JointModel& j = arm.joint(i);
-      const double phi = std::abs(j.deflection(x.segment(arm.state_offset(i), j.state_dim())));
+      const auto xi = x.segment(arm.state_offset(i), j.state_dim());
+      const double phi = std::abs(j.deflection(xi));
       const double limit = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
       const auto k = static_cast<std::size_t>(i);
       sol.max_abs_deflection[k] = std::max(sol.max_abs_deflection[k], phi);
       sol.deflection_excess[k] = std::max(sol.deflection_excess[k], phi - limit);
+      sol.range_excess[k] = std::max(sol.range_excess[k], j.range_excess(xi));
+      sol.motor_velocity_excess[k] =
+          std::max(sol.motor_velocity_excess[k], j.motor_velocity_excess(xi));
     }
   };
   for (const sim::Crossing& c : run.watch_crossings) visit(c.t, c.x);
@@ -145,12 +187,20 @@ ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
     visit(control.breakpoints()[k], run.breakpoint_states[k]);
   for (int r = 0; r < run.trajectory.size(); ++r)
     visit(run.trajectory.t[static_cast<std::size_t>(r)], run.trajectory.x.row(r).transpose());
+  auto note = [&](int i, const std::string& what) {
+    sol.message += (sol.message.empty() ? "" : "; ") + std::string("joint '") +
+                   problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint + "' " + what;
+  };
   for (int i = 0; i < n; ++i) {
-    const double excess = sol.deflection_excess[static_cast<std::size_t>(i)];
-    if (excess > kDeflectionTolerance)
-      sol.message += (sol.message.empty() ? "" : "; ") + std::string("joint '") +
-                     problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint +
-                     "' exceeds its deflection limit by " + short_number(excess) + " rad";
+    const auto k = static_cast<std::size_t>(i);
+    if (sol.deflection_excess[k] > kDeflectionTolerance)
+      note(i, "exceeds its deflection limit by " + short_number(sol.deflection_excess[k]) + " rad");
+    if (sol.range_excess[k] > kRangeTolerance)
+      note(i, "leaves its range by " + short_number(sol.range_excess[k]) + " rad");
+    if (const auto& v = arm.joint(i).params().motor.velocity_limit;
+        v && sol.motor_velocity_excess[k] > kMotorVelocityTolerance * *v)
+      note(i, "exceeds its motor velocity limit by " + short_number(sol.motor_velocity_excess[k]) +
+                  " rad/s");
   }
   return sol;
 }

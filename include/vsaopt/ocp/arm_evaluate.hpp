@@ -45,6 +45,12 @@ struct ArmSolution {
   ArmCommand command;
   std::vector<double> max_abs_deflection;  ///< per joint, exact (its φ̇ watched) [rad]
   std::vector<double> deflection_excess;  ///< per joint, max |φ| − φ_max (−∞ without) [rad]
+  /// Per joint, how far q leaves its range (`link.range`; its extremes located at q̇ = 0); −∞
+  /// without a range [rad].
+  std::vector<double> range_excess;
+  /// Per joint, max |θ̇| − its PD motor's velocity limit (extremes located at θ̈ = 0); −∞ without
+  /// one (a velocity source's command is bounded by the loader instead) [rad/s].
+  std::vector<double> motor_velocity_excess;
   Eigen::Vector3d tip_position = Eigen::Vector3d::Zero();  ///< of the objective's point at t_f [m]
   Eigen::Vector3d tip_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
   sim::Trajectory trajectory;
@@ -65,11 +71,18 @@ struct ArmSolution {
   /// The largest of deflection_excess, or 0 where every joint keeps its limit (or none was
   /// simulated) [rad]: the answer keeps the limits to a tolerance t ≥ 0 iff this is ≤ t.
   double largest_deflection_excess() const;
+  /// How far the simulated motion leaves the joints' bounds, each excess in units of its
+  /// tolerance — `deflection_tolerance` [rad] for the deflection limits, ocp::kRangeTolerance for
+  /// the joint ranges, ocp::kMotorVelocityTolerance times the limit for the motor velocities —
+  /// and the largest of them: ≤ 1 keeps every bound; 0 where nothing was simulated. One number,
+  /// so that two answers can be ranked by how far out they are.
+  double limit_violation(const chain::ArmModel& arm, double deflection_tolerance) const;
 };
 
 /// Simulates `control` from the arm's start (the problem's simulation options) and summarizes
-/// it: status converged, or failed with the simulator's message; a deflection limit exceeded
-/// (beyond ocp::kDeflectionTolerance) is said in the message, as for one joint.
+/// it: status converged, or failed with the simulator's message; a deflection limit, joint
+/// range or motor velocity limit exceeded (beyond ocp::kDeflectionTolerance, kRangeTolerance,
+/// kMotorVelocityTolerance) is said in the message, as for one joint.
 ArmSolution evaluate_arm(const ArmProblem& problem, const chain::ArmModel& arm,
                          const sim::ControlSchedule& control);
 
