@@ -1,21 +1,24 @@
 // The arm's collocation (issue 16): a one-link arm's NLP is the single joint's, a resolved answer
 // re-simulates to its value and is not below switching-time optimization on a seeded random
-// arm, the deflection back-off keeps a limit between the points, and what it cannot constrain
-// yet is refused.
+// arm, the deflection back-off keeps a limit between the points, and joint ranges and motor
+// velocity limits are kept like the single joint's, never below a brute-force grid.
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "support/arm_grid.hpp"
 #include "support/joint_variants.hpp"
 #include "support/one_link_arm.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/collocation/arm_collocation.hpp"
 #include "vsaopt/collocation/arm_transcription.hpp"
+#include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
 namespace vsaopt {
@@ -114,7 +117,7 @@ TEST(ArmCollocation, TheBackOffKeepsTheDeflectionLimitBetweenThePoints) {
 #endif
   const ocp::ArmSolution s = collocation::solve_arm_collocation(p, options);
   ASSERT_TRUE(std::isfinite(s.objective_simulated)) << s.message;
-  EXPECT_NE(s.message.find("kept inside the deflection limits"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("kept inside the limits (j0's phi by"), std::string::npos) << s.message;
   // The answer's own deflection report and an independent simulation of its command agree, and
   // both keep every limit (the simulation's peaks are exact: φ̇ is watched).
   const ocp::ArmSolution again = simulated(s);
@@ -170,14 +173,120 @@ TEST(ArmCollocation, AnAnswerOverALimitSaysSoAndIsNeverConverged) {
 #endif
 }
 
-TEST(ArmCollocation, RefusesJointRangesItCannotYetKeep) {
-  std::mt19937 rng(3);
-  ocp::ArmProblem p = testing::random_arm(rng, false, 2);
-  p.arm.joints[1].link.range = model::Range{-1.0, 1.0};
-  const ocp::ArmSolution s = collocation::solve_arm_collocation(p);
-  EXPECT_EQ(s.status, ocp::Status::failed);
-  EXPECT_NE(s.message.find("joint 'j1'"), std::string::npos) << s.message;
-  EXPECT_NE(s.message.find("not yet constraints"), std::string::npos) << s.message;
+// A one-link arm's joint range and PD motor velocity limit are kept as the single joint's
+// methods keep them (theory.md §12–13): the velocity source with a range against switching-time
+// optimization (bang-bang arcs, the range kept per arc: an independent method), the PD motor with
+// both against the single joint's collocation (its own back-off rule). Seen when written:
+// 2.8409601 against 2.8413007 rad/s (1.2e-4 relative: the points 2.5e-5 rad inside the range and
+// the mesh's local error), 2.6030254 against 2.6030502 rad/s (1e-5); both commands keep the bounds
+// in an independent simulation.
+TEST(ArmCollocation, AOneLinkArmKeepsItsRangeAndMotorVelocityLimitAsTheSingleJointDoes) {
+  for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
+    const bool pd = motor != model::MotorKind::velocity_source;
+#ifdef VSAOPT_SANITIZER_BUILD
+    if (pd) continue;  // ~10 s in release: the memory checks take the velocity source's path
+#endif
+    model::JointParams joint = testing::linear_joint(motor);
+    joint.link.range = model::Range{-0.1, 0.1};  // both bind: free, q̇(t_f) is 5.9 rad/s
+    if (pd) joint.motor.velocity_limit = 0.8;
+    ocp::Problem single;
+    single.source = "test";
+    single.joint = joint;
+    single.motor_velocity = {-1.0, 1.0};
+    single.final_time = 0.9;
+    single.solver.method = pd ? ocp::SolverMethod::collocation : ocp::SolverMethod::switching_time;
+    const ocp::Solution a = solve::solve(single);
+    ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
+    const ocp::ArmProblem p = testing::one_link_arm(joint, 0.9);
+    const ocp::ArmSolution b = collocation::solve_arm_collocation(p);
+    ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
+    std::printf("%s: arm %.8g rad/s, single joint %.8g rad/s (%s)\n", pd ? "pt2_jtf" : "velocity",
+                b.objective_simulated, a.objective, a.method.c_str());
+    EXPECT_NEAR(b.objective_simulated, a.objective, (pd ? 1e-4 : 5e-4) * std::abs(a.objective));
+    const chain::ArmModel arm = p.model();
+    const collocation::ArmTranscription transcription(p);
+    const ocp::ArmSolution again = ocp::evaluate_arm(
+        p, arm, collocation::command_of(b.trajectory, transcription.input_bounds()));
+    EXPECT_LE(again.range_excess[0], ocp::kRangeTolerance);
+    EXPECT_GT(again.range_excess[0], -1e-3);  // active: the range is what holds the answer
+    if (pd) {
+      EXPECT_LE(again.motor_velocity_excess[0], ocp::kMotorVelocityTolerance * 0.8);
+    }
+  }
+}
+
+/// The best command of one switch per joint on a grid that keeps every joint range, by
+/// ocp::evaluate_arm (its extremes located at q̇ = 0); −∞ if none does.
+double best_grid_command_in_range(const ocp::ArmProblem& p) {
+  const chain::ArmModel arm = p.model();
+  return testing::best_one_switch_grid(p, [&](const ocp::ArmCommand& c) {
+    const ocp::ArmSolution e =
+        ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, c, p.final_time));
+    const bool keeps = e.status == ocp::Status::converged &&
+                       e.limit_violation(arm, ocp::kDeflectionTolerance) <= 1.0;
+    return keeps ? e.objective : std::numeric_limits<double>::quiet_NaN();
+  });
+}
+
+// Joint ranges are state bounds of the arm's NLP at its points, backed off so that the motion
+// between them keeps them too (theory.md §13). On seeded random two-link arms with velocity-source
+// motors (the first two of the seed of the resolved answer above) whose ranges cut the free
+// answer's swing, the answer keeps every range in an independent simulation of its command and is
+// not below the best range-keeping command of one switch per joint on a grid (a brute-force lower
+// bound on the optimum). Seen when written: free 14.598 and 13.187 m/s, with the ranges 10.632 and
+// 9.0514 m/s (the second's command 3.8e-5 rad inside j0's range after the relaxing round; 9.0455
+// before it, 1.1e-3 inside), 3–5 s each; the grid's
+// best 9.5058 m/s on the first, none in range on the second (its j0 range is ±0.47 rad).
+TEST(ArmCollocation, KeepsJointRangesAndIsNotBelowABruteForceGrid) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  GTEST_SKIP() << "~20 s in release; the one-link test above takes the same code under ASan";
+#endif
+  const int arms = 2;
+  std::mt19937 rng(11);
+  int compared = 0;
+  for (int trial = 0; trial < arms; ++trial) {
+    ocp::ArmProblem p = testing::random_arm(rng, false, 2);
+    for (auto& j : p.arm.joints) j.motor.kind = model::MotorKind::velocity_source;
+    p.final_time = 0.25;
+    const ocp::ArmSolution free = collocation::solve_arm_collocation(p);
+    ASSERT_TRUE(std::isfinite(free.objective_simulated)) << free.message;
+    // Each range: the joint's start ± 40–80 % of how far the free answer swings it.
+    const chain::ArmModel free_arm = p.model();
+    for (int i = 0; i < 2; ++i) {
+      const Eigen::VectorXd q = free.trajectory.x.col(free_arm.q_index(i));
+      const double q0 = q[0], swing = (q.array() - q0).abs().maxCoeff();
+      const double reach = std::uniform_real_distribution<>(0.4, 0.8)(rng) * swing;
+      p.arm.joints[static_cast<std::size_t>(i)].link.range = model::Range{q0 - reach, q0 + reach};
+    }
+    const ocp::ArmSolution s = collocation::solve_arm_collocation(p);
+    ASSERT_TRUE(std::isfinite(s.objective_simulated)) << "trial " << trial << ": " << s.message;
+    const chain::ArmModel arm = p.model();
+    const collocation::ArmTranscription transcription(p);
+    auto simulated = [&](const ocp::ArmSolution& answer) {
+      return ocp::evaluate_arm(
+          p, arm, collocation::command_of(answer.trajectory, transcription.input_bounds()));
+    };
+    // The premise: the free answer's command swings past a range.
+    const ocp::ArmSolution free_again = simulated(free);
+    EXPECT_GT(std::max(free_again.range_excess[0], free_again.range_excess[1]), 1e-3);
+    const ocp::ArmSolution again = simulated(s);
+    ASSERT_EQ(again.status, ocp::Status::converged) << again.message;
+    std::printf("trial %d: free %.8g m/s, ranged %.8g m/s (%s), range excess %.3g, %.3g rad\n",
+                trial, free.objective_simulated, s.objective_simulated,
+                std::string(ocp::to_string(s.status)).c_str(), again.range_excess[0],
+                again.range_excess[1]);
+    EXPECT_EQ(again.objective, s.objective_simulated) << "trial " << trial;
+    ASSERT_EQ(s.status, ocp::Status::converged) << "trial " << trial << ": " << s.message;
+    for (int i = 0; i < 2; ++i)
+      EXPECT_LE(again.range_excess[static_cast<std::size_t>(i)], ocp::kRangeTolerance)
+          << "trial " << trial << ", joint " << i;
+    const double grid = best_grid_command_in_range(p);
+    std::printf("trial %d: best grid command in range %.8g m/s\n", trial, grid);
+    if (!std::isfinite(grid)) continue;  // no grid command keeps the ranges: nothing to compare
+    ++compared;
+    EXPECT_GE(s.objective_simulated, grid - 1e-4 * std::abs(grid)) << "trial " << trial;
+  }
+  EXPECT_GT(compared, 0);  // the premise: the grid bounded some answer
 }
 
 }  // namespace

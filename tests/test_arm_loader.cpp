@@ -224,14 +224,15 @@ TEST(ArmLoader, SetChangesOnlyItsKeyAndIsCheckedLikeTheFile) {
     EXPECT_NE(bad.err.find(said), std::string::npos) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
-  // A valid setting reaches the solve: a PD motor velocity limit, which the arm's solvers do not
-  // take yet, is refused with exit 3 (the file alone solves), and --method still applies.
+  // A valid setting reaches the solve: a PD motor velocity limit, which the arm's switching-time
+  // optimization does not take yet, is refused with exit 3 (the file alone solves), and --method
+  // still applies.
   const testing::CliRun limited =
-      testing::run("solve " + kExamples + "two_link_throw.yaml --method collocation --set " +
+      testing::run("solve " + kExamples + "two_link_throw.yaml --method switching_time --set " +
                    "robot.joints.shoulder.motor.velocity_limit=5");
   EXPECT_EQ(limited.status, 3) << limited.err;
   EXPECT_NE(limited.err.find("motor velocity limits are not yet constraints of the arm's "
-                             "collocation"),
+                             "switching-time optimization"),
             std::string::npos)
       << limited.err;
 }

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -32,7 +33,9 @@ TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
   for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
     model::JointParams joint = testing::linear_joint(motor);
     joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
-    joint.deflection_limit.value = 0.05;  // exceeded: the excess is compared too
+    joint.deflection_limit.value = 0.05;          // exceeded: the excess is compared too
+    joint.link.range = model::Range{-0.1, 0.12};  // left, as is the PD motor's velocity limit:
+    if (motor != model::MotorKind::velocity_source) joint.motor.velocity_limit = 0.8;
     ocp::Problem single;
     single.source = "test";
     single.joint = joint;
@@ -55,6 +58,19 @@ TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
     EXPECT_NEAR(b.deflection_excess[0], a.deflection_excess, 1e-8);
     EXPECT_GT(b.deflection_excess[0], 0.0);
     EXPECT_NE(b.message.find("joint 'only' exceeds its deflection limit"), std::string::npos);
+    // The extremes of q and θ̇, located by watches on q̇ and θ̈ in the arm's one simulation and by
+    // separate zero searches for the joint (ocp::evaluate).
+    EXPECT_NEAR(b.range_excess[0], a.range_excess, 1e-8);
+    EXPECT_GT(b.range_excess[0], 1e-3);
+    EXPECT_NE(b.message.find("joint 'only' leaves its range by"), std::string::npos) << b.message;
+    if (motor == model::MotorKind::velocity_source) {
+      EXPECT_EQ(b.motor_velocity_excess[0], -std::numeric_limits<double>::infinity());
+      continue;
+    }
+    EXPECT_NEAR(b.motor_velocity_excess[0], a.motor_velocity_excess, 1e-8);
+    EXPECT_GT(b.motor_velocity_excess[0], 1e-3);
+    EXPECT_NE(b.message.find("joint 'only' exceeds its motor velocity limit by"), std::string::npos)
+        << b.message;
   }
 }
 
@@ -158,20 +174,37 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
-  // A joint range (here the URDF's limits) is not yet a constraint of the arm's solvers: solve
-  // refuses it with exit 3 and the joint's name, rather than answer outside it.
+  // A joint range (here the URDF's limits) is not yet a constraint of the arm's switching-time
+  // optimization: it refuses the arm with exit 3 and the joint's name, rather than answer outside
+  // it; auto solves it by collocation alone (here within 3 s: time_limit, exit 0), and the summary
+  // has each joint's range excess.
   {
-    const auto file = std::filesystem::path(::testing::TempDir()) / "vsaopt_arm_ranged.yaml";
+    const auto dir = std::filesystem::path(::testing::TempDir());
+    const auto file = dir / "vsaopt_arm_ranged.yaml";
     std::ifstream in(kExamples + "two_link_throw.yaml");
     std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const std::string urdf = "urdf: two_link_throw.urdf";
     text.replace(text.find(urdf), urdf.size(),
                  "urdf: " + kExamples + "two_link_throw.urdf\n  use_urdf_limits: true");
     std::ofstream(file) << text;
-    const testing::CliRun ranged = testing::run("solve " + file.string());
+    const testing::CliRun ranged =
+        testing::run("solve " + file.string() + " --method switching_time");
     EXPECT_EQ(ranged.status, 3) << ranged.err;
     EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
         << ranged.err;
+    const auto out = dir / "vsaopt_arm_ranged_out";
+    std::filesystem::remove_all(out);
+    const testing::CliRun solved =
+        testing::run("solve " + file.string() + " --max-time 3 --out " + out.string());
+    EXPECT_EQ(solved.status, 0) << solved.err;
+    std::ifstream summary(out / "summary.json");
+    const nlohmann::json j = nlohmann::json::parse(summary);
+    EXPECT_EQ(j["method"], "collocation");
+    EXPECT_NE(j["message"].get<std::string>().find("auto: collocation alone"), std::string::npos)
+        << j["message"];
+    for (const nlohmann::json& joint : j["joints"])
+      EXPECT_TRUE(joint["range_excess"].is_number()) << joint;
+    EXPECT_EQ(j["units"]["range_excess"], "rad");
   }
   // solve takes an arm by auto, switching_time or collocation: other methods exit 3.
   EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method pmp").status, 3);

@@ -6,9 +6,11 @@
 #include <limits>
 #include <random>
 
+#include "support/arm_grid.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/solve/arm_solve.hpp"
 #include "vsaopt/sto/arm_sensitivity.hpp"
 #include "vsaopt/sto/arm_shooting.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
@@ -210,6 +212,10 @@ TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
   EXPECT_EQ(s.status, ocp::Status::failed);
   EXPECT_NE(s.message.find("joint 'elbow': joint ranges"), std::string::npos) << s.message;
   EXPECT_EQ(sto::arm_solver_unsupported_reason(ranged), s.message);
+  // auto leaves the ranged arm to collocation alone, and refuses Coulomb friction as well.
+  EXPECT_EQ(solve::arm_unsupported_reason(ranged, ocp::SolverMethod::automatic), "");
+  EXPECT_NE(solve::arm_unsupported_reason(p, ocp::SolverMethod::automatic).find("Coulomb"),
+            std::string::npos);
 }
 
 /// The best feasible command of one switch per joint on a grid (every combination of first
@@ -218,18 +224,10 @@ double grid_best(const ocp::ArmProblem& p) {
   const chain::ArmModel arm = p.model();
   sim::SimOptions o = p.simulation;
   o.rel_tol = 1e-8;
-  double best = -std::numeric_limits<double>::infinity();
-  const double step = p.final_time / 12.0;
-  for (int levels = 0; levels < 4; ++levels)
-    for (int a = 1; a < 12; ++a)
-      for (int b = 1; b < 12; ++b) {
-        const ocp::ArmCommand c{{{a * step}, {b * step}},
-                                {levels & 1 ? sim::Level::upper : sim::Level::lower,
-                                 levels & 2 ? sim::Level::upper : sim::Level::lower}};
-        const auto e = sto::evaluate_arm_switching(p, arm, c, o, false);
-        if (e.ok && e.phi_max_excess <= 0.0) best = std::max(best, e.objective);
-      }
-  return best;
+  return testing::best_one_switch_grid(p, [&](const ocp::ArmCommand& c) {
+    const auto e = sto::evaluate_arm_switching(p, arm, c, o, false);
+    return e.ok && e.phi_max_excess <= 0.0 ? e.objective : std::numeric_limits<double>::quiet_NaN();
+  });
 }
 
 // Seeded random two-link arms (every motor kind, linear and QA springs, deflection limits on

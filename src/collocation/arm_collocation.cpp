@@ -79,12 +79,6 @@ CollocationOptions arm_collocation_defaults() {
 std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem) {
   if (problem.final_time_range && problem.final_time_range->min <= 0.0)
     return "collocation needs a positive lower end of horizon.final_time";
-  const chain::ArmModel arm = problem.model();
-  for (int i = 0; i < arm.dof(); ++i)
-    if (arm.joint(i).has_state_bounds())
-      return "joint '" + problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint +
-             "': joint ranges and motor velocity limits are not yet constraints of the arm's "
-             "collocation (issue 16)";
   return "";
 }
 
@@ -104,46 +98,139 @@ double backed_off(double margin, double excess) {
 /// (theory.md §13); one or two rounds after it suffice.
 constexpr int kBackOffs = 4;
 
-/// The margins of the next NLP: each of `nlp`'s rows backed off by the excess of its joint in
-/// `excess` (per joint, from a simulation of nlp's command).
-std::vector<double> next_margins(const HermiteSimpson& nlp, const ArmTranscription& arm,
-                                 const std::vector<double>& excess) {
+/// Backs the margins of `arm` off for the next NLP from `check`, a simulation of the command of
+/// `nlp`: each deflection row by its joint's excess, each joint's range and motor velocity
+/// bounds by theirs. The rows' margins are nlp's own; the state bounds' are the transcription's,
+/// which are nlp's unless a refined NLP built after them failed (then they are larger, and the
+/// new margins err to the safe side).
+void back_off(const HermiteSimpson& nlp, ArmTranscription& arm, const ocp::ArmSolution& check) {
   std::vector<double> margins;
   const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
   for (std::size_t r = 0; r < rows.size(); ++r) {
     // At most half the limit (at the preset stiffness): a margin that grew past it because the
     // overshoot did not shrink would leave the NLP no room.
     const double cap = 0.5 * rows[r].limit.at(rows[r].stiffness);
-    margins.push_back(std::min(
-        cap, backed_off(rows[r].margin,
-                        excess.at(static_cast<std::size_t>(arm.deflection_row_joints()[r])))));
+    const auto joint = static_cast<std::size_t>(arm.deflection_row_joints()[r]);
+    margins.push_back(std::min(cap, backed_off(rows[r].margin, check.deflection_excess.at(joint))));
   }
-  return margins;
+  arm.set_deflection_margins(margins);
+  std::vector<StateBoundMargin> bounds = arm.state_bound_margins();
+  for (int i = 0; i < arm.arm().dof(); ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    const model::JointParams& joint = arm.arm().joint(i).params();
+    StateBoundMargin& m = bounds[k];
+    // At most a quarter of the range and half the velocity limit, for the same reason.
+    if (const auto& r = joint.link.range)
+      m.range = std::min(0.25 * (r->max - r->min), backed_off(m.range, check.range_excess.at(k)));
+    if (const auto& v = joint.motor.velocity_limit)
+      m.motor_velocity =
+          std::min(0.5 * *v, backed_off(m.motor_velocity, check.motor_velocity_excess.at(k)));
+  }
+  arm.set_state_bound_margins(bounds);
+}
+
+/// Whether the arm has a bound that the motion between collocation points can exceed.
+bool has_limits(const ArmTranscription& arm) {
+  if (!arm.deflection_rows().empty()) return true;
+  for (int i = 0; i < arm.arm().dof(); ++i)
+    if (arm.arm().joint(i).has_state_bounds()) return true;
+  return false;
 }
 
 /// The joints whose points the NLP kept inside their limits, and by how much.
 std::string margins_note(const HermiteSimpson& nlp, const ArmTranscription& arm,
                          const ocp::ArmProblem& problem) {
   std::string note;
+  auto name = [&](int i) { return problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint; };
+  auto add = [&note](const std::string& what) { note += (note.empty() ? "" : ", ") + what; };
   const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
   for (std::size_t r = 0; r < rows.size(); ++r)
     if (rows[r].margin > 0.0)
-      note +=
-          (note.empty() ? "" : ", ") +
-          problem.arm.chain.bodies[static_cast<std::size_t>(arm.deflection_row_joints()[r])].joint +
-          with_number(" by %.3g %s", rows[r].margin, "rad");
+      add(name(arm.deflection_row_joints()[r]) + "'s phi" +
+          with_number(" by %.3g %s", rows[r].margin, "rad"));
+  for (int i = 0; i < arm.arm().dof(); ++i) {
+    const StateBoundMargin& m = arm.state_bound_margins()[static_cast<std::size_t>(i)];
+    if (m.range > 0.0) add(name(i) + "'s q" + with_number(" by %.3g %s", m.range, "rad"));
+    if (m.motor_velocity > 0.0)
+      add(name(i) + "'s theta_dot" + with_number(" by %.3g %s", m.motor_velocity, "rad/s"));
+  }
   return note.empty() ? note
-                      : "; the points kept inside the deflection limits (" + note +
+                      : "; the points kept inside the limits (" + note +
                             ") so that the motion between them keeps them";
+}
+
+/// What of the limits the simulated command of `sol` still exceeds beyond the tolerances of
+/// an answer (ArmSolution::limit_violation with kDirectDeflectionTolerance): "" if nothing.
+std::string still_outside(const ocp::ArmSolution& sol, const chain::ArmModel& arm) {
+  std::string note;
+  auto largest = [](const std::vector<double>& excess) {
+    double worst = 0.0;
+    for (double e : excess) worst = std::max(worst, e);
+    return worst;
+  };
+  if (sol.largest_deflection_excess() > ocp::kDirectDeflectionTolerance)
+    note += with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
+                        sol.largest_deflection_excess(), "rad");
+  if (const double e = largest(sol.range_excess); e > ocp::kRangeTolerance)
+    note += with_number("; the simulated command still leaves a joint range by %.3g %s", e, "rad");
+  for (std::size_t i = 0; i < sol.motor_velocity_excess.size(); ++i)
+    if (const auto& v = arm.joint(static_cast<int>(i)).params().motor.velocity_limit;
+        v && sol.motor_velocity_excess[i] > ocp::kMotorVelocityTolerance * *v) {
+      note += with_number("; the simulated command still exceeds a motor velocity limit by %.3g %s",
+                          sol.motor_velocity_excess[i], "rad/s");
+      break;
+    }
+  return note.empty() ? note : note + " after the back-off";
+}
+
+/// The margins an NLP was built with: its deflection rows' and the transcription's state bounds'.
+struct Margins {
+  std::vector<double> rows;
+  std::vector<StateBoundMargin> bounds;
+};
+
+Margins margins_of(const HermiteSimpson& nlp, const ArmTranscription& arm) {
+  Margins m;
+  for (const DeflectionRow& row : nlp.deflection_rows()) m.rows.push_back(row.margin);
+  m.bounds = arm.state_bound_margins();
+  return m;
+}
+
+/// Whether some margin in `used` (an answer's own) is worth relaxing: at least 1e-4 of its
+/// bound's scale (the deflection limit at the preset stiffness, the range's width, the velocity
+/// limit) — the speed at stake is of that order (seen: a velocity margin of 3.5e-4 of the limit
+/// cost 1.1e-4 of the speed); below it a re-solve does not pay — and the margin `arm` now holds
+/// (backed off from the answer's command) half of it or less: the limit keeps a wider berth than
+/// the motion needs.
+bool margins_shrink(const Margins& used, const ArmTranscription& arm) {
+  auto relaxes = [](double before, double after, double scale) {
+    return before >= 1e-4 * scale && after <= 0.5 * before;
+  };
+  const std::vector<DeflectionRow>& rows = arm.deflection_rows();
+  for (std::size_t r = 0; r < rows.size() && r < used.rows.size(); ++r)
+    if (relaxes(used.rows[r], rows[r].margin, rows[r].limit.at(rows[r].stiffness))) return true;
+  for (std::size_t i = 0; i < used.bounds.size(); ++i) {
+    const model::JointParams& joint = arm.arm().joint(static_cast<int>(i)).params();
+    const StateBoundMargin& now = arm.state_bound_margins()[i];
+    if (const auto& r = joint.link.range;
+        r && relaxes(used.bounds[i].range, now.range, r->max - r->min))
+      return true;
+    if (const auto& v = joint.motor.velocity_limit;
+        v && relaxes(used.bounds[i].motor_velocity, now.motor_velocity, *v))
+      return true;
+  }
+  return false;
 }
 
 /// One run of the refinement loop on `transcription` (its margins as they stand, updated before
 /// every refinement from the simulated command), until `deadline`, from `guess` on `mesh`
-/// (replaced by the mesh it ended on): the answer as solve_arm_collocation describes it.
+/// (replaced by the mesh it ended on): the answer as solve_arm_collocation describes it. The
+/// margins of the answer's NLP go to `used`; the transcription's are then backed off from its
+/// simulated command, for a next round.
 ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOptions& options,
                             const sim::Deadline& deadline,
                             const std::shared_ptr<ArmTranscription>& transcription,
-                            const sim::Trajectory* guess, Mesh& mesh) {
+                            const sim::Trajectory* guess, Mesh& mesh, Margins& used) {
   ocp::ArmSolution sol;
   sol.method = "collocation";
   sol.final_time = problem.final_time;
@@ -166,12 +253,10 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
         options.run.progress(q);
       };
     RefiningStart start{guess, &mesh, {}};
-    if (options.resimulate && !transcription->deflection_rows().empty())
+    if (options.resimulate && has_limits(*transcription))
       start.before_refining = [&](const HermiteSimpson& nlp, const Vector& z) {
         const ocp::ArmSolution check = simulate(nlp, z, deadline);
-        if (check.status == ocp::Status::converged)
-          transcription->set_deflection_margins(
-              next_margins(nlp, *transcription, check.deflection_excess));
+        if (check.status == ocp::Status::converged) back_off(nlp, *transcription, check);
       };
     const RefinedSolve run = solve_refining(transcription, reporting, deadline, start);
     const HermiteSimpson& nlp = *run.nlp;
@@ -198,13 +283,14 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
         sol.objective_simulated = check.objective;
         sol.max_abs_deflection = check.max_abs_deflection;
         sol.deflection_excess = check.deflection_excess;
+        sol.range_excess = check.range_excess;
+        sol.motor_velocity_excess = check.motor_velocity_excess;
         sol.tip_position = check.tip_position;
         sol.tip_velocity = check.tip_velocity;
         message += with_number("; the command simulated: %.8g %s", check.objective, unit);
         if (!check.message.empty()) message += "; " + check.message;
-        // The next round's margins, should there be one.
-        transcription->set_deflection_margins(
-            next_margins(nlp, *transcription, check.deflection_excess));
+        used = margins_of(nlp, *transcription);
+        back_off(nlp, *transcription, check);  // the next round's margins, should there be one
       } else {
         message += "; simulating the command failed: " + check.message;
       }
@@ -258,35 +344,56 @@ ocp::ArmSolution solve_arm_collocation(const ocp::ArmProblem& problem,
       if (constant.status == ocp::Status::converged) guess = &constant.trajectory;
     }
     Mesh mesh = uniform_mesh(options.intervals);
-    sol = solve_once(problem, options, deadline, transcription, guess, mesh);
+    Margins used;
+    sol = solve_once(problem, options, deadline, transcription, guess, mesh, used);
     int iterations = sol.iterations;
     evaluations += sol.evaluations;
+    const chain::ArmModel& arm = transcription->arm();
+    auto outside = [&arm](const ocp::ArmSolution& s) {
+      return s.limit_violation(arm, ocp::kDeflectionTolerance);
+    };
     for (int round = 0;
          round < kBackOffs && options.resimulate && std::isfinite(sol.objective_simulated) &&
-         sol.largest_deflection_excess() > ocp::kDeflectionTolerance && !deadline.passed();
+         outside(sol) > 1.0 && !deadline.passed();
          ++round) {
       const sim::Trajectory last = sol.trajectory;  // on `mesh`; the margins are backed off
-      ocp::ArmSolution next = solve_once(problem, options, deadline, transcription, &last, mesh);
+      ocp::ArmSolution next =
+          solve_once(problem, options, deadline, transcription, &last, mesh, used);
       iterations += next.iterations;
       evaluations += next.evaluations;
       // A round whose first NLP failed or ran out of time returns an unfinished point: it
       // replaces the answer only if it keeps the limits better. Otherwise the answer stands.
       if (!std::isfinite(next.objective_simulated) ||
-          !(ocp::answered(next.status) ||
-            next.largest_deflection_excess() < sol.largest_deflection_excess()))
+          !(ocp::answered(next.status) || outside(next) < outside(sol)))
         break;
       sol = std::move(next);
     }
-    if (std::isfinite(sol.objective_simulated) &&
-        sol.largest_deflection_excess() > ocp::kDirectDeflectionTolerance) {
-      sol.message +=
-          with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
-                      sol.largest_deflection_excess(), "rad") +
-          " after the back-off";
-      // Not an answer that keeps the problem's limits (its command is still a start for
-      // others); an unfinished one (time_limit, max_iterations) says so by its status already.
-      if (ocp::answered(sol.status)) sol.status = ocp::Status::infeasible;
+    // Relaxing: the margins follow the overshoot down only as the mesh is refined, so the last
+    // NLP's can be those of a coarser mesh, far wider than its own motion needs (seen: a PD
+    // motor's velocity limit kept 0.016 rad/s inside, 2 % of the speed lost). Where the answer
+    // keeps its limits and a margin of at least 1e-4 of its bound would shrink to half or less,
+    // one more solve with them; kept if it still keeps the limits and is faster.
+    if (options.resimulate && std::isfinite(sol.objective_simulated) && outside(sol) <= 1.0 &&
+        margins_shrink(used, *transcription) && !deadline.passed()) {
+      const sim::Trajectory last = sol.trajectory;
+      Mesh on = mesh;
+      Margins relaxed;
+      ocp::ArmSolution next =
+          solve_once(problem, options, deadline, transcription, &last, on, relaxed);
+      iterations += next.iterations;
+      evaluations += next.evaluations;
+      if (std::isfinite(next.objective_simulated) && outside(next) <= 1.0 &&
+          (ocp::answered(next.status) || !ocp::answered(sol.status)) &&
+          next.objective_simulated > sol.objective_simulated)
+        sol = std::move(next);
     }
+    if (std::isfinite(sol.objective_simulated))
+      if (const std::string note = still_outside(sol, arm); !note.empty()) {
+        sol.message += note;
+        // Not an answer that keeps the problem's limits (its command is still a start for
+        // others); an unfinished one (time_limit, max_iterations) says so by its status already.
+        if (ocp::answered(sol.status)) sol.status = ocp::Status::infeasible;
+      }
     sol.iterations = iterations;
     sol.evaluations = evaluations;
   } catch (const std::exception& e) {

@@ -1,13 +1,16 @@
 #include "vsaopt/collocation/arm_transcription.hpp"
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "vsaopt/ocp/arm_evaluate.hpp"
 
 namespace vsaopt::collocation {
 
 ArmTranscription::ArmTranscription(const ocp::ArmProblem& problem)
-    : problem_(problem), arm_(problem.model()) {
+    : problem_(problem),
+      arm_(problem.model()),
+      bound_margins_(static_cast<std::size_t>(arm_.dof())) {
   for (int i = 0; i < arm_.dof(); ++i) {
     const model::JointModel& joint = arm_.joint(i);
     const model::JointParams& params = joint.params();
@@ -25,6 +28,19 @@ ArmTranscription::ArmTranscription(const ocp::ArmProblem& problem)
 void ArmTranscription::set_deflection_margins(const std::vector<double>& margins) {
   for (std::size_t r = 0; r < deflection_rows_.size(); ++r)
     deflection_rows_[r].margin = margins.at(r);
+}
+
+void ArmTranscription::set_state_bound_margins(const std::vector<StateBoundMargin>& margins) {
+  if (margins.size() != bound_margins_.size())
+    throw std::invalid_argument("a state-bound margin per joint expected");
+  bound_margins_ = margins;
+}
+
+void ArmTranscription::state_bounds(int /*p*/, int /*points*/, model::VectorRef lo,
+                                    model::VectorRef hi) const {
+  for (int i = 0; i < arm_.dof(); ++i)
+    narrow_to_joint_bounds(arm_.joint(i), bound_margins_[static_cast<std::size_t>(i)],
+                           arm_.state_offset(i), lo, hi);
 }
 
 model::Vector ArmTranscription::rest_input() const {

@@ -52,6 +52,10 @@ HermiteSimpson::HermiteSimpson(std::shared_ptr<const Transcription> problem, Mes
     u_lo_[j] = bounds[static_cast<std::size_t>(j)].min;
     u_hi_[j] = bounds[static_cast<std::size_t>(j)].max;
   }
+  state_lo_.setConstant(n_, points_, -kInfinity);
+  state_hi_.setConstant(n_, points_, kInfinity);
+  for (int p = 1; p < points_; ++p)
+    problem_->state_bounds(p, points_, state_lo_.col(p), state_hi_.col(p));
   for (int p = 0; p < points_; ++p)
     for (int i = 0; i < model_.event_count(); ++i)
       if (const int s = model_.event_sign(i, modes_[static_cast<std::size_t>(p)]); s != 0)
@@ -129,9 +133,10 @@ void HermiteSimpson::variable_bounds(Vector& lo, Vector& hi) const {
       lo[u_index(p, j)] = u_lo_[j];
       hi[u_index(p, j)] = u_hi_[j];
     }
-  for (int p = 1; p < points_; ++p)
-    problem_->state_bounds(p, points_, lo.segment(x_index(p, 0), n_),
-                           hi.segment(x_index(p, 0), n_));
+  for (int p = 1; p < points_; ++p) {
+    lo.segment(x_index(p, 0), n_) = state_lo_.col(p);
+    hi.segment(x_index(p, 0), n_) = state_hi_.col(p);
+  }
   for (int i = 0; i < n_; ++i) lo[x_index(0, i)] = hi[x_index(0, i)] = initial_[i];  // at rest
   if (free_final_time_) {
     lo[final_time_index()] = final_time_range_.min;

@@ -26,18 +26,23 @@ model::Vector JointTranscription::rest_input() const {
   return u;
 }
 
+void narrow_to_joint_bounds(const model::JointModel& joint, const StateBoundMargin& margin,
+                            int offset, model::VectorRef lo, model::VectorRef hi) {
+  // Joint range and motor velocity limit (issue 15).
+  const model::JointParams& params = joint.params();
+  if (const auto& r = params.link.range) {
+    lo[offset + joint.q_index()] = r->min + margin.range;
+    hi[offset + joint.q_index()] = r->max - margin.range;
+  }
+  if (const auto& v = params.motor.velocity_limit; v && joint.bounds_motor_velocity()) {
+    lo[offset + joint.theta_dot_index()] = -(*v - margin.motor_velocity);
+    hi[offset + joint.theta_dot_index()] = *v - margin.motor_velocity;
+  }
+}
+
 void JointTranscription::state_bounds(int p, int points, model::VectorRef lo,
                                       model::VectorRef hi) const {
-  // Joint range and motor velocity limit (issue 15).
-  const model::JointParams& joint = model_.params();
-  if (const auto& r = joint.link.range) {
-    lo[model_.q_index()] = r->min + margin_.range;
-    hi[model_.q_index()] = r->max - margin_.range;
-  }
-  if (const auto& v = joint.motor.velocity_limit; v && model_.theta_dot_index() >= 0) {
-    lo[model_.theta_dot_index()] = -(*v - margin_.motor_velocity);
-    hi[model_.theta_dot_index()] = *v - margin_.motor_velocity;
-  }
+  narrow_to_joint_bounds(model_, margin_, 0, lo, hi);
   if (problem_.objective.kind != ocp::ObjectiveKind::link_velocity_at) return;
   // Hitting: q stays short of the position until t_f, where it reaches it.
   const double target = problem_.objective.position;

@@ -47,8 +47,18 @@ std::string value_of(const ocp::ArmProblem& problem, double v) {
   return buf;
 }
 
-/// Collocation, then switching-time optimization from its reading; the better answer.
+/// Collocation, then switching-time optimization from its reading; the better answer. Where the
+/// switching-time solver refuses the arm (a joint range or a PD motor velocity limit, which it
+/// does not constrain yet), collocation alone, with the whole budget.
 ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
+  if (const std::string refused = sto::arm_solver_unsupported_reason(problem); !refused.empty()) {
+    ocp::ArmSolution c = collocation::solve_arm_collocation(problem, collocation_options(run));
+    if (std::isfinite(c.objective_simulated) && has_command(c))
+      c.objective = c.objective_simulated;  // what its command does, as auto reports it
+    c.message = "auto: collocation alone (switching-time optimization: " + refused +
+                "); returned: collocation's answer; " + c.message;
+    return c;
+  }
   const sim::Deadline deadline = problem.simulation.deadline.earlier(run.deadline);
   ocp::RunControl first = run;
   first.deadline = deadline.never()
@@ -68,8 +78,9 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
                         (c_usable ? value_of(problem, c.objective_simulated) + " simulated"
                                   : std::string("no answer")) +
                         " (" + std::string(ocp::to_string(c.status)) + ")";
+  const chain::ArmModel arm = problem.model();
   const bool c_keeps = has_command(c) && std::isfinite(c.objective_simulated) &&
-                       c.largest_deflection_excess() <= ocp::kDirectDeflectionTolerance;
+                       c.limit_violation(arm, ocp::kDirectDeflectionTolerance) <= 1.0;
   if (c_usable && !c_keeps)
     summary += ", not compared: its command exceeds a deflection limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
@@ -104,8 +115,9 @@ std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMe
     case ocp::SolverMethod::collocation:
       return collocation::arm_collocation_unsupported_reason(problem);
     case ocp::SolverMethod::automatic: {
+      // What switching-time optimization alone refuses, auto leaves to collocation (solve_auto).
       std::string why = collocation::arm_collocation_unsupported_reason(problem);
-      return why.empty() ? sto::arm_solver_unsupported_reason(problem) : why;
+      return why.empty() ? sto::arm_sensitivity_unsupported_reason(problem) : why;
     }
     default:
       return "a multi-joint arm is solved by auto, switching_time or collocation, not " +

@@ -28,16 +28,16 @@ inline std::string sensitivity_refusal(const chain::ArmModel& arm) {
   return {};
 }
 
-/// Empty, or why the arm's solvers cannot take its joints' state bounds yet: a joint range
-/// (link.range, or use_urdf_limits) or a PD motor's velocity limit would be ignored by them, an
-/// answer silently outside it.
+/// Empty, or why the arm's switching-time solvers cannot take its joints' state bounds yet: a joint
+/// range (link.range, or use_urdf_limits) or a PD motor's velocity limit would be ignored by them,
+/// an answer silently outside it.
 inline std::string state_bound_refusal(const chain::ArmModel& arm,
                                        const std::vector<chain::Body>& bodies) {
   for (int i = 0; i < arm.dof(); ++i)
     if (arm.joint(i).has_state_bounds())
       return "joint '" + bodies[static_cast<std::size_t>(i)].joint +
              "': joint ranges and motor velocity limits are not yet constraints of the arm's "
-             "solvers (issue 16)";
+             "switching-time optimization (collocation and auto keep them)";
   return {};
 }
 

@@ -405,6 +405,10 @@ double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
 
 }  // namespace
 
+std::string arm_sensitivity_unsupported_reason(const ocp::ArmProblem& problem) {
+  return detail::sensitivity_refusal(problem.model());
+}
+
 std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem) {
   const chain::ArmModel arm = problem.model();
   const std::string why = detail::sensitivity_refusal(arm);

@@ -138,6 +138,9 @@ class HermiteSimpson final : public Nlp {
   model::Vector u_lo_, u_hi_;
   model::Vector initial_;  ///< x(0): at rest
   std::vector<DeflectionRow> deflection_rows_;
+  /// The state bounds of every point (columns), read from the transcription when built: a
+  /// later change of its margins is the next NLP's.
+  model::Matrix state_lo_, state_hi_;
   std::vector<int> curvature_states_;  ///< of the terminal objective
   bool linear_;
   bool quadratic_;

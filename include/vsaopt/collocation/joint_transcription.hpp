@@ -19,6 +19,12 @@ struct StateBoundMargin {
   double hit = 0.0;             ///< short of a hitting position before t_f [rad]
 };
 
+/// Narrows [lo, hi] to `joint`'s range (q) and PD motor velocity limit (θ̇), each moved inward
+/// by `margin`; the joint's state starts at index `offset` of lo and hi (0 for a single joint,
+/// its slice of an arm's state). Entries of a joint without those bounds are left alone.
+void narrow_to_joint_bounds(const model::JointModel& joint, const StateBoundMargin& margin,
+                            int offset, model::VectorRef lo, model::VectorRef hi);
+
 class JointTranscription final : public Transcription {
  public:
   /// Keeps references to `problem` and `model`: both must outlive it.

@@ -59,9 +59,13 @@ struct ArmStoOptions {
 ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
                                           const ArmStoOptions& options = {});
 
-/// Why the arm's solvers cannot take this problem (empty if they can): Coulomb friction (its
-/// state jumps would need saltation matrices), a joint range or a PD motor's velocity limit
+/// Why the arm's switching-time solver cannot take this problem (empty if it can): Coulomb friction
+/// (its state jumps would need saltation matrices), a joint range or a PD motor's velocity limit
 /// (not yet constraints of these solvers; ignoring them would give answers outside them).
 std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem);
+/// The part of arm_solver_unsupported_reason that `auto` refuses too: Coulomb friction, whose
+/// sensitivities need saltation matrices. An arm with joint ranges or motor velocity limits,
+/// which the switching-time solver does not constrain yet, `auto` leaves to collocation alone.
+std::string arm_sensitivity_unsupported_reason(const ocp::ArmProblem& problem);
 
 }  // namespace vsaopt::sto
