@@ -178,8 +178,9 @@ TEST(ArmCollocation, AnAnswerOverALimitSaysSoAndIsNeverConverged) {
 // optimization (bang-bang arcs, the range kept per arc: an independent method), the PD motor with
 // both against the single joint's collocation (its own back-off rule). Seen when written:
 // 2.8409601 against 2.8413007 rad/s (1.2e-4 relative: the points 2.5e-5 rad inside the range and
-// the mesh's local error), 2.6030254 against 2.6030502 rad/s (1e-5); both commands keep the bounds
-// in an independent simulation.
+// the mesh's local error), 2.6030254 against 2.6030513 rad/s (1e-5; 2.6027446 before the relaxing
+// round, whose margins shrink θ̇'s from 2.8e-4 to 8.9e-5 rad/s: the relaxing round is what passes
+// the 1e-4); both commands keep the bounds in an independent simulation, and both are active.
 TEST(ArmCollocation, AOneLinkArmKeepsItsRangeAndMotorVelocityLimitAsTheSingleJointDoes) {
   for (model::MotorKind motor : {model::MotorKind::velocity_source, model::MotorKind::pt2_jtf}) {
     const bool pd = motor != model::MotorKind::velocity_source;
@@ -211,6 +212,7 @@ TEST(ArmCollocation, AOneLinkArmKeepsItsRangeAndMotorVelocityLimitAsTheSingleJoi
     EXPECT_GT(again.range_excess[0], -1e-3);  // active: the range is what holds the answer
     if (pd) {
       EXPECT_LE(again.motor_velocity_excess[0], ocp::kMotorVelocityTolerance * 0.8);
+      EXPECT_GT(again.motor_velocity_excess[0], -1e-3 * 0.8);  // active too
     }
   }
 }

@@ -23,6 +23,7 @@
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/ocp/arm_evaluate.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sim/simulate.hpp"
 
 namespace vsaopt {
 namespace {
@@ -34,8 +35,8 @@ TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
     model::JointParams joint = testing::linear_joint(motor);
     joint.deflection_limit.kind = model::DeflectionLimit::Kind::constant;
     joint.deflection_limit.value = 0.05;          // exceeded: the excess is compared too
-    joint.link.range = model::Range{-0.1, 0.12};  // left, as is the PD motor's velocity limit:
-    if (motor != model::MotorKind::velocity_source) joint.motor.velocity_limit = 0.8;
+    joint.link.range = model::Range{-0.1, 0.12};  // left, as is the PD motor's velocity limit
+    joint.motor.velocity_limit = 0.8;  // (a velocity source's bounds its command, not θ̇):
     ocp::Problem single;
     single.source = "test";
     single.joint = joint;
@@ -72,6 +73,44 @@ TEST(ArmSimulate, AOneLinkArmGivesTheSingleJointsAnswer) {
     EXPECT_NE(b.message.find("joint 'only' exceeds its motor velocity limit by"), std::string::npos)
         << b.message;
   }
+}
+
+// The extremes of the second joint's q and θ̇ are located by watches on its own slice of the
+// arm's state: on an output grid of 11 samples the reported excesses bound every value of a
+// 40 001-sample simulation without watches, and are reached by one of them to the dense grid's
+// resolution (12.5 µs steps: ~1e-7 rad, 1e-4 rad/s near an extremum).
+TEST(ArmSimulate, TheSecondJointsExtremesAreLocatedBetweenSamples) {
+  ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_planar.yaml");
+  p.arm.joints[1].link.range = model::Range{-0.4, 0.4};
+  p.arm.joints[1].motor.velocity_limit = 6.0;
+  p.simulation.samples = 11;
+  const chain::ArmModel arm = p.model();
+  const sim::ControlSchedule u = ocp::arm_bang_bang(
+      p, arm, {{{0.1, 0.3}, {0.2}}, {sim::Level::lower, sim::Level::upper}}, p.final_time);
+  const ocp::ArmSolution located = ocp::evaluate_arm(p, arm, u);
+  ASSERT_EQ(located.status, ocp::Status::converged) << located.message;
+  sim::SimOptions dense = p.simulation;
+  dense.samples = 40001;
+  const sim::SimResult run = sim::simulate(arm, arm.initial_state(), u, dense);
+  ASSERT_TRUE(run.ok) << run.message;
+  double range = -1e300, velocity = -1e300;
+  const model::JointModel& elbow = arm.joint(1);
+  for (int r = 0; r < run.trajectory.size(); ++r) {
+    const model::Vector x = run.trajectory.x.row(r).transpose();
+    const auto xi = x.segment(arm.state_offset(1), elbow.state_dim());
+    range = std::max(range, elbow.range_excess(xi));
+    velocity = std::max(velocity, elbow.motor_velocity_excess(xi));
+  }
+  EXPECT_GT(range, 1e-2);  // the premise: both bounds are left, between the coarse samples
+  EXPECT_GT(velocity, 1e-2);
+  EXPECT_GE(located.range_excess[1], range - 1e-9);
+  EXPECT_NEAR(located.range_excess[1], range, 1e-6);
+  EXPECT_GE(located.motor_velocity_excess[1], velocity - 1e-9);
+  EXPECT_NEAR(located.motor_velocity_excess[1], velocity, 1e-3);
+  EXPECT_EQ(located.range_excess[0], -std::numeric_limits<double>::infinity());  // no bounds
+  EXPECT_EQ(located.motor_velocity_excess[0], -std::numeric_limits<double>::infinity());
+  EXPECT_NE(located.message.find("joint 'elbow' leaves its range by"), std::string::npos)
+      << located.message;
 }
 
 TEST(ArmSimulate, EachJointSwitchesWhereItsTimesSay) {
@@ -176,8 +215,8 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
   }
   // A joint range (here the URDF's limits) is not yet a constraint of the arm's switching-time
   // optimization: it refuses the arm with exit 3 and the joint's name, rather than answer outside
-  // it; auto solves it by collocation alone (here within 3 s: time_limit, exit 0), and the summary
-  // has each joint's range excess.
+  // it; auto solves it by collocation alone (here within 5 s: time_limit, exit 0; ~90 IPOPT
+  // iterations on 100 intervals in 3 s here), and the summary has each joint's range excess.
   {
     const auto dir = std::filesystem::path(::testing::TempDir());
     const auto file = dir / "vsaopt_arm_ranged.yaml";
@@ -192,19 +231,25 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(ranged.status, 3) << ranged.err;
     EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
         << ranged.err;
-    const auto out = dir / "vsaopt_arm_ranged_out";
-    std::filesystem::remove_all(out);
+    const auto ranged_out = dir / "vsaopt_arm_ranged_out";
+    std::filesystem::remove_all(ranged_out);
     const testing::CliRun solved =
-        testing::run("solve " + file.string() + " --max-time 3 --out " + out.string());
+        testing::run("solve " + file.string() + " --max-time 5 --out " + ranged_out.string());
     EXPECT_EQ(solved.status, 0) << solved.err;
-    std::ifstream summary(out / "summary.json");
-    const nlohmann::json j = nlohmann::json::parse(summary);
-    EXPECT_EQ(j["method"], "collocation");
-    EXPECT_NE(j["message"].get<std::string>().find("auto: collocation alone"), std::string::npos)
-        << j["message"];
-    for (const nlohmann::json& joint : j["joints"])
+    std::ifstream ranged_summary(ranged_out / "summary.json");
+    const nlohmann::json answer = nlohmann::json::parse(ranged_summary);
+    EXPECT_EQ(answer["method"], "collocation");
+    EXPECT_EQ(answer["status"], "time_limit");
+    EXPECT_NE(answer["message"].get<std::string>().find("auto: collocation alone"),
+              std::string::npos)
+        << answer["message"];
+    ASSERT_EQ(answer["joints"].size(), 2u);
+    for (const nlohmann::json& joint : answer["joints"]) {
+      ASSERT_TRUE(joint.contains("range_excess")) << joint;  // the command was simulated
       EXPECT_TRUE(joint["range_excess"].is_number()) << joint;
-    EXPECT_EQ(j["units"]["range_excess"], "rad");
+      EXPECT_TRUE(joint["motor_velocity_excess"].is_null()) << joint;  // no velocity limit
+    }
+    EXPECT_EQ(answer["units"]["range_excess"], "rad");
   }
   // solve takes an arm by auto, switching_time or collocation: other methods exit 3.
   EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method pmp").status, 3);

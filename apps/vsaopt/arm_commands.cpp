@@ -21,6 +21,7 @@
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
 #include "vsaopt/solve/arm_solve.hpp"
+#include "vsaopt/sto/arm_switching_time.hpp"
 #include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::cli {
@@ -300,8 +301,12 @@ int run_solve_arm(const std::string& text, const std::string& file,
       plan = "switching-time optimization (" + shooting + counts + ")";
       break;
     default:
-      plan = "auto: collocation, then switching-time optimization from its reading (" + shooting +
-             counts + ")";
+      plan = sto::arm_solver_unsupported_reason(problem).empty()
+                 ? "auto: collocation, then switching-time optimization from its reading (" +
+                       shooting + counts + ")"
+                 : std::string(
+                       "auto: collocation alone (switching-time optimization does not "
+                       "take joint ranges or motor velocity limits yet)");
   }
   std::cerr << "vsaopt solve: arm " << plan << ", budget " << budget << " s ...\n";
   ProgressLine line("vsaopt solve");

@@ -98,27 +98,41 @@ double backed_off(double margin, double excess) {
 /// (theory.md §13); one or two rounds after it suffice.
 constexpr int kBackOffs = 4;
 
+/// The margins an NLP was built with: its deflection rows' and its joints' state bounds'.
+struct Margins {
+  std::vector<double> rows;
+  std::vector<StateBoundMargin> bounds;
+};
+
+/// `nlp`'s margins, where `arm`'s state-bound margins have not changed since nlp was built
+/// (nlp keeps its rows' margins itself, not its bounds').
+Margins margins_of(const HermiteSimpson& nlp, const ArmTranscription& arm) {
+  Margins m;
+  for (const DeflectionRow& row : nlp.deflection_rows()) m.rows.push_back(row.margin);
+  m.bounds = arm.state_bound_margins();
+  return m;
+}
+
 /// Backs the margins of `arm` off for the next NLP from `check`, a simulation of the command of
-/// `nlp`: each deflection row by its joint's excess, each joint's range and motor velocity
-/// bounds by theirs. The rows' margins are nlp's own; the state bounds' are the transcription's,
-/// which are nlp's unless a refined NLP built after them failed (then they are larger, and the
-/// new margins err to the safe side).
-void back_off(const HermiteSimpson& nlp, ArmTranscription& arm, const ocp::ArmSolution& check) {
+/// an NLP built with the margins `used`: each deflection row by its joint's excess, each joint's
+/// range and motor velocity bounds by theirs.
+void back_off(const Margins& used, ArmTranscription& arm, const ocp::ArmSolution& check) {
   std::vector<double> margins;
-  const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
+  const std::vector<DeflectionRow>& rows = arm.deflection_rows();
   for (std::size_t r = 0; r < rows.size(); ++r) {
     // At most half the limit (at the preset stiffness): a margin that grew past it because the
     // overshoot did not shrink would leave the NLP no room.
     const double cap = 0.5 * rows[r].limit.at(rows[r].stiffness);
     const auto joint = static_cast<std::size_t>(arm.deflection_row_joints()[r]);
-    margins.push_back(std::min(cap, backed_off(rows[r].margin, check.deflection_excess.at(joint))));
+    margins.push_back(
+        std::min(cap, backed_off(used.rows.at(r), check.deflection_excess.at(joint))));
   }
   arm.set_deflection_margins(margins);
-  std::vector<StateBoundMargin> bounds = arm.state_bound_margins();
+  std::vector<StateBoundMargin> bounds = used.bounds;
   for (int i = 0; i < arm.arm().dof(); ++i) {
     const auto k = static_cast<std::size_t>(i);
     const model::JointParams& joint = arm.arm().joint(i).params();
-    StateBoundMargin& m = bounds[k];
+    StateBoundMargin& m = bounds.at(k);
     // At most a quarter of the range and half the velocity limit, for the same reason.
     if (const auto& r = joint.link.range)
       m.range = std::min(0.25 * (r->max - r->min), backed_off(m.range, check.range_excess.at(k)));
@@ -138,18 +152,17 @@ bool has_limits(const ArmTranscription& arm) {
 }
 
 /// The joints whose points the NLP kept inside their limits, and by how much.
-std::string margins_note(const HermiteSimpson& nlp, const ArmTranscription& arm,
+std::string margins_note(const Margins& used, const ArmTranscription& arm,
                          const ocp::ArmProblem& problem) {
   std::string note;
   auto name = [&](int i) { return problem.arm.chain.bodies[static_cast<std::size_t>(i)].joint; };
   auto add = [&note](const std::string& what) { note += (note.empty() ? "" : ", ") + what; };
-  const std::vector<DeflectionRow>& rows = nlp.deflection_rows();
-  for (std::size_t r = 0; r < rows.size(); ++r)
-    if (rows[r].margin > 0.0)
+  for (std::size_t r = 0; r < used.rows.size(); ++r)
+    if (used.rows[r] > 0.0)
       add(name(arm.deflection_row_joints()[r]) + "'s phi" +
-          with_number(" by %.3g %s", rows[r].margin, "rad"));
+          with_number(" by %.3g %s", used.rows[r], "rad"));
   for (int i = 0; i < arm.arm().dof(); ++i) {
-    const StateBoundMargin& m = arm.state_bound_margins()[static_cast<std::size_t>(i)];
+    const StateBoundMargin& m = used.bounds[static_cast<std::size_t>(i)];
     if (m.range > 0.0) add(name(i) + "'s q" + with_number(" by %.3g %s", m.range, "rad"));
     if (m.motor_velocity > 0.0)
       add(name(i) + "'s theta_dot" + with_number(" by %.3g %s", m.motor_velocity, "rad/s"));
@@ -181,19 +194,6 @@ std::string still_outside(const ocp::ArmSolution& sol, const chain::ArmModel& ar
       break;
     }
   return note.empty() ? note : note + " after the back-off";
-}
-
-/// The margins an NLP was built with: its deflection rows' and the transcription's state bounds'.
-struct Margins {
-  std::vector<double> rows;
-  std::vector<StateBoundMargin> bounds;
-};
-
-Margins margins_of(const HermiteSimpson& nlp, const ArmTranscription& arm) {
-  Margins m;
-  for (const DeflectionRow& row : nlp.deflection_rows()) m.rows.push_back(row.margin);
-  m.bounds = arm.state_bound_margins();
-  return m;
 }
 
 /// Whether some margin in `used` (an answer's own) is worth relaxing: at least 1e-4 of its
@@ -253,13 +253,22 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
         options.run.progress(q);
       };
     RefiningStart start{guess, &mesh, {}};
+    // Each NLP is built with the transcription's margins of the moment. The loop can return the
+    // NLP refined last rather than a newer one (a refined re-solve failed), so that NLP's
+    // margins are kept beside its address.
+    const HermiteSimpson* refined = nullptr;
+    Margins refined_margins;
     if (options.resimulate && has_limits(*transcription))
       start.before_refining = [&](const HermiteSimpson& nlp, const Vector& z) {
         const ocp::ArmSolution check = simulate(nlp, z, deadline);
-        if (check.status == ocp::Status::converged) back_off(nlp, *transcription, check);
+        refined = &nlp;
+        refined_margins = margins_of(nlp, *transcription);
+        if (check.status == ocp::Status::converged)
+          back_off(refined_margins, *transcription, check);
       };
     const RefinedSolve run = solve_refining(transcription, reporting, deadline, start);
     const HermiteSimpson& nlp = *run.nlp;
+    used = &nlp == refined ? refined_margins : margins_of(nlp, *transcription);
     mesh = nlp.mesh();
     const NlpResult& result = run.result;
     sol.iterations = run.iterations;
@@ -275,7 +284,7 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
     sol.trajectory = nlp.trajectory(z);
     sol.command = bang_bang_reading(sol.trajectory, arm, bounds);
     const char* unit = ocp::arm_objective_unit(problem.objective);
-    std::string message = run.describe() + margins_note(nlp, *transcription, problem);
+    std::string message = run.describe() + margins_note(used, *transcription, problem);
     if (options.resimulate) {
       const ocp::ArmSolution check =
           simulate(nlp, z, run.timed_out ? ocp::report_deadline(deadline) : deadline);
@@ -289,8 +298,7 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
         sol.tip_velocity = check.tip_velocity;
         message += with_number("; the command simulated: %.8g %s", check.objective, unit);
         if (!check.message.empty()) message += "; " + check.message;
-        used = margins_of(nlp, *transcription);
-        back_off(nlp, *transcription, check);  // the next round's margins, should there be one
+        back_off(used, *transcription, check);  // the next round's margins, should there be one
       } else {
         message += "; simulating the command failed: " + check.message;
       }

@@ -31,8 +31,11 @@ void narrow_to_joint_bounds(const model::JointModel& joint, const StateBoundMarg
   // Joint range and motor velocity limit (issue 15).
   const model::JointParams& params = joint.params();
   if (const auto& r = params.link.range) {
-    lo[offset + joint.q_index()] = r->min + margin.range;
-    hi[offset + joint.q_index()] = r->max - margin.range;
+    // Never past the start, which may lie at an end of the range: the joint leaves it from
+    // rest, so the first points cannot be a margin away from it.
+    const double q0 = params.initial_position;
+    lo[offset + joint.q_index()] = std::min(r->min + margin.range, q0);
+    hi[offset + joint.q_index()] = std::max(r->max - margin.range, q0);
   }
   if (const auto& v = params.motor.velocity_limit; v && joint.bounds_motor_velocity()) {
     lo[offset + joint.theta_dot_index()] = -(*v - margin.motor_velocity);

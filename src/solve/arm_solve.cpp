@@ -81,8 +81,7 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
   const chain::ArmModel arm = problem.model();
   const bool c_keeps = has_command(c) && std::isfinite(c.objective_simulated) &&
                        c.limit_violation(arm, ocp::kDirectDeflectionTolerance) <= 1.0;
-  if (c_usable && !c_keeps)
-    summary += ", not compared: its command exceeds a deflection limit between points";
+  if (c_usable && !c_keeps) summary += ", not compared: its command exceeds a limit between points";
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
              std::string(ocp::to_string(t.status)) + ")";
   const bool t_keeps =

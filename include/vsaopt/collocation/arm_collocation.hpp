@@ -20,8 +20,8 @@ namespace vsaopt::collocation {
 /// values 1.4–2.5× what their commands do when simulated).
 CollocationOptions arm_collocation_defaults();
 
-/// Why the arm's collocation cannot take this problem (empty if it can): joint ranges and PD
-/// motor velocity limits are not yet its constraints, nor a horizon range starting at 0.
+/// Why the arm's collocation cannot take this problem (empty if it can): a horizon range
+/// starting at 0.
 std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem);
 
 /// Solves the arm's problem by collocation within `options` (and the problem's own deadline).
@@ -30,12 +30,15 @@ std::string arm_collocation_unsupported_reason(const ocp::ArmProblem& problem);
 /// reading (mid-range crossings) is the answer's `command`. Where the simulated value falls
 /// short of the NLP's by more than 1e-4 relative, the mesh did not resolve the motion: the
 /// simulated value is the answer, with status max_iterations (the refinement ran out), and the
-/// message says so. Where the simulated command exceeds a joint's deflection limit between the
-/// points, that joint's points are kept inside it by 1.5 times the overshoot (at most half the
-/// limit): before every refinement, and after it by solving again from the last solution (up to 4
-/// rounds, the message says by how much); an answer still over a limit by more than
-/// ocp::kDirectDeflectionTolerance says so, and gets status infeasible if it had converged (an
-/// unfinished one keeps time_limit or max_iterations). The first NLP starts from `guess` (a
+/// message says so. Where the simulated command exceeds a joint's deflection limit, range or PD
+/// motor velocity limit between the points, that joint's points are kept inside it by 1.5 times
+/// the overshoot (at most half the deflection or velocity limit, a quarter of the range): before
+/// every refinement, and after it by solving again from the last solution (up to 4 rounds, the
+/// message says by how much); an answer still outside by more than its tolerance
+/// (ocp::kDirectDeflectionTolerance, kRangeTolerance, kMotorVelocityTolerance) says so, and gets
+/// status infeasible if it had converged (an unfinished one keeps time_limit or max_iterations).
+/// An answer that keeps its limits with margins twice what its own command needs is solved once
+/// more with the smaller ones (theory.md §13, "relaxing"). The first NLP starts from `guess` (a
 /// simulation over [0, t_f], e.g. another method's answer) or, without one, from the best command
 /// that holds every motor at one of its bounds. Never throws.
 ocp::ArmSolution solve_arm_collocation(

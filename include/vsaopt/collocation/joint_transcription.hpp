@@ -20,8 +20,9 @@ struct StateBoundMargin {
 };
 
 /// Narrows [lo, hi] to `joint`'s range (q) and PD motor velocity limit (θ̇), each moved inward
-/// by `margin`; the joint's state starts at index `offset` of lo and hi (0 for a single joint,
-/// its slice of an arm's state). Entries of a joint without those bounds are left alone.
+/// by `margin` but never past the start (q = initial_position, θ̇ = 0); the joint's state starts
+/// at index `offset` of lo and hi (0 for a single joint, its slice of an arm's state). Entries
+/// of a joint without those bounds are left alone.
 void narrow_to_joint_bounds(const model::JointModel& joint, const StateBoundMargin& margin,
                             int offset, model::VectorRef lo, model::VectorRef hi);
 
