@@ -231,6 +231,10 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(ranged.status, 3) << ranged.err;
     EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
         << ranged.err;
+#ifndef VSAOPT_SANITIZER_BUILD
+    // (Under ASan the 5 s went to the first guess's four simulations and five NLP iterations,
+    // and the simulation of the command ran past its 0.5 s grace: nothing to check. The one-link
+    // collocation tests take the same code there.)
     const auto ranged_out = dir / "vsaopt_arm_ranged_out";
     std::filesystem::remove_all(ranged_out);
     const testing::CliRun solved =
@@ -250,6 +254,7 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
       EXPECT_TRUE(joint["motor_velocity_excess"].is_null()) << joint;  // no velocity limit
     }
     EXPECT_EQ(answer["units"]["range_excess"], "rad");
+#endif
   }
   // solve takes an arm by auto, switching_time or collocation: other methods exit 3.
   EXPECT_EQ(testing::run("solve " + kExamples + "two_link_throw.yaml --method pmp").status, 3);
