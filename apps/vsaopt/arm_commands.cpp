@@ -29,17 +29,20 @@ namespace {
 
 constexpr int kExitFailed = 1;
 
-/// The arm in `text`, read from `file` (its URDF relative to the file's folder); messages name
-/// the file, and `label` (settings applied to the text) if given.
-ocp::ArmProblem parse_arm(const std::string& text, const std::string& file,
-                          const std::string& label = "") {
+/// The arm in `set.text`, read from `file` (its URDF relative to the file's folder); messages
+/// name the file, and the settings applied to the text if any.
+ocp::ArmProblem parse_arm(const sweep::SetText& set, const std::string& file) {
   const std::string folder =
       file == "-" ? std::string(".") : std::filesystem::path(file).parent_path().string();
   const std::string source = io::source_name(file);
-  ocp::ArmProblem p = io::parse_arm_problem(
-      text, label.empty() ? source : source + " [" + label + "]", folder.empty() ? "." : folder);
+  ocp::ArmProblem p =
+      io::parse_arm_problem(set.text, set.labelled(source), folder.empty() ? "." : folder);
   p.source = source;
   return p;
+}
+
+ocp::ArmProblem parse_arm(const std::string& text, const std::string& file) {
+  return parse_arm(sweep::SetText{text, {}}, file);
 }
 
 /// "NAME=VALUE;NAME=VALUE" into a map, every NAME a joint of the arm.
@@ -56,7 +59,7 @@ std::map<std::string, std::string> per_joint(const std::string& text, const char
     if (eq == std::string::npos || std::find(names.begin(), names.end(), name) == names.end())
       throw io::InputError(
           flag, 0, "",
-          "expected NAME=VALUE;NAME=VALUE with NAME a joint of the arm, got '" + item + "'");
+          "expected NAME=VALUE;NAME=VALUE with NAME a joint of the arm, got " + io::quoted(item));
     out[name] = item.substr(eq + 1);
   }
   return out;
@@ -274,7 +277,7 @@ int run_solve_arm(const std::string& text, const std::string& file,
   }
   if (!keys.empty()) {
     const sweep::SetText set = sweep::with_settings_text(text, io::source_name(file), keys);
-    problem = parse_arm(set.text, file, set.label);
+    problem = parse_arm(set, file);
   }
   if (method) problem.solver.method = *method;
   if (!out_dir.empty()) io::check_output_folder(out_dir);

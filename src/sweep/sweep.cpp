@@ -136,7 +136,7 @@ SetText with_settings_text(const std::string& problem_text, const std::string& s
 ocp::Problem with_settings(const std::string& problem_text, const std::string& source,
                            const std::vector<std::pair<std::string, std::string>>& settings) {
   const SetText set = with_settings_text(problem_text, source, settings);
-  ocp::Problem p = io::parse_problem(set.text, source + " [" + set.label + "]");
+  ocp::Problem p = io::parse_problem(set.text, set.labelled(source));
   p.source = source;
   return p;
 }

@@ -32,6 +32,12 @@ Axis parse_axis(const std::string& spec);
 struct SetText {
   std::string text;
   std::string label;
+
+  /// "SOURCE [KEY=VALUE, …]", or `source` alone without settings: what messages about the text
+  /// name as its file.
+  std::string labelled(const std::string& source) const {
+    return label.empty() ? source : source + " [" + label + "]";
+  }
 };
 
 /// Sets each (key path, value) in the problem text (a joint's or an arm's); throws
