@@ -118,8 +118,9 @@ TEST(ChainDynamics, MassCoriolisAndGravityMatchKdlOnRandomChains) {
 TEST(ChainDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> u(-2.0, 2.0);
-  for (int trial = 0; trial < 12; ++trial) {
-    const int n = 1 + trial % 4;
+  // Up to five joints: chains of more than four take the heap-allocated path of the recursions.
+  for (int trial = 0; trial < 15; ++trial) {
+    const int n = 1 + trial % 5;
     const RigidChain c = random_chain(rng, n);
     const VectorXd q = random_vector(rng, u, n), v = random_vector(rng, u, n),
                    tau = random_vector(rng, u, n);

@@ -1,9 +1,11 @@
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
 
 #include <Eigen/Cholesky>
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <unsupported/Eigen/AutoDiff>
+#include <vector>
 
 namespace vsaopt::chain {
 namespace {
@@ -47,54 +49,131 @@ void check_sizes(const RigidChain& chain, Eigen::Index q, Eigen::Index q_dot, Ei
                                 " joints expected");
 }
 
+/// One value per body, on the stack for chains of up to kFixedChain joints: the recursions run
+/// millions of times per solve, and their heap scratch cost as much as their arithmetic (the
+/// two-link throw's simulation went from 14.8 to 11.4 ms, f from 0.65 to 0.51 µs, bench_arm).
+template <typename T>
+class PerBody {
+ public:
+  explicit PerBody(int n) {
+    if (n > kFixedChain) heap_.resize(static_cast<std::size_t>(n));
+    data_ = n > kFixedChain ? heap_.data() : fixed_.data();
+  }
+  PerBody(const PerBody&) = delete;
+  PerBody& operator=(const PerBody&) = delete;
+  T& operator[](int i) { return data_[i]; }
+  const T& operator[](int i) const { return data_[i]; }
+
+ private:
+  std::array<T, kFixedChain> fixed_{};
+  std::vector<T> heap_;
+  T* data_ = nullptr;
+};
+
+/// R_i of every body at q: computed once and shared by every recursion at the same q (the mass
+/// matrix's n columns and the bias torque).
+template <typename S, class Angles>
+void body_rotations(const RigidChain& chain, const Angles& q, PerBody<Mat3<S>>& rotation) {
+  for (int i = 0; i < chain.dof(); ++i)
+    rotation[i] = body_rotation<S>(chain.bodies[static_cast<std::size_t>(i)], S(q[i]));
+}
+
+/// The recursive Newton–Euler algorithm at the rotations R_i of some q: τ = M q̈ + C q̇ (+ g)
+/// into `tau`. `q_dot`, `q_ddot` and `tau` are any indexable vectors of n entries (Eigen
+/// expressions such as Zero() or Unit() allocate nothing).
+template <typename S, class Velocities, class Accelerations, class Torques>
+void newton_euler(const RigidChain& chain, const PerBody<Mat3<S>>& rotation,
+                  const Velocities& q_dot, const Accelerations& q_ddot, bool with_gravity,
+                  Torques& tau) {
+  const int n = chain.dof();
+  PerBody<Vec3<S>> force(n), moment(n);
+  // Forward: velocities and accelerations in each body's frame. The base accelerates at −g,
+  // which puts gravity on every body without a term of its own.
+  Vec3<S> omega = Vec3<S>::Zero(), omega_dot = Vec3<S>::Zero();
+  Vec3<S> accel = with_gravity ? Vec3<S>((-chain.gravity).cast<S>()) : Vec3<S>::Zero();
+  for (int i = 0; i < n; ++i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    const Vec3<S> a = b.axis.cast<S>(), p = b.joint_origin.translation().cast<S>();
+    const Mat3<S> to_body = rotation[i].transpose();
+    const S v_i = S(q_dot[i]), a_i = S(q_ddot[i]);
+    // The origin's acceleration, from the parent's motion at the joint's position p.
+    accel = to_body * (accel + omega_dot.cross(p) + omega.cross(omega.cross(p)));
+    const Vec3<S> carried = to_body * omega;  // the parent's rotation, in this frame
+    omega = carried + a * v_i;
+    omega_dot = to_body * omega_dot + a * a_i + carried.cross(a * v_i);
+    const Vec3<S> c = b.com.cast<S>();
+    const Mat3<S> inertia = b.inertia.cast<S>();
+    const Vec3<S> accel_com = accel + omega_dot.cross(c) + omega.cross(omega.cross(c));
+    force[i] = S(b.mass) * accel_com;                                // Newton
+    moment[i] = inertia * omega_dot + omega.cross(inertia * omega);  // Euler, about the com
+  }
+  // Backward: each body's joint carries its own force and moment and the ones of the bodies
+  // beyond it, moved to its origin.
+  Vec3<S> f_next = Vec3<S>::Zero(), n_next = Vec3<S>::Zero();
+  for (int i = n - 1; i >= 0; --i) {
+    const Body& b = chain.bodies[static_cast<std::size_t>(i)];
+    Vec3<S> f = force[i], m = moment[i] + b.com.cast<S>().cross(force[i]);
+    if (i + 1 < n) {
+      const Body& next = chain.bodies[static_cast<std::size_t>(i) + 1];
+      const Vec3<S> f_in = rotation[i + 1] * f_next;
+      f += f_in;
+      m += rotation[i + 1] * n_next + next.joint_origin.translation().cast<S>().cross(f_in);
+    }
+    tau[i] = b.axis.cast<S>().dot(m);
+    f_next = f;
+    n_next = m;
+  }
+}
+
+/// M(q) from its rotations: column j the torques of q̈ = e_j at rest without gravity.
+template <class MassMatrix>
+void mass_matrix_at(const RigidChain& chain, const PerBody<Eigen::Matrix3d>& rotation,
+                    MassMatrix& m) {
+  const int n = chain.dof();
+  const auto rest = Vector::Zero(n);
+  for (int j = 0; j < n; ++j) {
+    auto column = m.col(j);
+    newton_euler<double>(chain, rotation, rest, Vector::Unit(n, j), false, column);
+  }
+  m = (0.5 * (m + m.transpose())).eval();  // symmetric to rounding; exactly so for the Cholesky
+}
+
+/// q̈ = M(q)⁻¹ (τ − C q̇ − g) with matrices of at most MaxN rows (Eigen::Dynamic: any), and the
+/// Cholesky factor of M for the derivatives.
+template <int MaxN>
+struct Accelerations {
+  using MatrixN = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, MaxN, MaxN>;
+  using VectorN = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, MaxN, 1>;
+  VectorN q_ddot;
+  Eigen::LLT<MatrixN> mass;
+};
+
+template <int MaxN>
+Accelerations<MaxN> accelerations(const RigidChain& chain, const Vector& q, const Vector& q_dot,
+                                  const Vector& tau) {
+  const int n = chain.dof();
+  PerBody<Eigen::Matrix3d> rotation(n);
+  body_rotations<double>(chain, q, rotation);
+  typename Accelerations<MaxN>::MatrixN m(n, n);
+  mass_matrix_at(chain, rotation, m);
+  typename Accelerations<MaxN>::VectorN bias(n);
+  newton_euler<double>(chain, rotation, q_dot, Vector::Zero(n), true, bias);
+  Accelerations<MaxN> out;
+  out.mass.compute(m);
+  out.q_ddot = out.mass.solve(tau - bias);
+  return out;
+}
+
 }  // namespace
 
 template <typename S>
 VecX<S> inverse_dynamics(const RigidChain& chain, const VecX<S>& q, const VecX<S>& q_dot,
                          const VecX<S>& q_ddot, bool with_gravity) {
   check_sizes(chain, q.size(), q_dot.size(), q_ddot.size());
-  const int n = chain.dof();
-  std::vector<Mat3<S>> rotation(static_cast<std::size_t>(n));  // R_i: body i in its parent
-  std::vector<Vec3<S>> force(static_cast<std::size_t>(n)), moment(static_cast<std::size_t>(n));
-  // Forward: velocities and accelerations in each body's frame. The base accelerates at −g,
-  // which puts gravity on every body without a term of its own.
-  Vec3<S> omega = Vec3<S>::Zero(), omega_dot = Vec3<S>::Zero();
-  Vec3<S> accel = with_gravity ? Vec3<S>((-chain.gravity).cast<S>()) : Vec3<S>::Zero();
-  for (int i = 0; i < n; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Body& b = chain.bodies[k];
-    const Vec3<S> a = b.axis.cast<S>(), p = b.joint_origin.translation().cast<S>();
-    rotation[k] = body_rotation<S>(b, q[i]);
-    const Mat3<S> to_body = rotation[k].transpose();
-    // The origin's acceleration, from the parent's motion at the joint's position p.
-    accel = to_body * (accel + omega_dot.cross(p) + omega.cross(omega.cross(p)));
-    const Vec3<S> carried = to_body * omega;  // the parent's rotation, in this frame
-    omega = carried + a * q_dot[i];
-    omega_dot = to_body * omega_dot + a * q_ddot[i] + carried.cross(a * q_dot[i]);
-    const Vec3<S> c = b.com.cast<S>();
-    const Mat3<S> inertia = b.inertia.cast<S>();
-    const Vec3<S> accel_com = accel + omega_dot.cross(c) + omega.cross(omega.cross(c));
-    force[k] = S(b.mass) * accel_com;                                // Newton
-    moment[k] = inertia * omega_dot + omega.cross(inertia * omega);  // Euler, about the com
-  }
-  // Backward: each body's joint carries its own force and moment and the ones of the bodies
-  // beyond it, moved to its origin.
-  VecX<S> tau(n);
-  Vec3<S> f_next = Vec3<S>::Zero(), n_next = Vec3<S>::Zero();
-  for (int i = n - 1; i >= 0; --i) {
-    const auto k = static_cast<std::size_t>(i);
-    const Body& b = chain.bodies[k];
-    Vec3<S> f = force[k], m = moment[k] + b.com.cast<S>().cross(force[k]);
-    if (i + 1 < n) {
-      const Body& next = chain.bodies[k + 1];
-      const Vec3<S> f_in = rotation[k + 1] * f_next;
-      f += f_in;
-      m += rotation[k + 1] * n_next + next.joint_origin.translation().cast<S>().cross(f_in);
-    }
-    tau[i] = b.axis.cast<S>().dot(m);
-    f_next = f;
-    n_next = m;
-  }
+  PerBody<Mat3<S>> rotation(chain.dof());
+  body_rotations<S>(chain, q, rotation);
+  VecX<S> tau(chain.dof());
+  newton_euler<S>(chain, rotation, q_dot, q_ddot, with_gravity, tau);
   return tau;
 }
 
@@ -125,12 +204,11 @@ template VecX<FixedAutoDiff<4>> inverse_dynamics<FixedAutoDiff<4>>(const RigidCh
                                                                    bool);
 
 Matrix mass_matrix(const RigidChain& chain, const Vector& q) {
-  const int n = chain.dof();
-  Matrix m(n, n);
-  const Vector zero = Vector::Zero(n);
-  for (int j = 0; j < n; ++j)
-    m.col(j) = inverse_dynamics<double>(chain, q, zero, Vector::Unit(n, j), false);
-  return 0.5 * (m + m.transpose());  // symmetric to rounding; exactly so for the Cholesky
+  PerBody<Eigen::Matrix3d> rotation(chain.dof());
+  body_rotations<double>(chain, q, rotation);
+  Matrix m(chain.dof(), chain.dof());
+  mass_matrix_at(chain, rotation, m);
+  return m;
 }
 
 Vector bias_torque(const RigidChain& chain, const Vector& q, const Vector& q_dot) {
@@ -190,17 +268,30 @@ InverseDynamicsDerivatives inverse_dynamics_derivatives(const RigidChain& chain,
   }
 }
 
-ForwardDynamics forward_dynamics(const RigidChain& chain, const Vector& q, const Vector& q_dot,
-                                 const Vector& tau, bool with_derivatives) {
-  const Eigen::LLT<Matrix> m(mass_matrix(chain, q));
+namespace {
+
+template <int MaxN>
+ForwardDynamics forward_dynamics_with(const RigidChain& chain, const Vector& q, const Vector& q_dot,
+                                      const Vector& tau, bool with_derivatives) {
+  const Accelerations<MaxN> a = accelerations<MaxN>(chain, q, q_dot, tau);
   ForwardDynamics out;
-  out.q_ddot = m.solve(tau - bias_torque(chain, q, q_dot));
+  out.q_ddot = a.q_ddot;
   if (!with_derivatives) return out;
   const InverseDynamicsDerivatives id = inverse_dynamics_derivatives(chain, q, q_dot, out.q_ddot);
-  out.d_q = -m.solve(id.d_q);
-  out.d_q_dot = -m.solve(id.d_q_dot);
-  out.d_tau = m.solve(Matrix::Identity(chain.dof(), chain.dof()));
+  out.d_q = -a.mass.solve(id.d_q);
+  out.d_q_dot = -a.mass.solve(id.d_q_dot);
+  out.d_tau = a.mass.solve(Matrix::Identity(chain.dof(), chain.dof()));
   return out;
+}
+
+}  // namespace
+
+ForwardDynamics forward_dynamics(const RigidChain& chain, const Vector& q, const Vector& q_dot,
+                                 const Vector& tau, bool with_derivatives) {
+  check_sizes(chain, q.size(), q_dot.size(), tau.size());
+  return chain.dof() <= kFixedChain
+             ? forward_dynamics_with<kFixedChain>(chain, q, q_dot, tau, with_derivatives)
+             : forward_dynamics_with<Eigen::Dynamic>(chain, q, q_dot, tau, with_derivatives);
 }
 
 double kinetic_energy(const RigidChain& chain, const Vector& q, const Vector& q_dot) {

@@ -25,9 +25,10 @@ Eigen::Matrix<Scalar, Eigen::Dynamic, 1> inverse_dynamics(
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& q_dot,
     const Eigen::Matrix<Scalar, Eigen::Dynamic, 1>& q_ddot, bool with_gravity = true);
 
-/// M(q), column j the torques of q̈ = e_j at rest without gravity (n inverse dynamics: a chain
-/// of the arms issue 16 is about has two or three joints, where this costs less than setting up
-/// the composite-rigid-body algorithm's second recursion).
+/// M(q), column j the torques of q̈ = e_j at rest without gravity: n Newton–Euler passes that
+/// share one set of body rotations (a chain of the arms issue 16 is about has two or three
+/// joints, where this costs less than setting up the composite-rigid-body algorithm's second
+/// recursion).
 Matrix mass_matrix(const RigidChain& chain, const Vector& q);
 
 /// C(q, q̇) q̇ + g(q): the inverse dynamics at q̈ = 0.
