@@ -14,10 +14,12 @@
 
 #include "support/arm_grid.hpp"
 #include "support/joint_variants.hpp"
+#include "support/nlp_check.hpp"
 #include "support/one_link_arm.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/collocation/arm_collocation.hpp"
 #include "vsaopt/collocation/arm_transcription.hpp"
+#include "vsaopt/collocation/hermite_simpson.hpp"
 #include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
@@ -48,6 +50,58 @@ TEST(ArmCollocation, AOneLinkArmGivesTheSingleJointsCollocation) {
     ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
     ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
     EXPECT_NEAR(b.objective, a.objective, 1e-7 * std::abs(a.objective));
+  }
+}
+
+// The arm's NLP derivatives, the Hessian's structure included (only the directions along which
+// the model's Jacobian changes are differenced, and only the entries that can be non-zero are
+// kept), against central differences of the constraints and of the Lagrangian's gradient on
+// seeded random arms: every motor kind, linear and QA springs, some motors clipped at a torque
+// limit, some springs adjustable, some horizons free. The NLP's Hessian is itself a central
+// difference of the analytic Jacobians, the reference one of the analytic gradient: both ~1e-10
+// relative to the largest entry (measured 1e-11 to 2e-10). Leaving out one differenced direction
+// (tried) gives 8e-9 to 3e-8: the entries of a light link sit far below a stiff motor's, hence
+// 1e-9.
+TEST(ArmCollocation, NlpDerivativesMatchCentralDifferencesOnRandomArms) {
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    ocp::ArmProblem p = testing::random_arm(rng);
+    for (model::JointParams& j : p.arm.joints) {
+      if (trial % 2 == 1 && j.motor.kind != model::MotorKind::velocity_source)
+        j.motor.torque_limit = 0.5;
+      if (trial % 3 == 2 && j.spring.kind == model::SpringKind::linear)
+        j.spring.adjustable = model::Range{0.5 * j.spring.stiffness, 1.5 * j.spring.stiffness};
+    }
+    if (trial % 2 == 0) p.final_time_range = model::Range{0.8 * p.final_time, p.final_time};
+    const auto transcription = std::make_shared<collocation::ArmTranscription>(p);
+    const model::Dynamics& arm = transcription->dynamics();
+    const collocation::Mesh mesh = collocation::uniform_mesh(3);
+    const int n = arm.state_dim(), m = arm.input_dim(), points = 2 * mesh.intervals() + 1;
+    collocation::Vector z(points * (n + m) + (p.final_time_range ? 1 : 0));
+    std::vector<model::Mode> modes;
+    const std::vector<model::Range>& bounds = transcription->input_bounds();
+    for (int j = 0; j < points; ++j) {
+      auto x = z.segment(j * (n + m), n);
+      auto u = z.segment(j * (n + m) + n, m);
+      for (int i = 0; i < n; ++i) x[i] = transcription->initial_state()[i] + 0.3 * d(rng);
+      for (int i = 0; i < m; ++i) {
+        const model::Range& r = bounds[static_cast<std::size_t>(i)];
+        u[i] = 0.5 * (r.min + r.max) + 0.4 * (r.max - r.min) * d(rng);
+      }
+      modes.push_back(arm.mode_at(x, u));
+    }
+    if (p.final_time_range) z[z.size() - 1] = 0.9 * p.final_time;
+    const collocation::HermiteSimpson nlp(transcription, mesh, modes, 1e-5);
+    ASSERT_EQ(nlp.variable_count(), z.size());
+    collocation::Vector mu(nlp.constraint_count());
+    for (Eigen::Index i = 0; i < mu.size(); ++i) mu[i] = 10.0 * d(rng);
+    ASSERT_TRUE(testing::hessian_is_lower(nlp));
+    const testing::NlpDerivativeErrors e = testing::nlp_derivative_errors(nlp, z, mu);
+    EXPECT_LT(e.jacobian, 1e-9) << "trial " << trial;
+    EXPECT_LT(e.hessian, 1e-9) << "trial " << trial;
+    std::printf("trial %d: %d states, Jacobian error %.2g, Hessian error %.2g\n", trial, n,
+                e.jacobian, e.hessian);
   }
 }
 
@@ -134,6 +188,26 @@ TEST(ArmCollocation, TheBackOffKeepsTheDeflectionLimitBetweenThePoints) {
   EXPECT_LT(s.objective_simulated, over_simulated.objective);
   EXPECT_GT(s.objective_simulated, over_simulated.objective * (1.0 - 1e-3));
 #endif
+}
+
+// Every answer re-simulates to its value: where the check's simulation fails (here: one
+// integrator step per control segment, far too few for the stiff PD motor), the NLP's answer is
+// unchecked and takes the check's status, never `converged`.
+TEST(ArmCollocation, AnAnswerWhoseCheckCannotSimulateIsNotConverged) {
+  ocp::ArmProblem p = testing::one_link_arm(testing::linear_joint(model::MotorKind::pt2_jtf), 0.5);
+  const chain::ArmModel arm = p.model();
+  ocp::ArmCommand hold;
+  hold.switch_times = {{}};
+  hold.first = {sim::Level::upper};
+  const ocp::ArmSolution start = ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, hold, 0.5));
+  ASSERT_EQ(start.status, ocp::Status::converged) << start.message;
+  p.simulation.max_steps = 1;
+  collocation::CollocationOptions options = collocation::arm_collocation_defaults();
+  options.refinements = 0;
+  const ocp::ArmSolution s = collocation::solve_arm_collocation(p, options, &start.trajectory);
+  ASSERT_NE(s.message.find("simulating the command failed"), std::string::npos) << s.message;
+  EXPECT_EQ(s.status, ocp::Status::failed) << s.message;
+  EXPECT_TRUE(std::isnan(s.objective_simulated));
 }
 
 // On meshes too coarse to resolve the motion (4 and 8 intervals, no refinement) the back-off

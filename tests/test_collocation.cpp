@@ -13,6 +13,7 @@
 #include <random>
 
 #include "support/derivative_check.hpp"
+#include "support/nlp_check.hpp"
 #include "vsaopt/collocation/collocation.hpp"
 #include "vsaopt/collocation/hermite_simpson.hpp"
 #include "vsaopt/io/problem_loader.hpp"
@@ -156,40 +157,12 @@ TEST(Collocation, NlpDerivativesMatchCentralDifferences) {
   for (int j = 0; j < nlp.points(); ++j) z[nlp.u_index(j, 1)] = 0.15 + d(rng);
   z[nlp.final_time_index()] = 0.25;
 
-  auto g_of = [&](const Vector& zz) {
-    Vector g;
-    nlp.constraints(zz, g);
-    return g;
-  };
-  model::Matrix J = model::Matrix::Zero(nlp.constraint_count(), nlp.variable_count());
-  std::vector<double> values(nlp.jacobian_structure().size());
-  nlp.jacobian_values(z, values.data());
-  for (std::size_t k = 0; k < values.size(); ++k)
-    J(nlp.jacobian_structure()[k].row, nlp.jacobian_structure()[k].col) += values[k];
-  EXPECT_LT(testing::jacobian_error(J, testing::central_difference(g_of, z)), 1e-5);
-
   Vector mu(nlp.constraint_count());
   for (Eigen::Index i = 0; i < mu.size(); ++i) mu[i] = d(rng) * 10;
-  // ∇L = ∇F + Jᵀμ; its central-difference Jacobian is the Hessian.
-  auto grad_lagrangian = [&](const Vector& zz) {
-    Vector grad;
-    nlp.objective_gradient(zz, grad);
-    std::vector<double> v(nlp.jacobian_structure().size());
-    nlp.jacobian_values(zz, v.data());
-    for (std::size_t k = 0; k < v.size(); ++k)
-      grad[nlp.jacobian_structure()[k].col] += mu[nlp.jacobian_structure()[k].row] * v[k];
-    return grad;
-  };
-  model::Matrix H = model::Matrix::Zero(nlp.variable_count(), nlp.variable_count());
-  std::vector<double> h(nlp.hessian_structure().size());
-  nlp.hessian_values(z, 1.0, mu, h.data());
-  for (std::size_t k = 0; k < h.size(); ++k) {
-    const auto e = nlp.hessian_structure()[k];
-    ASSERT_GE(e.row, e.col);
-    H(e.row, e.col) += h[k];
-    if (e.row != e.col) H(e.col, e.row) += h[k];
-  }
-  EXPECT_LT(testing::jacobian_error(H, testing::central_difference(grad_lagrangian, z)), 1e-5);
+  ASSERT_TRUE(testing::hessian_is_lower(nlp));
+  const testing::NlpDerivativeErrors e = testing::nlp_derivative_errors(nlp, z, mu);
+  EXPECT_LT(e.jacobian, 1e-5);
+  EXPECT_LT(e.hessian, 1e-5);
 }
 
 // With the torque clip (38) binding, the branch of each point is held fixed and corrected after

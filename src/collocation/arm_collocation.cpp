@@ -301,6 +301,9 @@ ocp::ArmSolution solve_once(const ocp::ArmProblem& problem, const CollocationOpt
         back_off(used, *transcription, check);  // the next round's margins, should there be one
       } else {
         message += "; simulating the command failed: " + check.message;
+        // Neither its value nor its limits between the points are checked: not an answer that
+        // met its tolerances. The check's own status says why (its deadline, or the simulator).
+        if (sol.status == ocp::Status::converged) sol.status = check.status;
       }
     }
     if (std::isfinite(sol.objective_simulated) && !run.timed_out &&

@@ -67,12 +67,11 @@ HermiteSimpson::HermiteSimpson(std::shared_ptr<const Transcription> problem, Mes
   find_derivative_patterns();
   walk_jacobian(nullptr, [&](int r, int c, double) { jacobian_.push_back({r, c}); });
 
-  const bool point_blocks = !linear_;
   for (int p = 0; p < points_; ++p) {
     const int base = p * stride_;
-    if (point_blocks)
-      for (int i = 0; i < stride_; ++i)
-        for (int j = 0; j <= i; ++j) hessian_.push_back({base + i, base + j});
+    if (!linear_)
+      for (const SparseEntry& e : curvature_of(p).entries)
+        hessian_.push_back({base + e.row, base + e.col});
     if (free_final_time_)
       for (int j = 0; j < stride_; ++j) hessian_.push_back({final_time_index(), base + j});
   }
@@ -114,7 +113,44 @@ void HermiteSimpson::find_derivative_patterns() {
     pattern_index_.push_back(static_cast<int>(pattern_modes_.size()));
     pattern_modes_.push_back(mode);
     patterns_.push_back(std::move(pattern));
+    curvatures_.push_back(linear_ ? Curvature{} : find_curvature(mode, rng));
   }
+}
+
+HermiteSimpson::Curvature HermiteSimpson::find_curvature(const model::Mode& mode,
+                                                         std::mt19937& rng) const {
+  // As for the Jacobian's pattern: a Jacobian entry that depends on a variable changes when the
+  // variable does, at almost every probe. Probes at three scales of the state, since a spring
+  // table or a friction law can be straight near rest and curved further out; an entry that
+  // changes only by rounding is kept (a wasted direction, never a wrong Hessian).
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  model::Matrix J0(n_, stride_), J1(n_, stride_);
+  Pattern depends = Pattern::Constant(stride_, stride_, false);  // (direction, column of J)
+  for (const double scale : {0.1, 0.5, 2.0}) {
+    Vector z(stride_);
+    for (int i = 0; i < n_; ++i) z[i] = scale * d(rng);
+    for (int j = 0; j < m_; ++j)
+      z[n_ + j] = u_lo_[j] + (u_hi_[j] - u_lo_[j]) * (0.5 + 0.4 * d(rng));
+    model_.jacobians(z.head(n_), z.tail(m_), mode, J0.leftCols(n_), J0.rightCols(m_));
+    for (int a = 0; a < stride_; ++a) {
+      Vector moved = z;
+      moved[a] += a < n_ ? scale * (0.3 + 0.2 * d(rng))
+                         : 0.05 * (u_hi_[a - n_] - u_lo_[a - n_]) * (1.0 + 0.5 * d(rng));
+      model_.jacobians(moved.head(n_), moved.tail(m_), mode, J1.leftCols(n_), J1.rightCols(m_));
+      depends.row(a) = depends.row(a) || (J1.array() != J0.array()).colwise().any();
+    }
+  }
+  Curvature c;
+  c.column_of.assign(static_cast<std::size_t>(stride_), -1);
+  for (int a = 0; a < stride_; ++a)
+    if (depends.row(a).any()) {
+      c.column_of[static_cast<std::size_t>(a)] = static_cast<int>(c.directions.size());
+      c.directions.push_back(a);
+    }
+  for (int i = 0; i < stride_; ++i)
+    for (int j = 0; j <= i; ++j)
+      if (depends(i, j) || depends(j, i)) c.entries.push_back({i, j});
+  return c;
 }
 
 int HermiteSimpson::variable_count() const {
@@ -188,8 +224,7 @@ void HermiteSimpson::point_derivatives(const Vector& z, int p, model::VectorRef 
   const auto x = z.segment(x_index(p, 0), n_);
   const auto u = z.segment(u_index(p, 0), m_);
   const model::Mode& mode = modes_[static_cast<std::size_t>(p)];
-  model_.f(x, u, mode, f);
-  model_.jacobians(x, u, mode, fx, fu);
+  model_.f_and_jacobians(x, u, mode, f, fx, fu);
 }
 
 void HermiteSimpson::constraints(const Vector& z, Vector& g) const {
@@ -321,33 +356,43 @@ void HermiteSimpson::hessian_values(const Vector& z, double objective_factor,
     W.col(2 * k + 1) += w * (4.0 / 6.0) * alpha;
     W.col(2 * k + 2) += w * (alpha / 6.0 - beta / 8.0);
   }
-  model::Vector f(n_);
   model::Matrix J(n_, stride_);
   // G(z_j) = [f_x f_u]ᵀ W_j, the gradient of W_jᵀ f.
   auto gradient_of_weighted_f = [&](const Vector& zz, int p) {
-    point_derivatives(zz, p, f, J.leftCols(n_), J.rightCols(m_));
+    const auto x = zz.segment(x_index(p, 0), n_);
+    const auto u = zz.segment(u_index(p, 0), m_);
+    model_.jacobians(x, u, modes_[static_cast<std::size_t>(p)], J.leftCols(n_), J.rightCols(m_));
     return model::Vector(J.transpose() * W.col(p));
   };
   std::size_t k = 0;
   Vector zp = z;
-  model::Matrix H(stride_, stride_);
+  model::Matrix H(stride_, stride_);  // column c: ∂G/∂ of the curvature's direction c
   for (int p = 0; p < points_; ++p) {
     const int base = p * stride_;
     if (!linear_) {
-      for (int j = 0; j < stride_; ++j) {
+      const Curvature& curvature = curvature_of(p);
+      for (std::size_t c = 0; c < curvature.directions.size(); ++c) {
+        const int j = base + curvature.directions[c];
         // Central differences of the analytic gradient: error ~1e-9 relative at this step,
         // far below what IPOPT's Newton steps need (the KKT test uses exact first derivatives).
-        const double step = 1e-6 * std::max(1.0, std::abs(z[base + j]));
-        zp[base + j] = z[base + j] + step;
+        const double step = 1e-6 * std::max(1.0, std::abs(z[j]));
+        zp[j] = z[j] + step;
         const model::Vector gp = gradient_of_weighted_f(zp, p);
-        zp[base + j] = z[base + j] - step;
+        zp[j] = z[j] - step;
         const model::Vector gm = gradient_of_weighted_f(zp, p);
-        zp[base + j] = z[base + j];
-        H.col(j) = (gp - gm) / (2.0 * step);
+        zp[j] = z[j];
+        H.col(static_cast<Eigen::Index>(c)) = (gp - gm) / (2.0 * step);
       }
-      H = 0.5 * (H + H.transpose()).eval();
-      for (int i = 0; i < stride_; ++i)
-        for (int j = 0; j <= i; ++j) values[k++] = -tf * H(i, j);
+      // An entry between two differenced directions is the mean of its two estimates (the
+      // symmetric part); between one and a straight direction, the differenced column's.
+      for (const SparseEntry& e : curvature.entries) {
+        const int ci = curvature.column_of[static_cast<std::size_t>(e.row)];
+        const int cj = curvature.column_of[static_cast<std::size_t>(e.col)];
+        const double h = ci >= 0 && cj >= 0 ? 0.5 * (H(e.row, cj) + H(e.col, ci))
+                         : cj >= 0          ? H(e.row, cj)
+                                            : H(e.col, ci);
+        values[k++] = -tf * h;
+      }
     }
     if (free_final_time_) {
       const model::Vector g = gradient_of_weighted_f(z, p);

@@ -210,6 +210,7 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const NlpSetti
     auto& o = *app->Options();
     o.SetIntegerValue("print_level", settings.print_level);
     o.SetStringValue("sb", "yes");  // no banner
+    if (settings.print_level >= 5) o.SetStringValue("print_timing_statistics", "yes");
     o.SetNumericValue("tol", settings.tolerance);
     o.SetIntegerValue("max_iter", settings.max_iterations);
     o.SetNumericValue("max_cpu_time",

@@ -19,6 +19,7 @@
 
 #include <memory>
 #include <optional>
+#include <random>
 #include <vector>
 
 #include "vsaopt/collocation/joint_transcription.hpp"
@@ -59,7 +60,8 @@ class HermiteSimpson final : public Nlp {
   const std::vector<SparseEntry>& jacobian_structure() const override { return jacobian_; }
   void jacobian_values(const Vector& z, double* values) const override;
   /// Exact Hessian: zero for linear models at fixed t_f; otherwise ∇²f by central differences of
-  /// the model's analytic Jacobians, point by point (docs/theory.md §9 says why not L-BFGS).
+  /// the model's analytic Jacobians, point by point (docs/theory.md §9 says why not L-BFGS), in
+  /// only the directions [f_x f_u] changes along and with only the entries that can be non-zero.
   bool has_hessian() const override { return true; }
   /// A model affine on each (fixed) branch at fixed t_f, and a constant deflection limit:
   /// linear defects, path and event rows, and the quadratic smoothing term.
@@ -113,9 +115,21 @@ class HermiteSimpson final : public Nlp {
     int sign;
   };
   using Pattern = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
+  /// Per distinct branch: the directions of a point's (x, u) along which [f_x f_u] changes —
+  /// the only ones whose Hessian columns need differencing (a motor's states and command enter
+  /// f linearly) — and the lower-triangle entries (row ≥ col) its Hessian block can have.
+  struct Curvature {
+    std::vector<int> directions;
+    std::vector<int> column_of;  ///< per entry of (x, u): its place in `directions`, or −1
+    std::vector<SparseEntry> entries;
+  };
   void find_derivative_patterns();
+  Curvature find_curvature(const model::Mode& mode, std::mt19937& rng) const;
   const Pattern& pattern_of(int point) const {
     return patterns_[static_cast<std::size_t>(pattern_index_[static_cast<std::size_t>(point)])];
+  }
+  const Curvature& curvature_of(int point) const {
+    return curvatures_[static_cast<std::size_t>(pattern_index_[static_cast<std::size_t>(point)])];
   }
   /// The stiffness variable of a deflection row at point p.
   double stiffness_of(const DeflectionRow& row, const Vector& z, int p) const {
@@ -151,6 +165,7 @@ class HermiteSimpson final : public Nlp {
   // Non-zero pattern of [f_x f_u] per distinct branch, and each point's entry.
   std::vector<model::Mode> pattern_modes_;
   std::vector<Pattern> patterns_;
+  std::vector<Curvature> curvatures_;  ///< parallel to patterns_
   std::vector<int> pattern_index_;
 };
 
