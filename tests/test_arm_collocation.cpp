@@ -291,19 +291,6 @@ TEST(ArmCollocation, AOneLinkArmKeepsItsRangeAndMotorVelocityLimitAsTheSingleJoi
   }
 }
 
-/// The best command of one switch per joint on a grid that keeps every joint range, by
-/// ocp::evaluate_arm (its extremes located at q̇ = 0); −∞ if none does.
-double best_grid_command_in_range(const ocp::ArmProblem& p) {
-  const chain::ArmModel arm = p.model();
-  return testing::best_one_switch_grid(p, [&](const ocp::ArmCommand& c) {
-    const ocp::ArmSolution e =
-        ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, c, p.final_time));
-    const bool keeps = e.status == ocp::Status::converged &&
-                       e.limit_violation(arm, ocp::kDeflectionTolerance) <= 1.0;
-    return keeps ? e.objective : std::numeric_limits<double>::quiet_NaN();
-  });
-}
-
 // Joint ranges are state bounds of the arm's NLP at its points, backed off so that the motion
 // between them keeps them too (theory.md §13). On seeded random two-link arms with velocity-source
 // motors (the first two of the seed of the resolved answer above) whose ranges cut the free
@@ -356,7 +343,7 @@ TEST(ArmCollocation, KeepsJointRangesAndIsNotBelowABruteForceGrid) {
     for (int i = 0; i < 2; ++i)
       EXPECT_LE(again.range_excess[static_cast<std::size_t>(i)], ocp::kRangeTolerance)
           << "trial " << trial << ", joint " << i;
-    const double grid = best_grid_command_in_range(p);
+    const double grid = testing::best_grid_command_within_limits(p);
     std::printf("trial %d: best grid command in range %.8g m/s\n", trial, grid);
     if (!std::isfinite(grid)) continue;  // no grid command keeps the ranges: nothing to compare
     ++compared;

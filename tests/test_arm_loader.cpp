@@ -8,6 +8,7 @@
 #include <cmath>
 #include <fstream>
 #include <iterator>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <string>
 #include <utility>
@@ -224,17 +225,17 @@ TEST(ArmLoader, SetChangesOnlyItsKeyAndIsCheckedLikeTheFile) {
     EXPECT_NE(bad.err.find(said), std::string::npos) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
-  // A valid setting reaches the solve: a PD motor velocity limit, which the arm's switching-time
-  // optimization does not take yet, is refused with exit 3 (the file alone solves), and --method
-  // still applies.
+  // A valid setting reaches the solve (a PD motor velocity limit: its excess is in the answer for
+  // that joint alone), and --method still applies.
   const testing::CliRun limited =
-      testing::run("solve " + kExamples + "two_link_throw.yaml --method switching_time --set " +
-                   "robot.joints.shoulder.motor.velocity_limit=5");
-  EXPECT_EQ(limited.status, 3) << limited.err;
-  EXPECT_NE(limited.err.find("motor velocity limits are not yet constraints of the arm's "
-                             "switching-time optimization"),
-            std::string::npos)
-      << limited.err;
+      testing::run("solve " + kExamples + "two_link_throw.yaml --method switching_time " +
+                   "--max-time 2 --json --set robot.joints.shoulder.motor.velocity_limit=5");
+  EXPECT_EQ(limited.status, 0) << limited.err;
+  const nlohmann::json answer = nlohmann::json::parse(limited.out);
+  EXPECT_EQ(answer["method"], "switching_time");
+  ASSERT_EQ(answer["joints"].size(), 2u);
+  EXPECT_TRUE(answer["joints"][0]["motor_velocity_excess"].is_number()) << answer["joints"][0];
+  EXPECT_TRUE(answer["joints"][1]["motor_velocity_excess"].is_null()) << answer["joints"][1];
 }
 
 TEST(ArmLoader, CheckReadsAnArmAndSweepRefusesItWithExitThree) {

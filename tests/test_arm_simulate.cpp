@@ -213,10 +213,8 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     EXPECT_EQ(std::count(bad.err.begin(), bad.err.end(), '\n'), 1) << bad.err;
     EXPECT_TRUE(bad.out.empty()) << bad.out;
   }
-  // A joint range (here the URDF's limits) is not yet a constraint of the arm's switching-time
-  // optimization: it refuses the arm with exit 3 and the joint's name, rather than answer outside
-  // it; auto solves it by collocation alone (here within 5 s: time_limit, exit 0; ~90 IPOPT
-  // iterations on 100 intervals in 3 s here), and the summary has each joint's range excess.
+  // Joint ranges (here the URDF's limits) are constraints of both methods: within 5 s each
+  // answers (exit 0; time_limit or better), and the summary has each joint's range excess.
   {
     const auto dir = std::filesystem::path(::testing::TempDir());
     const auto file = dir / "vsaopt_arm_ranged.yaml";
@@ -226,34 +224,31 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
     text.replace(text.find(urdf), urdf.size(),
                  "urdf: " + kExamples + "two_link_throw.urdf\n  use_urdf_limits: true");
     std::ofstream(file) << text;
-    const testing::CliRun ranged =
-        testing::run("solve " + file.string() + " --method switching_time");
-    EXPECT_EQ(ranged.status, 3) << ranged.err;
-    EXPECT_NE(ranged.err.find("joint ranges and motor velocity limits"), std::string::npos)
-        << ranged.err;
 #ifndef VSAOPT_SANITIZER_BUILD
     // (Under ASan the 5 s went to the first guess's four simulations and five NLP iterations,
     // and the simulation of the command ran past its 0.5 s grace: nothing to check. The one-link
-    // collocation tests take the same code there.)
-    const auto ranged_out = dir / "vsaopt_arm_ranged_out";
-    std::filesystem::remove_all(ranged_out);
-    const testing::CliRun solved =
-        testing::run("solve " + file.string() + " --max-time 5 --out " + ranged_out.string());
-    EXPECT_EQ(solved.status, 0) << solved.err;
-    std::ifstream ranged_summary(ranged_out / "summary.json");
-    const nlohmann::json answer = nlohmann::json::parse(ranged_summary);
-    EXPECT_EQ(answer["method"], "collocation");
-    EXPECT_EQ(answer["status"], "time_limit");
-    EXPECT_NE(answer["message"].get<std::string>().find("auto: collocation alone"),
-              std::string::npos)
-        << answer["message"];
-    ASSERT_EQ(answer["joints"].size(), 2u);
-    for (const nlohmann::json& joint : answer["joints"]) {
-      ASSERT_TRUE(joint.contains("range_excess")) << joint;  // the command was simulated
-      EXPECT_TRUE(joint["range_excess"].is_number()) << joint;
-      EXPECT_TRUE(joint["motor_velocity_excess"].is_null()) << joint;  // no velocity limit
+    // tests take the same code there.)
+    for (const std::string method : {"switching_time", "auto"}) {
+      const auto ranged_out = dir / ("vsaopt_arm_ranged_" + method);
+      std::filesystem::remove_all(ranged_out);
+      const testing::CliRun solved = testing::run("solve " + file.string() + " --method " + method +
+                                                  " --max-time 5 --out " + ranged_out.string());
+      EXPECT_EQ(solved.status, 0) << method << ": " << solved.err;
+      std::ifstream ranged_summary(ranged_out / "summary.json");
+      const nlohmann::json answer = nlohmann::json::parse(ranged_summary);
+      if (method == "switching_time") EXPECT_EQ(answer["method"], "switching_time");
+      if (method == "auto")
+        EXPECT_NE(answer["message"].get<std::string>().find("; switching-time optimization "),
+                  std::string::npos)
+            << answer["message"];  // both methods ran
+      ASSERT_EQ(answer["joints"].size(), 2u);
+      for (const nlohmann::json& joint : answer["joints"]) {
+        ASSERT_TRUE(joint.contains("range_excess")) << joint;  // the command was simulated
+        EXPECT_TRUE(joint["range_excess"].is_number()) << joint;
+        EXPECT_TRUE(joint["motor_velocity_excess"].is_null()) << joint;  // no velocity limit
+      }
+      EXPECT_EQ(answer["units"]["range_excess"], "rad");
     }
-    EXPECT_EQ(answer["units"]["range_excess"], "rad");
 #endif
   }
   // solve takes an arm by auto, switching_time or collocation: other methods exit 3.

@@ -3,14 +3,18 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <limits>
 #include <random>
 
 #include "support/arm_grid.hpp"
+#include "support/joint_variants.hpp"
+#include "support/one_link_arm.hpp"
 #include "support/random_arms.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/ocp/solution.hpp"
 #include "vsaopt/solve/arm_solve.hpp"
+#include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/arm_sensitivity.hpp"
 #include "vsaopt/sto/arm_shooting.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
@@ -41,7 +45,7 @@ model::Vector values_of(const Evaluation& e) {
   model::Vector v(1 + static_cast<Eigen::Index>(e.peaks.size()));
   v[0] = e.objective;
   for (std::size_t p = 0; p < e.peaks.size(); ++p)
-    v[static_cast<Eigen::Index>(p) + 1] = e.peaks[p].abs_phi;
+    v[static_cast<Eigen::Index>(p) + 1] = e.peaks[p].abs_value;
   return v;
 }
 
@@ -128,7 +132,9 @@ TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
   constexpr int kTrials = 12;
 #endif
   for (int trial = 0; trial < kTrials; ++trial) {
-    const ocp::ArmProblem p = testing::random_arm(rng);
+    // Every other arm with ranges and motor velocity limits: their peaks' gradients too.
+    ocp::ArmProblem p = testing::random_arm(rng);
+    if (trial % 2 == 1) p = testing::with_state_bounds(p, rng);
     const ocp::ArmCommand c = random_command(rng, p.arm.chain.dof(), p.final_time);
     check_switch_gradients(p, c, "trial " + std::to_string(trial), checked, skipped);
   }
@@ -147,7 +153,8 @@ TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
   constexpr int kTrials = 4;
 #endif
   for (int trial = 0; trial < kTrials; ++trial) {
-    const ocp::ArmProblem p = testing::random_arm(rng);
+    ocp::ArmProblem p = testing::random_arm(rng);
+    if (trial % 2 == 1) p = testing::with_state_bounds(p, rng);
     const chain::ArmModel arm = p.model();
     sto::ArmGridCommand c{6, {}};
     for (int k = 0; k < 6; ++k)
@@ -194,8 +201,8 @@ TEST(ArmShooting, BangBangAndGridCommandsReadEachOther) {
 }
 
 // An arm the gradients cannot take (Coulomb friction) is refused with status failed and the
-// reason, by either count rule (automatic counts once crashed on an empty best command); so is
-// one with a joint range, which the solvers do not constrain yet.
+// reason, by either count rule (automatic counts once crashed on an empty best command), and by
+// auto; joint ranges and motor velocity limits are constraints, not reasons.
 TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
   ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
   p.arm.joints[0].spring.friction.coulomb = 0.01;
@@ -205,17 +212,15 @@ TEST(ArmSwitching, CoulombFrictionIsRefusedWithAReason) {
     const ocp::ArmSolution s = sto::solve_arm_switching_time(p, o);
     EXPECT_EQ(s.status, ocp::Status::failed);
     EXPECT_NE(s.message.find("Coulomb"), std::string::npos) << s.message;
+    EXPECT_EQ(sto::arm_solver_unsupported_reason(p), s.message);
   }
-  ocp::ArmProblem ranged = io::load_arm_problem(kExamples + "two_link_throw.yaml");
-  ranged.arm.joints[1].link.range = model::Range{-2.0, 2.0};
-  const ocp::ArmSolution s = sto::solve_arm_switching_time(ranged);
-  EXPECT_EQ(s.status, ocp::Status::failed);
-  EXPECT_NE(s.message.find("joint 'elbow': joint ranges"), std::string::npos) << s.message;
-  EXPECT_EQ(sto::arm_solver_unsupported_reason(ranged), s.message);
-  // auto leaves the ranged arm to collocation alone, and refuses Coulomb friction as well.
-  EXPECT_EQ(solve::arm_unsupported_reason(ranged, ocp::SolverMethod::automatic), "");
   EXPECT_NE(solve::arm_unsupported_reason(p, ocp::SolverMethod::automatic).find("Coulomb"),
             std::string::npos);
+  ocp::ArmProblem bounded = io::load_arm_problem(kExamples + "two_link_throw.yaml");
+  bounded.arm.joints[1].link.range = model::Range{-2.0, 2.0};
+  bounded.arm.joints[0].motor.velocity_limit = 6.0;
+  for (ocp::SolverMethod m : {ocp::SolverMethod::switching_time, ocp::SolverMethod::automatic})
+    EXPECT_EQ(solve::arm_unsupported_reason(bounded, m), "");
 }
 
 /// The best feasible command of one switch per joint on a grid (every combination of first
@@ -226,7 +231,7 @@ double grid_best(const ocp::ArmProblem& p) {
   o.rel_tol = 1e-8;
   return testing::best_one_switch_grid(p, [&](const ocp::ArmCommand& c) {
     const auto e = sto::evaluate_arm_switching(p, arm, c, o, false);
-    return e.ok && e.phi_max_excess <= 0.0 ? e.objective : std::numeric_limits<double>::quiet_NaN();
+    return e.ok && e.limit_excess <= 0.0 ? e.objective : std::numeric_limits<double>::quiet_NaN();
   });
 }
 
@@ -259,6 +264,97 @@ TEST(ArmSwitching, NeverBelowABruteForceGridOnRandomArms) {
         ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, s.command, p.final_time));
     EXPECT_EQ(again.objective, s.objective) << "trial " << trial;
   }
+}
+
+// A one-link arm's joint range is a constraint of the arm's switching-time optimization as of
+// the single joint's (theory.md §12–13), which constrains q's extremes per arc by its own code:
+// the same bang-bang optimum. Seen when written: 2.841300371 against 2.841300719 rad/s (1.2e-7
+// relative; the single joint's extra switch lies at 1.8e-5 s), range active. (A PD motor's velocity
+// limit is left to the random arms below: where it binds below the command's bound the optimum
+// chatters, and the two global phases end on different bang-bang approximations of it.)
+TEST(ArmSwitching, AOneLinkArmKeepsItsRangeAsTheSingleJointDoes) {
+  model::JointParams joint = testing::linear_joint(model::MotorKind::velocity_source);
+  joint.link.range = model::Range{-0.1, 0.1};  // binds: free, q̇(t_f) is 5.9 rad/s
+  ocp::Problem single;
+  single.source = "test";
+  single.joint = joint;
+  single.motor_velocity = {-1.0, 1.0};
+  single.final_time = 0.9;
+  single.solver.method = ocp::SolverMethod::switching_time;
+  const ocp::Solution a = solve::solve(single);
+  ASSERT_EQ(a.status, ocp::Status::converged) << a.message;
+  const ocp::ArmProblem p = testing::one_link_arm(joint, 0.9);
+  sto::ArmStoOptions o;
+  o.max_switches_per_joint = 5;  // the single joint's answer has five
+  const ocp::ArmSolution b = sto::solve_arm_switching_time(p, o);
+  std::printf("arm %.10g rad/s (%s), single joint %.10g rad/s\n", b.objective,
+              std::string(ocp::to_string(b.status)).c_str(), a.objective);
+  ASSERT_EQ(b.status, ocp::Status::converged) << b.message;
+  EXPECT_NEAR(b.objective, a.objective, 1e-6 * std::abs(a.objective));
+  EXPECT_LE(b.range_excess[0], ocp::kRangeTolerance);
+  EXPECT_GT(b.range_excess[0], -1e-3);  // active: the range is what holds the answer
+}
+
+// Seeded random two-link arms (every motor kind, deflection limits on most joints) whose joint
+// ranges cut the free answer's swing (40–80 % of it) and whose PD motors are limited to 70 % of
+// the free answer's peak |θ̇|: with one switch per joint the answer keeps every bound in an
+// independent simulation (ocp::evaluate_arm, its extremes located by watches), re-simulates to
+// its value and is never below the brute-force grid of such commands that keep the bounds (to
+// 1e-6 relative, as for the deflection limits above).
+TEST(ArmSwitching, KeepsRangesAndMotorVelocityLimitsAndIsNeverBelowTheGrid) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  GTEST_SKIP() << "minutes under ASan; the one-link test above takes the same code there";
+#endif
+  std::mt19937 rng(1222);
+  int compared = 0;
+  sto::ArmStoOptions o;
+  o.switches = {1, 1};
+  o.shooting_intervals = 0;
+  for (int trial = 0; trial < 3; ++trial) {
+    // An arm whose free answer keeps its deflection limits (one switch per joint cannot always).
+    ocp::ArmProblem p;
+    ocp::ArmSolution free;
+    do {
+      p = testing::random_arm(rng, true, 2);
+      free = sto::solve_arm_switching_time(p, o);
+    } while (free.status != ocp::Status::converged);
+    const chain::ArmModel arm = p.model();
+    for (int i = 0; i < 2; ++i) {
+      auto& joint = p.arm.joints[static_cast<std::size_t>(i)];
+      const Eigen::VectorXd q = free.trajectory.x.col(arm.q_index(i));
+      const double q0 = q[0], swing = (q.array() - q0).abs().maxCoeff();
+      const double reach = std::uniform_real_distribution<>(0.7, 0.95)(rng) * swing;
+      joint.link.range = model::Range{q0 - reach, q0 + reach};
+      // A PD motor follows its command to its bound: a limit below the bound leaves no
+      // bang-bang command, so the limit cuts only the overshoot beyond it.
+      if (const int v = arm.joint(i).theta_dot_index(); v >= 0)
+        joint.motor.velocity_limit =
+            std::max(1.01 * p.motor_velocity[static_cast<std::size_t>(i)].max,
+                     0.95 * free.trajectory.x.col(arm.state_offset(i) + v).cwiseAbs().maxCoeff());
+    }
+    const chain::ArmModel bounded = p.model();
+    // The premise: the free command leaves a bound.
+    const ocp::ArmSolution free_again =
+        ocp::evaluate_arm(p, bounded, ocp::arm_bang_bang(p, bounded, free.command, p.final_time));
+    EXPECT_GT(free_again.limit_violation(bounded, ocp::kDeflectionTolerance), 1e3)
+        << "trial " << trial;
+    const ocp::ArmSolution s = sto::solve_arm_switching_time(p, o);
+    const double grid = testing::best_grid_command_within_limits(p);
+    std::printf("trial %d: free %.8g, bounded %.8g (%s), grid %.8g\n", trial, free.objective,
+                s.objective, std::string(ocp::to_string(s.status)).c_str(), grid);
+    if (!std::isfinite(grid)) {  // no grid command keeps the bounds: an answer may not either
+      EXPECT_TRUE(s.status == ocp::Status::converged || s.status == ocp::Status::infeasible);
+      continue;
+    }
+    ASSERT_EQ(s.status, ocp::Status::converged) << "trial " << trial << ": " << s.message;
+    ++compared;
+    EXPECT_GE(s.objective, grid - 1e-6 * std::abs(grid)) << "trial " << trial;
+    const ocp::ArmSolution again =
+        ocp::evaluate_arm(p, bounded, ocp::arm_bang_bang(p, bounded, s.command, p.final_time));
+    EXPECT_EQ(again.objective, s.objective) << "trial " << trial;
+    EXPECT_LE(again.limit_violation(bounded, ocp::kDeflectionTolerance), 1.0) << again.message;
+  }
+  EXPECT_GT(compared, 0);  // the premise: the grid bounded some answer
 }
 
 }  // namespace

@@ -47,18 +47,8 @@ std::string value_of(const ocp::ArmProblem& problem, double v) {
   return buf;
 }
 
-/// Collocation, then switching-time optimization from its reading; the better answer. Where the
-/// switching-time solver refuses the arm (a joint range or a PD motor velocity limit, which it
-/// does not constrain yet), collocation alone, with the whole budget.
+/// Collocation, then switching-time optimization from its reading; the better answer.
 ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunControl& run) {
-  if (const std::string refused = sto::arm_solver_unsupported_reason(problem); !refused.empty()) {
-    ocp::ArmSolution c = collocation::solve_arm_collocation(problem, collocation_options(run));
-    if (std::isfinite(c.objective_simulated) && has_command(c))
-      c.objective = c.objective_simulated;  // what its command does, as auto reports it
-    c.message = "auto: collocation alone (switching-time optimization: " + refused +
-                "); returned: collocation's answer; " + c.message;
-    return c;
-  }
   const sim::Deadline deadline = problem.simulation.deadline.earlier(run.deadline);
   ocp::RunControl first = run;
   first.deadline = deadline.never()
@@ -85,7 +75,7 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
   summary += "; switching-time optimization " + value_of(problem, t.objective) + " (" +
              std::string(ocp::to_string(t.status)) + ")";
   const bool t_keeps =
-      has_command(t) && t.largest_deflection_excess() <= kBangBangDeflectionTolerance;
+      has_command(t) && t.limit_violation(arm, kBangBangDeflectionTolerance) <= 1.0;
   const bool collocation_wins = c_keeps && (!t_keeps || c.objective_simulated > t.objective);
   const double time = c.solve_time_s + t.solve_time_s;
   ocp::ArmSolution out = collocation_wins ? std::move(c) : std::move(t);
@@ -114,9 +104,8 @@ std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMe
     case ocp::SolverMethod::collocation:
       return collocation::arm_collocation_unsupported_reason(problem);
     case ocp::SolverMethod::automatic: {
-      // What switching-time optimization alone refuses, auto leaves to collocation (solve_auto).
       std::string why = collocation::arm_collocation_unsupported_reason(problem);
-      return why.empty() ? sto::arm_sensitivity_unsupported_reason(problem) : why;
+      return why.empty() ? sto::arm_solver_unsupported_reason(problem) : why;
     }
     default:
       return "a multi-joint arm is solved by auto, switching_time or collocation, not " +

@@ -1,8 +1,9 @@
 #pragma once
 // Private to src/sto: what the arm's two gradient methods (arm_sensitivity.cpp, switch times;
-// arm_shooting.cpp, grid levels) share about its deflection limits: which joints have one, the
-// simulator options that watch their φ̇, and each joint's peak |φ| with its gradient from the
-// sensitivity columns carried beside the state.
+// arm_shooting.cpp, grid levels) share about the bounds of its motion — deflection limits, joint
+// ranges, PD motor velocity limits: which there are, the simulator options that watch their
+// rates, and each one's peak with its gradient from the sensitivity columns carried beside the
+// state.
 
 #include <cmath>
 #include <string>
@@ -14,7 +15,8 @@
 
 namespace vsaopt::sto::detail {
 
-/// A point is ranked as keeping the limits when its peaks exceed them by at most this [rad]: the
+/// A point is ranked as keeping the limits when its peaks exceed them by at most this [rad or
+/// rad/s]: the
 /// searches aim 2e-8 rad inside, and the answer is simulated again and must keep the limits to
 /// 10 constraint tolerances (1e-8), as a single joint's.
 inline constexpr double kFeasible = 1e-8;
@@ -28,42 +30,74 @@ inline std::string sensitivity_refusal(const chain::ArmModel& arm) {
   return {};
 }
 
-/// Empty, or why the arm's switching-time solvers cannot take its joints' state bounds yet: a joint
-/// range (link.range, or use_urdf_limits) or a PD motor's velocity limit would be ignored by them,
-/// an answer silently outside it.
-inline std::string state_bound_refusal(const chain::ArmModel& arm,
-                                       const std::vector<chain::Body>& bodies) {
-  for (int i = 0; i < arm.dof(); ++i)
-    if (arm.joint(i).has_state_bounds())
-      return "joint '" + bodies[static_cast<std::size_t>(i)].joint +
-             "': joint ranges and motor velocity limits are not yet constraints of the arm's "
-             "switching-time optimization (collocation and auto keep them)";
-  return {};
-}
-
-/// The joints with a deflection limit (chain order) and their limits at the input `u`.
-struct ArmLimits {
-  std::vector<int> joints;
-  std::vector<double> phi_max;
-  std::size_t size() const { return joints.size(); }
+/// One bound of the motion, |x[plus] − x[minus] − centre| ≤ limit (minus −1: no second term): a
+/// joint's deflection |θ − q| ≤ φ_max (eq. 14), its range [a, b] as |q − (a+b)/2| ≤ (b−a)/2, or
+/// its PD motor's velocity limit |θ̇| ≤ v. Each is linear in the state, so its value's gradient
+/// is the same combination of the sensitivity columns, and its rate the same combination of f.
+struct ArmBound {
+  int joint = 0;
+  BoundKind kind = BoundKind::deflection;
+  int plus = 0;
+  int minus = -1;
+  double centre = 0.0;
+  double limit = 0.0;  ///< [rad] or [rad/s]
 };
 
-inline ArmLimits arm_limits(const chain::ArmModel& arm, const model::Vector& u) {
-  ArmLimits out;
+/// Every bound of the arm at the input `u` (the deflection limits at its stiffness), joint by
+/// joint in chain order: deflection, range, motor velocity.
+inline std::vector<ArmBound> arm_bounds(const chain::ArmModel& arm, const model::Vector& u) {
+  std::vector<ArmBound> out;
   for (int i = 0; i < arm.dof(); ++i) {
     const model::JointModel& j = arm.joint(i);
-    const double limit = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
-    if (!std::isfinite(limit)) continue;
-    out.joints.push_back(i);
-    out.phi_max.push_back(limit);
+    const int theta = arm.state_offset(i) + j.theta_index(), q = arm.q_index(i);
+    const double phi_max = j.deflection_limit(u.segment(arm.input_offset(i), j.input_dim()));
+    if (std::isfinite(phi_max)) out.push_back({i, BoundKind::deflection, theta, q, 0.0, phi_max});
+    if (const auto& r = j.params().link.range)
+      out.push_back({i, BoundKind::range, q, -1, 0.5 * (r->min + r->max), 0.5 * (r->max - r->min)});
+    if (j.bounds_motor_velocity())
+      out.push_back({i, BoundKind::motor_velocity, arm.state_offset(i) + j.theta_dot_index(), -1,
+                     0.0, *j.params().motor.velocity_limit});
   }
   return out;
 }
 
+/// The bounded quantity x[plus] − x[minus] − centre of `b` in the (augmented) state z.
+inline double bound_value(const ArmBound& b, const model::Vector& z) {
+  return z[b.plus] - (b.minus >= 0 ? z[b.minus] : 0.0) - b.centre;
+}
+
+/// Its rate from ẋ = f: the same combination of f's rows.
+inline double bound_rate(const ArmBound& b, const model::Vector& f) {
+  return f[b.plus] - (b.minus >= 0 ? f[b.minus] : 0.0);
+}
+
+/// Its rate at (z, u) for a watch, from the joint's own rows (no chain dynamics): φ̇ = θ̇ − q̇
+/// (θ̇ = u for a velocity source), q̇, or θ̈ of the motor, which sees the chain only through
+/// the joint's torque.
+inline double bound_watch_rate(const chain::ArmModel& arm, const ArmBound& b,
+                               const model::Vector& z, const model::Vector& u) {
+  const model::JointModel& j = arm.joint(b.joint);
+  const auto xj = z.segment(arm.state_offset(b.joint), j.state_dim());
+  const auto uj = u.segment(arm.input_offset(b.joint), j.input_dim());
+  switch (b.kind) {
+    case BoundKind::deflection:
+      return j.deflection_rate(xj, uj);
+    case BoundKind::range:
+      return z[arm.q_dot_index(b.joint)];
+    case BoundKind::motor_velocity: {
+      model::Vector fj(j.state_dim());
+      j.f(xj, uj, j.mode_at(xj, uj), fj);
+      return fj[j.theta_dot_index()];
+    }
+  }
+  return 0.0;
+}
+
 /// `options` for simulating the arm with sensitivities: two samples, the state alone steering
-/// the steps, no quadrature, and one φ̇ watch per limited joint (watch index = its place in
-/// `limits`), so that interior peaks are located.
-inline sim::SimOptions sensitivity_options(const chain::ArmModel& arm, const ArmLimits& limits,
+/// the steps, no quadrature, and one watch of its rate per bound (watch index = its place in
+/// `bounds`), so that interior peaks are located.
+inline sim::SimOptions sensitivity_options(const chain::ArmModel& arm,
+                                           const std::vector<ArmBound>& bounds,
                                            const sim::SimOptions& options) {
   sim::SimOptions o = options;
   o.samples = 2;
@@ -71,11 +105,9 @@ inline sim::SimOptions sensitivity_options(const chain::ArmModel& arm, const Arm
   o.quadrature = {};
   o.watch = nullptr;
   o.more_watches.clear();
-  for (int i : limits.joints) {
-    sim::WatchFunction rate = [&arm, i](const model::Vector& z, const model::Vector& u) {
-      const model::JointModel& j = arm.joint(i);
-      return j.deflection_rate(z.segment(arm.state_offset(i), j.state_dim()),
-                               u.segment(arm.input_offset(i), j.input_dim()));
+  for (const ArmBound& b : bounds) {
+    sim::WatchFunction rate = [&arm, b](const model::Vector& z, const model::Vector& u) {
+      return bound_watch_rate(arm, b, z, u);
     };
     if (!o.watch)
       o.watch = rate;
@@ -85,20 +117,26 @@ inline sim::SimOptions sensitivity_options(const chain::ArmModel& arm, const Arm
   return o;
 }
 
-/// φ of joint i in the (augmented) state z.
-inline double deflection_of(const chain::ArmModel& arm, const model::Vector& z, int i) {
-  return z[arm.state_offset(i) + arm.joint(i).theta_index()] - z[arm.q_index(i)];
+/// ∂(bound value)/∂p_c from the `carried` sensitivity columns in z; 0 for the others of
+/// `total`.
+inline model::Vector bound_gradient(const chain::ArmModel& arm, const ArmBound& b,
+                                    const model::Vector& z, int carried, int total) {
+  const int n = arm.state_dim();
+  model::Vector g = model::Vector::Zero(total);
+  for (int c = 0; c < carried; ++c)
+    g[c] = z[n * (c + 1) + b.plus] - (b.minus >= 0 ? z[n * (c + 1) + b.minus] : 0.0);
+  return g;
 }
 
-/// ∂φ_i/∂p_c = (e_θ − e_q)ᵀ S_c for the `carried` sensitivity columns in z; 0 for the others
-/// of `total`.
-inline model::Vector deflection_gradient(const chain::ArmModel& arm, const model::Vector& z, int i,
-                                         int carried, int total) {
-  const int n = arm.state_dim();
-  const int it = arm.state_offset(i) + arm.joint(i).theta_index(), iq = arm.q_index(i);
-  model::Vector g = model::Vector::Zero(total);
-  for (int c = 0; c < carried; ++c) g[c] = z[n * (c + 1) + it] - z[n * (c + 1) + iq];
-  return g;
+/// A fresh peak of bound `b`, to be set by the first value considered.
+inline ArmPeak peak_of(const ArmBound& b, int total) {
+  ArmPeak p;
+  p.joint = b.joint;
+  p.kind = b.kind;
+  p.limit = b.limit;
+  p.abs_value = -1.0;
+  p.gradient = model::Vector::Zero(total);
+  return p;
 }
 
 /// Point a (its value and its excess over the limits) ranks before point b: within the limits
@@ -109,22 +147,45 @@ inline bool ranks_before(double value_a, double excess_a, double value_b, double
   return a_in ? value_a > value_b : excess_a < excess_b;
 }
 
-/// Peaks that the first value considered replaces (|φ| = −1), one per limited joint.
-inline std::vector<ArmPeak> unset_peaks(std::size_t count, int total) {
-  ArmPeak unset;
-  unset.abs_phi = -1.0;
-  unset.gradient = model::Vector::Zero(total);
-  return std::vector<ArmPeak>(count, unset);
+/// Keeps the larger |value| in `peak` (or sets it, at a segment's `start`). Of extrema equal to
+/// rounding (a free oscillation repeats its amplitude) the earliest stays.
+inline void consider_peak(ArmPeak& peak, double t, double value, const model::Vector& gradient,
+                          bool start) {
+  if (start || std::abs(value) > peak.abs_value * (1.0 + 1e-12)) {
+    peak.t = t;
+    peak.abs_value = std::abs(value);
+    peak.gradient = (value >= 0.0 ? 1.0 : -1.0) * gradient;
+  }
 }
 
-/// Keeps the larger |φ| in `peak` (or sets it, at a segment's `start`). Of extrema equal to
-/// rounding (a free oscillation repeats its amplitude) the earliest stays.
-inline void consider_peak(ArmPeak& peak, double t, double phi, const model::Vector& gradient,
-                          bool start) {
-  if (start || std::abs(phi) > peak.abs_phi * (1.0 + 1e-12)) {
-    peak.t = t;
-    peak.abs_phi = std::abs(phi);
-    peak.gradient = (phi >= 0.0 ? 1.0 : -1.0) * gradient;
+/// Appends one segment's peaks, two per bound: the largest interior extremum (the watch
+/// `crossings`, times from the segment's `start`; 0 without one), then, after every bound's, the
+/// value at the `end` (state z_end with its `carried` sensitivity columns). Kept apart, so that
+/// where both touch a limit neither hides the other (one peak of both was the max of two smooth
+/// functions, on which SLSQP stalled: a one-link arm's range, the polish at its evaluation cap
+/// 6.7e-6 below the single joint's optimum). The start is the previous segment's end (the first
+/// one's, at rest, does not move). Where a switch at `end` is a variable (`shifted` its column,
+/// −1: none), moving it extends the segment: the end's value moves with its rate from `f_end`.
+inline void append_segment_peaks(const chain::ArmModel& arm, const std::vector<ArmBound>& bounds,
+                                 const std::vector<sim::Crossing>& crossings, double start,
+                                 double end, const model::Vector& z_end, int carried, int total,
+                                 int shifted, const model::Vector& f_end,
+                                 std::vector<ArmPeak>& out) {
+  const std::size_t first = out.size();
+  for (const ArmBound& b : bounds) {
+    out.push_back(peak_of(b, total));
+    out.back().abs_value = 0.0;
+  }
+  for (const sim::Crossing& c : crossings) {
+    const ArmBound& b = bounds[static_cast<std::size_t>(c.index)];
+    consider_peak(out[first + static_cast<std::size_t>(c.index)], start + c.t, bound_value(b, c.x),
+                  bound_gradient(arm, b, c.x, carried, total), false);
+  }
+  for (const ArmBound& b : bounds) {
+    model::Vector g = bound_gradient(arm, b, z_end, carried, total);
+    if (shifted >= 0) g[shifted] = bound_rate(b, f_end);
+    out.push_back(peak_of(b, total));
+    consider_peak(out.back(), end, bound_value(b, z_end), g, true);
   }
 }
 

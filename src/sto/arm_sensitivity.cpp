@@ -82,37 +82,18 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
         command.first.at(static_cast<std::size_t>(i)) == sim::Level::upper;
     set_level(problem, arm, i, upper[static_cast<std::size_t>(i)], u);
   }
-  const detail::ArmLimits limits = detail::arm_limits(arm, u);
-  const sim::SimOptions o = detail::sensitivity_options(arm, limits, options);
-  const std::size_t limited_count = limits.size();
-  auto phi_of = [&](const Vector& z, std::size_t l) {
-    return detail::deflection_of(arm, z, limits.joints[l]);
-  };
-  // ∂φ_l/∂τ_j from the sensitivities carried in z (zero for switches still to come).
-  auto phi_gradient = [&](const Vector& z, std::size_t l) {
-    return detail::deflection_gradient(arm, z, limits.joints[l], count, total);
-  };
-  const auto& consider = detail::consider_peak;
+  const std::vector<detail::ArmBound> bounds = detail::arm_bounds(arm, u);
+  const sim::SimOptions o = detail::sensitivity_options(arm, bounds, options);
 
   Vector z = Vector::Zero(n * (count + 1));
   z.head(n) = arm.initial_state();
-  // The peaks at the current segment's start (the previous one's end, with its gradient).
-  std::vector<ArmPeak> at_start(limited_count);
-  for (std::size_t l = 0; l < limited_count; ++l)
-    consider(at_start[l], 0.0, phi_of(z, l), Vector::Zero(total), true);
   const SensitivityDynamics<chain::ArmModel> augmented(arm, count);
   Vector f_before(n), f_after(n);
   double t = 0.0;
   for (int s = 0; s <= total; ++s) {
     const double end = s < total ? order[static_cast<std::size_t>(s)].t : t_f;
-    // Segments are half-open, (start, end], but for the first: a peak at a switch belongs to
-    // the segment it ends, so SLSQP never sees the same row twice (a limit touched at a switch
-    // made two identical constraints, a degenerate system).
-    std::vector<ArmPeak> peaks = s == 0 ? at_start : detail::unset_peaks(limited_count, total);
-    for (std::size_t l = 0; l < limited_count; ++l) {
-      peaks[l].joint = limits.joints[l];
-      peaks[l].phi_max = limits.phi_max[l];
-    }
+    std::vector<sim::Crossing> crossings;
+    const double start = t;
     if (end > t) {
       const auto control = sim::ControlSchedule::piecewise_constant({0.0, end - t}, {u});
       const sim::SimResult r = sim::simulate(augmented, z, control, o);
@@ -121,31 +102,15 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
         out.message = r.message;
         return out;
       }
-      for (const sim::Crossing& c : r.watch_crossings) {
-        const auto l = static_cast<std::size_t>(c.index);
-        consider(peaks[l], t + c.t, phi_of(c.x, l), phi_gradient(c.x, l), false);
-      }
+      crossings = r.watch_crossings;
       z = r.x_final;
       t = end;
     }
     const Vector x = z.head(n);
     arm.f(x, u, arm.mode_at(x, u), f_before);
-    // The segment's end; where it is a switch, moving it later extends this segment: φ there
-    // moves with φ̇ of this segment as well.
-    for (std::size_t l = 0; l < limited_count; ++l) {
-      Vector g = phi_gradient(z, l);
-      if (s < total && with_gradients) {
-        const int i = limits.joints[l];
-        g[order[static_cast<std::size_t>(s)].flat] =
-            f_before[arm.state_offset(i) + arm.joint(i).theta_index()] - f_before[arm.q_index(i)];
-      }
-      ArmPeak end_peak;
-      consider(end_peak, t, phi_of(z, l), g, true);
-      consider(peaks[l], t, phi_of(z, l), g, false);
-      end_peak.joint = limits.joints[l];
-      at_start[l] = end_peak;
-    }
-    for (ArmPeak& p : peaks) out.peaks.push_back(std::move(p));
+    const int shifted = s < total && with_gradients ? order[static_cast<std::size_t>(s)].flat : -1;
+    detail::append_segment_peaks(arm, bounds, crossings, start, t, z, count, total, shifted,
+                                 f_before, out.peaks);
     if (s == total) break;
     // The switch: joint i's input flips, and every later state shifts by S = f(u⁻) − f(u⁺).
     const Switch& sw = order[static_cast<std::size_t>(s)];
@@ -164,9 +129,8 @@ ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
     const Vector dj = ocp::arm_objective_gradient(problem, arm, x_final);
     for (int j = 0; j < count; ++j) out.gradient[j] = dj.dot(z.segment(n * (j + 1), n));
   }
-  out.phi_max_excess = -std::numeric_limits<double>::infinity();
-  for (const ArmPeak& p : out.peaks)
-    out.phi_max_excess = std::max(out.phi_max_excess, p.abs_phi - p.phi_max);
+  out.limit_excess = -std::numeric_limits<double>::infinity();
+  for (const ArmPeak& p : out.peaks) out.limit_excess = std::max(out.limit_excess, p.excess());
   out.ok = true;
   return out;
 }

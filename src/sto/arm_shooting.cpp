@@ -44,17 +44,12 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
   if (!out.message.empty()) return out;
   const int dof = arm.dof(), n = arm.state_dim(), intervals = command.intervals;
   const int total = with_gradients ? dof * intervals : 0;
-  const detail::ArmLimits limits = detail::arm_limits(arm, input_on(arm, command, 0));
-  const sim::SimOptions o = detail::sensitivity_options(arm, limits, options);
-  const std::size_t limited_count = limits.size();
+  const std::vector<detail::ArmBound> bounds = detail::arm_bounds(arm, input_on(arm, command, 0));
+  const sim::SimOptions o = detail::sensitivity_options(arm, bounds, options);
 
   // Interval k carries the columns of its own levels and the earlier ones: (k + 1) dof.
   Vector z = Vector::Zero(n * (total + 1));
   z.head(n) = arm.initial_state();
-  std::vector<ArmPeak> at_start(limited_count);
-  for (std::size_t l = 0; l < limited_count; ++l)
-    detail::consider_peak(at_start[l], 0.0, detail::deflection_of(arm, z, limits.joints[l]),
-                          Vector::Zero(total), true);
   const double h = problem.final_time / intervals;
   for (int k = 0; k < intervals; ++k) {
     const int carried = with_gradients ? (k + 1) * dof : 0;
@@ -70,33 +65,9 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
       out.message = r.message;
       return out;
     }
-    // Segments are half-open, (start, end], but for the first: a peak at a switch belongs to
-    // the segment it ends, so SLSQP never sees the same row twice (a limit touched at a switch
-    // made two identical constraints, a degenerate system).
-    std::vector<ArmPeak> peaks = k == 0 ? at_start : detail::unset_peaks(limited_count, total);
-    for (std::size_t l = 0; l < limited_count; ++l) {
-      peaks[l].joint = limits.joints[l];
-      peaks[l].phi_max = limits.phi_max[l];
-    }
-    for (const sim::Crossing& c : r.watch_crossings) {
-      const auto l = static_cast<std::size_t>(c.index);
-      const int i = limits.joints[l];
-      detail::consider_peak(peaks[l], k * h + c.t, detail::deflection_of(arm, c.x, i),
-                            detail::deflection_gradient(arm, c.x, i, carried, total), false);
-    }
     z.head(n * (carried + 1)) = r.x_final;
-    for (std::size_t l = 0; l < limited_count; ++l) {
-      const int i = limits.joints[l];
-      const double phi = detail::deflection_of(arm, z, i);
-      const Vector g = detail::deflection_gradient(arm, z, i, carried, total);
-      detail::consider_peak(peaks[l], (k + 1) * h, phi, g, false);
-      ArmPeak end;
-      detail::consider_peak(end, (k + 1) * h, phi, g, true);
-      end.joint = i;
-      end.phi_max = limits.phi_max[l];
-      at_start[l] = end;
-    }
-    for (ArmPeak& p : peaks) out.peaks.push_back(std::move(p));
+    detail::append_segment_peaks(arm, bounds, r.watch_crossings, k * h, (k + 1) * h, z, carried,
+                                 total, -1, Vector(), out.peaks);
   }
   const Vector x_final = z.head(n);
   out.objective = ocp::arm_objective(problem, arm, x_final);
@@ -105,9 +76,8 @@ ArmShootingEvaluation evaluate_arm_grid(const ocp::ArmProblem& problem, const ch
     const Vector dj = ocp::arm_objective_gradient(problem, arm, x_final);
     for (int c = 0; c < total; ++c) out.gradient[c] = dj.dot(z.segment(n * (c + 1), n));
   }
-  out.phi_max_excess = -std::numeric_limits<double>::infinity();
-  for (const ArmPeak& p : out.peaks)
-    out.phi_max_excess = std::max(out.phi_max_excess, p.abs_phi - p.phi_max);
+  out.limit_excess = -std::numeric_limits<double>::infinity();
+  for (const ArmPeak& p : out.peaks) out.limit_excess = std::max(out.limit_excess, p.excess());
   out.ok = true;
   return out;
 }
@@ -138,10 +108,10 @@ struct Shooting {
       if (last.timed_out) timed_out = true;
       if (!last.ok && failure.empty()) failure = last.message;
       if (last.ok &&
-          detail::ranks_before(last.objective, last.phi_max_excess, best.objective, best.excess)) {
+          detail::ranks_before(last.objective, last.limit_excess, best.objective, best.excess)) {
         best.command = {intervals, v};
         best.objective = last.objective;
-        best.excess = last.phi_max_excess;
+        best.excess = last.limit_excess;
       }
       if (options->run.progress) {
         ocp::Progress p;
@@ -169,7 +139,7 @@ void shooting_peaks(unsigned m, double* result, unsigned n, const double* x, dou
                     void* data) {
   const ArmShootingEvaluation& e = static_cast<Shooting*>(data)->at(x, n);
   for (unsigned i = 0; i < m; ++i) {
-    result[i] = e.peaks[i].abs_phi - e.peaks[i].phi_max;
+    result[i] = e.peaks[i].excess();
     if (grad)
       for (unsigned j = 0; j < n; ++j) grad[i * n + j] = e.peaks[i].gradient[j];
   }

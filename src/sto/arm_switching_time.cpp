@@ -30,7 +30,7 @@ constexpr double kCoarseTolerance = 1e-6;
 struct ArmCandidate {
   ocp::ArmCommand command;
   double value = -kInf;
-  double excess = kInf;  ///< max |φ| − φ_max [rad] (−∞ without limits)
+  double excess = kInf;  ///< max over the peaks of |value| − limit (−∞ without bounds)
   bool feasible() const { return excess <= kFeasible; }
 };
 
@@ -64,7 +64,7 @@ struct Solve {
     ++evaluations;
     if (e.timed_out) timed_out = true;
     if (!e.ok && !e.timed_out && failure.empty()) failure = e.message;
-    if (e.ok) consider({c, e.objective, e.phi_max_excess}, !scanning);
+    if (e.ok) consider({c, e.objective, e.limit_excess}, !scanning);
     return e;
   }
   void consider(const ArmCandidate& c, bool fine) {
@@ -113,18 +113,18 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return e.objective;
 }
 
-/// The searches keep each peak this far inside its limit [rad], so that the answer simulated
-/// again at the problem's tolerance keeps it too: the search's simulations (1e-9 relative) put
-/// φ off by up to ~1e-8 (seen: 5.9e-9 over with a margin of 5e-9 on the example).
+/// The searches keep each peak this far inside its limit [rad or rad/s], so that the answer
+/// simulated again at the problem's tolerance keeps it too: the search's simulations (1e-9
+/// relative) put φ off by up to ~1e-8 (seen: 5.9e-9 over with a margin of 5e-9 on the example).
 constexpr double kLimitMargin = 2e-8;
 
-/// One constraint per peak: |φ| − (φ_max − kLimitMargin) ≤ 0.
+/// One constraint per peak: |value| − (limit − kLimitMargin) ≤ 0.
 void peak_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                       void* data) {
   const ArmSwitchingEvaluation& e = static_cast<Search*>(data)->at(x, n);
   for (unsigned i = 0; i < m; ++i) {
     const ArmPeak& p = e.peaks[i];
-    result[i] = p.abs_phi - (p.phi_max - kLimitMargin);
+    result[i] = p.excess() + kLimitMargin;
     if (grad)
       for (unsigned j = 0; j < n; ++j) grad[i * n + j] = p.gradient[j];
   }
@@ -173,7 +173,7 @@ void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
     if (!e.ok || x.empty()) return;
     std::vector<const ArmPeak*> active;
     for (const ArmPeak& p : e.peaks)
-      if (p.abs_phi - p.phi_max >= -kActive) active.push_back(&p);
+      if (p.excess() >= -kActive) active.push_back(&p);
     const auto n = static_cast<Eigen::Index>(x.size());
     const auto m = static_cast<Eigen::Index>(active.size());
     model::Matrix jac(m, n);
@@ -181,7 +181,7 @@ void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
     for (Eigen::Index r = 0; r < m; ++r) {
       const ArmPeak& p = *active[static_cast<std::size_t>(r)];
       jac.row(r) = p.gradient.transpose();
-      target[r] = -2.0 * kLimitMargin - (p.abs_phi - p.phi_max);
+      target[r] = -2.0 * kLimitMargin - p.excess();
     }
     const Vector dx = jac.completeOrthogonalDecomposition().solve(target);  // least norm
     for (Eigen::Index j = 0; j < n; ++j)
@@ -189,7 +189,7 @@ void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
           std::clamp(x[static_cast<std::size_t>(j)] + dx[j], 0.0, s.problem->final_time);
     from = with_flat_switch_times(shape, x);
     const ArmSwitchingEvaluation landed = s.evaluate(from, false, false);
-    if (!landed.ok || landed.phi_max_excess <= kFeasible) return;
+    if (!landed.ok || landed.limit_excess <= kFeasible) return;
   }
 }
 
@@ -292,7 +292,7 @@ void global_phase(Solve& s, const std::vector<int>& counts,
         c.first.push_back((levels >> i) & 1u ? sim::Level::upper : sim::Level::lower);
       }
       const ArmSwitchingEvaluation e = s.evaluate(c, false, true);
-      if (e.ok) scanned.push_back({c, e.objective, e.phi_max_excess});
+      if (e.ok) scanned.push_back({c, e.objective, e.limit_excess});
     }
   }
   s.report();
@@ -375,7 +375,7 @@ double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
   if (n == 0) return 0.0;
   std::vector<Vector> columns;
   for (const ArmPeak& pk : e.peaks)
-    if (pk.abs_phi - pk.phi_max >= -kActive) columns.push_back(pk.gradient);
+    if (pk.excess() >= -kActive) columns.push_back(pk.gradient);
   for (Eigen::Index j = 0; j < n; ++j) {
     if (x[static_cast<std::size_t>(j)] <= kActive) columns.push_back(-Vector::Unit(n, j));
     if (x[static_cast<std::size_t>(j)] >= p.final_time - kActive)
@@ -405,14 +405,8 @@ double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
 
 }  // namespace
 
-std::string arm_sensitivity_unsupported_reason(const ocp::ArmProblem& problem) {
-  return detail::sensitivity_refusal(problem.model());
-}
-
 std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem) {
-  const chain::ArmModel arm = problem.model();
-  const std::string why = detail::sensitivity_refusal(arm);
-  return why.empty() ? detail::state_bound_refusal(arm, problem.arm.chain.bodies) : why;
+  return detail::sensitivity_refusal(problem.model());
 }
 
 ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
@@ -461,7 +455,7 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
         now.deadline = sim::Deadline();
         const ArmSwitchingEvaluation e = evaluate_arm_switching(problem, arm, reading, now, false);
         ++s.evaluations;
-        if (e.ok) s.consider({reading, e.objective, e.phi_max_excess}, false);
+        if (e.ok) s.consider({reading, e.objective, e.limit_excess}, false);
       } else {
         s.stage = "arm switching-time search from the shooting answer";
         search_from(s, reading, true);
@@ -564,8 +558,11 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
       const ArmSwitchingEvaluation e =
           evaluate_arm_switching(problem, arm, s.best.command, check, true);
       if (e.ok) sol.kkt_residual = kkt_residual(problem, s.best.command, e);
+      // Every bound's excess: deflection and range [rad], motor velocity [rad/s].
       double excess = -std::numeric_limits<double>::infinity();
-      for (double joint_excess : sol.deflection_excess) excess = std::max(excess, joint_excess);
+      for (const auto* per_joint :
+           {&sol.deflection_excess, &sol.range_excess, &sol.motor_velocity_excess})
+        for (double joint_excess : *per_joint) excess = std::max(excess, joint_excess);
       auto say = [&](const std::string& m) {
         sol.message = sol.message.empty() ? m : m + "; " + sol.message;
       };

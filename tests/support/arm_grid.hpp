@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "vsaopt/ocp/arm_evaluate.hpp"
+#include "vsaopt/ocp/solution.hpp"
 
 namespace vsaopt::testing {
 
@@ -27,6 +28,20 @@ double best_one_switch_grid(const ocp::ArmProblem& p, Value value) {
         if (!std::isnan(v)) best = std::max(best, v);
       }
   return best;
+}
+
+/// The best command of one switch per joint on the grid that keeps every bound of the arm —
+/// deflection limits, joint ranges, motor velocity limits — to its tolerance, by ocp::evaluate_arm
+/// (an independent simulation, its extremes located by watches); −∞ if none does.
+inline double best_grid_command_within_limits(const ocp::ArmProblem& p) {
+  const chain::ArmModel arm = p.model();
+  return best_one_switch_grid(p, [&](const ocp::ArmCommand& c) {
+    const ocp::ArmSolution e =
+        ocp::evaluate_arm(p, arm, ocp::arm_bang_bang(p, arm, c, p.final_time));
+    const bool keeps = e.status == ocp::Status::converged &&
+                       e.limit_violation(arm, ocp::kDeflectionTolerance) <= 1.0;
+    return keeps ? e.objective : std::numeric_limits<double>::quiet_NaN();
+  });
 }
 
 }  // namespace vsaopt::testing

@@ -72,4 +72,21 @@ inline ocp::ArmProblem random_arm(std::mt19937& rng, bool with_limits = true, in
   }
 }
 
+/// The same arm with a joint range around each joint's start (±0.05–0.5 rad) and a velocity limit
+/// on each motor with a velocity state (0.5–1.5 times its command's bound): bounds for the
+/// derivative checks of their peaks, kept or not.
+inline ocp::ArmProblem with_state_bounds(ocp::ArmProblem p, std::mt19937& rng) {
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<>(a, b)(rng); };
+  const chain::ArmModel arm = p.model();
+  for (int i = 0; i < arm.dof(); ++i) {
+    model::JointParams& j = p.arm.joints[static_cast<std::size_t>(i)];
+    const double q0 = arm.initial_state()[arm.q_index(i)], reach = uniform(0.05, 0.5);
+    j.link.range = model::Range{q0 - reach, q0 + reach};
+    if (arm.joint(i).theta_dot_index() >= 0)
+      j.motor.velocity_limit =
+          uniform(0.5, 1.5) * p.motor_velocity[static_cast<std::size_t>(i)].max;
+  }
+  return p;
+}
+
 }  // namespace vsaopt::testing

@@ -1,9 +1,9 @@
 #pragma once
 /// @file
 /// A bang-bang command per joint of an arm (issue 16) simulated together with the sensitivities
-/// of its state to every switch time: the objective, the peak |φ| of each limited joint between
-/// consecutive switches, and their exact gradients — what the arm's switching-time optimizer
-/// (arm_switching_time.hpp) needs.
+/// of its state to every switch time: the objective, the peak of each bound of its motion
+/// (deflection, range, motor velocity) between consecutive switches, and their exact gradients —
+/// what the arm's switching-time optimizer (arm_switching_time.hpp) needs.
 
 #include <string>
 #include <vector>
@@ -18,14 +18,21 @@ std::vector<double> flat_switch_times(const ocp::ArmCommand& command);
 ocp::ArmCommand with_flat_switch_times(const ocp::ArmCommand& shape,
                                        const std::vector<double>& flat);
 
-/// The largest |φ| of one joint on one segment of the command (its start, its interior extrema
-/// where φ̇ = 0, its end), a segment running between consecutive switches of any joint.
+/// Which bound of a joint's motion a peak measures: its deflection |φ| ≤ φ_max (eq. 14), its
+/// range (|q − the range's middle| ≤ half its width) or its PD motor's velocity |θ̇| ≤ v.
+enum class BoundKind { deflection, range, motor_velocity };
+
+/// The largest |value| of one bound on one segment of the command (its start, its interior
+/// extrema where the value's rate is 0, its end), a segment running between consecutive switches
+/// of any joint.
 struct ArmPeak {
   int joint = 0;
+  BoundKind kind = BoundKind::deflection;
   double t = 0.0;
-  double abs_phi = 0.0;
-  double phi_max = 0.0;    ///< the joint's deflection limit [rad]
-  model::Vector gradient;  ///< ∂|φ(t)|/∂τ_j over the flat switch times
+  double abs_value = 0.0;  ///< [rad] (deflection, range) or [rad/s] (motor velocity)
+  double limit = 0.0;      ///< the bound: φ_max, half the range's width, or v
+  model::Vector gradient;  ///< ∂|value(t)|/∂τ_j over the flat switch times
+  double excess() const { return abs_value - limit; }
 };
 
 struct ArmSwitchingEvaluation {
@@ -34,19 +41,21 @@ struct ArmSwitchingEvaluation {
   std::string message;
   double objective = 0.0;  ///< J(x(t_f)) [m/s or rad/s]
   model::Vector gradient;  ///< ∂J/∂τ_j over the flat switch times
-  /// Segment by segment (as many as switches + 1, in time order), the joints with a deflection
-  /// limit in chain order: always the same count for a command of the same shape.
+  /// Segment by segment (as many as switches + 1, in time order), every bound of the arm joint
+  /// by joint (deflection, range, motor velocity): always the same count for a command of the
+  /// same shape.
   std::vector<ArmPeak> peaks;
-  double phi_max_excess = 0.0;  ///< max over peaks of |φ| − φ_max [rad] (−∞ without limits)
+  double limit_excess = 0.0;  ///< max over peaks of |value| − limit (−∞ without bounds)
 };
 
 /// Simulates the command over the fixed t_f with the forward sensitivities S_j = ∂x/∂τ_j:
 /// Ṡ_j = (∂f/∂x) S_j after τ_j, S_j(τ_j⁺) = f(x, u⁻) − f(x, u⁺) where joint i's input flips
-/// (eq. (45)'s jump, per input), so ∂J/∂τ_j = ∇Jᵀ S_j(t_f). A peak inside a segment has φ̇ = 0,
-/// so ∂φ/∂τ_j = (e_θ − e_q)ᵀ S_j there; at a segment's end the end's own motion adds φ̇⁻ for the
-/// switch there. `options` are used as given (the caller resolves `auto`); its watches are
-/// replaced by one φ̇ watch per limited joint. Arms with Coulomb friction are refused (their
-/// state jumps in f would need saltation matrices). Without `with_gradients` only the values.
+/// (eq. (45)'s jump, per input), so ∂J/∂τ_j = ∇Jᵀ S_j(t_f). A bound's value is linear in the
+/// state, cᵀx; a peak inside a segment has cᵀẋ = 0, so ∂(cᵀx)/∂τ_j = cᵀS_j there; at a
+/// segment's end the end's own motion adds cᵀẋ⁻ for the switch there. `options` are used as
+/// given (the caller resolves `auto`); its watches are replaced by one rate watch per bound. Arms
+/// with Coulomb friction are refused (their state jumps in f would need saltation matrices).
+/// Without `with_gradients` only the values.
 ArmSwitchingEvaluation evaluate_arm_switching(const ocp::ArmProblem& problem,
                                               const chain::ArmModel& arm,
                                               const ocp::ArmCommand& command,

@@ -2,8 +2,9 @@
 /// @file
 /// Direct single shooting for a multi-joint arm (issue 16): each joint's motor command
 /// piecewise constant on a uniform grid over [0, t_f], every level a variable within its bounds,
-/// SLSQP with exact gradients (forward sensitivities to the levels) and each joint's deflection
-/// limit as constraints on its peak |φ| per interval. No switching structure is assumed, so it
+/// SLSQP with exact gradients (forward sensitivities to the levels) and each bound of a joint's
+/// motion (deflection limit, range, PD motor velocity limit) as a constraint on its peak per
+/// interval. No switching structure is assumed, so it
 /// is the arm's second, independent method beside switching-time optimization, and its answer
 /// shows where the bang-bang command's switches lie (arm_switching_time.cpp starts from it).
 
@@ -28,8 +29,8 @@ struct ArmShootingEvaluation {
   std::string message;
   double objective = 0.0;
   model::Vector gradient;      ///< ∂J/∂level, in the levels' order
-  std::vector<ArmPeak> peaks;  ///< per interval, the limited joints in chain order
-  double phi_max_excess = 0.0;
+  std::vector<ArmPeak> peaks;  ///< per interval, every bound in the order of ArmPeak's
+  double limit_excess = 0.0;   ///< max over peaks of |value| − limit
 };
 
 /// The command as a schedule over the arm's inputs (adjustable springs at their presets).
@@ -48,7 +49,7 @@ struct ArmShootingOptions {
   int intervals = 40;
   double search_rel_tol = 1e-8;        ///< of the simulations (the problem's own, if looser)
   double f_tolerance = 1e-9;           ///< relative, on the objective
-  double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
+  double constraint_tolerance = 1e-9;  ///< on |value| − limit [rad or rad/s]
   int max_evaluations = 300;
   ocp::RunControl run;
 };
@@ -58,7 +59,7 @@ struct ArmShootingResult {
   std::string message;
   ArmGridCommand command;
   double objective = 0.0;  ///< at the search tolerance [m/s or rad/s]
-  double excess = 0.0;     ///< max |φ| − φ_max [rad]
+  double excess = 0.0;     ///< max over the peaks of |value| − limit [rad or rad/s]
   int evaluations = 0;
 };
 

@@ -2,8 +2,9 @@
 /// @file
 /// Switching-time optimization for a multi-joint arm (issue 16): one bang-bang switch sequence
 /// per joint's motor command, SLSQP on the switch times with the exact gradients of
-/// arm_sensitivity.hpp and each joint's deflection limit as true inequality constraints, from
-/// the starts of a seeded scan over every combination of first levels.
+/// arm_sensitivity.hpp and each joint's deflection limit, range and PD motor velocity limit as
+/// true inequality constraints (on their peaks between switches), from the starts of a seeded
+/// scan over every combination of first levels.
 
 #include <optional>
 #include <string>
@@ -43,29 +44,24 @@ struct ArmStoOptions {
   double search_rel_tol = 1e-9;
   double x_tolerance = 1e-10;          ///< absolute, on switch times [s] (coarse: 1e3 x)
   double f_tolerance = 1e-10;          ///< relative, on the objective
-  double constraint_tolerance = 1e-9;  ///< on |φ| − φ_max [rad]
+  double constraint_tolerance = 1e-9;  ///< on a peak's |value| − limit [rad or rad/s]
   int max_evaluations = 200;           ///< per coarse SLSQP search; the final polish gets 3x
   ocp::RunControl run;
 };
 
 /// Maximizes the arm's objective at the fixed t_f over one bang-bang command per joint (its
 /// switch times and first level; adjustable springs held at their presets). Status `converged`
-/// (the best local optimum of the starts), `infeasible` (no start kept the deflection limits
-/// within the tolerance), `time_limit` (the deadline passed: the best point so far) or `failed`
-/// (a simulation failed, or the arm has Coulomb friction, a joint range or a PD motor's
-/// velocity limit, which these solvers do not constrain yet: refused with the reason).
+/// (the best local optimum of the starts), `infeasible` (no start kept the bounds — deflection
+/// limits, ranges, motor velocity limits — within 10 constraint tolerances when simulated again),
+/// `time_limit` (the deadline passed: the best point so far) or `failed` (a simulation failed, or
+/// the arm has Coulomb friction: refused with the reason).
 /// ArmSolution::kkt_residual is ‖∇J − Σ μ_i ∇c_i‖∞ over the active peaks, bounds and orderings (μ ≥
 /// 0) at the answer.
 ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
                                           const ArmStoOptions& options = {});
 
 /// Why the arm's switching-time solver cannot take this problem (empty if it can): Coulomb friction
-/// (its state jumps would need saltation matrices), a joint range or a PD motor's velocity limit
-/// (not yet constraints of these solvers; ignoring them would give answers outside them).
+/// (its state jumps would need saltation matrices).
 std::string arm_solver_unsupported_reason(const ocp::ArmProblem& problem);
-/// The part of arm_solver_unsupported_reason that `auto` refuses too: Coulomb friction, whose
-/// sensitivities need saltation matrices. An arm with joint ranges or motor velocity limits,
-/// which the switching-time solver does not constrain yet, `auto` leaves to collocation alone.
-std::string arm_sensitivity_unsupported_reason(const ocp::ArmProblem& problem);
 
 }  // namespace vsaopt::sto
