@@ -16,9 +16,8 @@
 namespace vsaopt::sto::detail {
 
 /// A point is ranked as keeping the limits when its peaks exceed them by at most this [rad or
-/// rad/s]: the
-/// searches aim 2e-8 rad inside, and the answer is simulated again and must keep the limits to
-/// 10 constraint tolerances (1e-8), as a single joint's.
+/// rad/s]: the searches aim 2e-8 inside, and the answer is simulated again and must keep the
+/// limits to 10 constraint tolerances (1e-8), as a single joint's.
 inline constexpr double kFeasible = 1e-8;
 
 /// Empty, or why the arm's sensitivities cannot be computed (Coulomb friction's state jumps in

@@ -22,9 +22,9 @@ ocp::ArmCommand with_flat_switch_times(const ocp::ArmCommand& shape,
 /// range (|q − the range's middle| ≤ half its width) or its PD motor's velocity |θ̇| ≤ v.
 enum class BoundKind { deflection, range, motor_velocity };
 
-/// The largest |value| of one bound on one segment of the command (its start, its interior
-/// extrema where the value's rate is 0, its end), a segment running between consecutive switches
-/// of any joint.
+/// One bound's |value| on one segment of the command (a segment runs between consecutive
+/// switches of any joint): at its largest interior extremum, where the value's rate is 0 (0
+/// without one), or at the segment's end.
 struct ArmPeak {
   int joint = 0;
   BoundKind kind = BoundKind::deflection;
@@ -41,9 +41,9 @@ struct ArmSwitchingEvaluation {
   std::string message;
   double objective = 0.0;  ///< J(x(t_f)) [m/s or rad/s]
   model::Vector gradient;  ///< ∂J/∂τ_j over the flat switch times
-  /// Segment by segment (as many as switches + 1, in time order), every bound of the arm joint
-  /// by joint (deflection, range, motor velocity): always the same count for a command of the
-  /// same shape.
+  /// Segment by segment (as many as switches + 1, in time order): every bound's interior peak,
+  /// then every bound's end, the bounds joint by joint (deflection, range, motor velocity) —
+  /// always the same count for a command of the same shape.
   std::vector<ArmPeak> peaks;
   double limit_excess = 0.0;  ///< max over peaks of |value| − limit (−∞ without bounds)
 };

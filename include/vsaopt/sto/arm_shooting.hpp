@@ -29,7 +29,7 @@ struct ArmShootingEvaluation {
   std::string message;
   double objective = 0.0;
   model::Vector gradient;      ///< ∂J/∂level, in the levels' order
-  std::vector<ArmPeak> peaks;  ///< per interval, every bound in the order of ArmPeak's
+  std::vector<ArmPeak> peaks;  ///< per interval, as ArmSwitchingEvaluation's per segment
   double limit_excess = 0.0;   ///< max over peaks of |value| − limit
 };
 
