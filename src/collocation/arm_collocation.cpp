@@ -176,15 +176,10 @@ std::string margins_note(const Margins& used, const ArmTranscription& arm,
 /// an answer (ArmSolution::limit_violation with kDirectDeflectionTolerance): "" if nothing.
 std::string still_outside(const ocp::ArmSolution& sol, const chain::ArmModel& arm) {
   std::string note;
-  auto largest = [](const std::vector<double>& excess) {
-    double worst = 0.0;
-    for (double e : excess) worst = std::max(worst, e);
-    return worst;
-  };
   if (sol.largest_deflection_excess() > ocp::kDirectDeflectionTolerance)
     note += with_number("; the simulated command still exceeds a deflection limit by %.3g %s",
                         sol.largest_deflection_excess(), "rad");
-  if (const double e = largest(sol.range_excess); e > ocp::kRangeTolerance)
+  if (const double e = sol.largest_range_excess(); e > ocp::kRangeTolerance)
     note += with_number("; the simulated command still leaves a joint range by %.3g %s", e, "rad");
   for (std::size_t i = 0; i < sol.motor_velocity_excess.size(); ++i)
     if (const auto& v = arm.joint(static_cast<int>(i)).params().motor.velocity_limit;

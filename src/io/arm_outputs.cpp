@@ -39,15 +39,14 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
       joint["switch_times"] = s.command.switch_times[i];
       joint["first_level"] = level_name(s.command.first[i]);
     }
-    if (i < s.max_abs_deflection.size()) {
-      joint["max_abs_deflection"] = s.max_abs_deflection[i];
-      const double e = s.deflection_excess[i];
-      joint["deflection_excess"] = std::isfinite(e) ? nlohmann::json(e) : nlohmann::json(nullptr);
-    }
-    // Null for a joint without that bound, as deflection_excess.
+    // Each excess: null for a joint without that bound.
     auto excess = [](const std::vector<double>& e, std::size_t k) {
       return std::isfinite(e[k]) ? nlohmann::json(e[k]) : nlohmann::json(nullptr);
     };
+    if (i < s.max_abs_deflection.size()) {
+      joint["max_abs_deflection"] = s.max_abs_deflection[i];
+      joint["deflection_excess"] = excess(s.deflection_excess, i);
+    }
     if (i < s.range_excess.size()) joint["range_excess"] = excess(s.range_excess, i);
     if (i < s.motor_velocity_excess.size())
       joint["motor_velocity_excess"] = excess(s.motor_velocity_excess, i);

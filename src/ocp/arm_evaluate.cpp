@@ -84,11 +84,22 @@ model::Vector arm_objective_gradient(const ArmProblem& problem, const chain::Arm
   return g;
 }
 
-double ArmSolution::largest_deflection_excess() const {
+namespace {
+
+/// The largest entry of `excess`, or 0 where all are ≤ 0 (or there are none).
+double largest_positive(const std::vector<double>& excess) {
   double worst = 0.0;
-  for (double e : deflection_excess) worst = std::max(worst, e);
+  for (double e : excess) worst = std::max(worst, e);
   return worst;
 }
+
+}  // namespace
+
+double ArmSolution::largest_deflection_excess() const {
+  return largest_positive(deflection_excess);
+}
+
+double ArmSolution::largest_range_excess() const { return largest_positive(range_excess); }
 
 double ArmSolution::limit_violation(const chain::ArmModel& arm, double deflection_tolerance) const {
   double worst = 0.0;

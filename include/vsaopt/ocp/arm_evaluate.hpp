@@ -71,6 +71,8 @@ struct ArmSolution {
   /// The largest of deflection_excess, or 0 where every joint keeps its limit (or none was
   /// simulated) [rad]: the answer keeps the limits to a tolerance t ≥ 0 iff this is ≤ t.
   double largest_deflection_excess() const;
+  /// The same of range_excess [rad].
+  double largest_range_excess() const;
   /// How far the simulated motion leaves the joints' bounds, each excess in units of its
   /// tolerance — `deflection_tolerance` [rad] for the deflection limits, ocp::kRangeTolerance for
   /// the joint ranges, ocp::kMotorVelocityTolerance times the limit for the motor velocities —
