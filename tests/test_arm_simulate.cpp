@@ -234,6 +234,8 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
       const testing::CliRun solved = testing::run("solve " + file.string() + " --method " + method +
                                                   " --max-time 5 --out " + ranged_out.string());
       EXPECT_EQ(solved.status, 0) << method << ": " << solved.err;
+      // The table says how far inside its range each joint stays (or by how much it leaves).
+      EXPECT_NE(solved.out.find("\n  range          shoulder: "), std::string::npos) << solved.out;
       std::ifstream ranged_summary(ranged_out / "summary.json");
       const nlohmann::json answer = nlohmann::json::parse(ranged_summary);
       if (method == "switching_time") EXPECT_EQ(answer["method"], "switching_time");

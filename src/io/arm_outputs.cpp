@@ -151,6 +151,24 @@ std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution
                   s.max_abs_deflection[i]);
     row(i == 0 ? "deflection" : "", buf);
   }
+  // The joints' other bounds, where they have them: how far inside (or out) the motion stays.
+  auto bound_rows = [&](const char* label, const std::vector<double>& excess, const char* bound,
+                        const char* outside, const char* unit) {
+    bool first = true;
+    for (std::size_t i = 0; i < excess.size(); ++i) {
+      if (!std::isfinite(excess[i])) continue;
+      const char* joint = p.arm.chain.bodies[i].joint.c_str();
+      if (excess[i] > 0.0)
+        std::snprintf(buf, sizeof buf, "%s: %s its %s by %.3g %s", joint, outside, bound, excess[i],
+                      unit);
+      else
+        std::snprintf(buf, sizeof buf, "%s: %.3g %s inside its %s", joint, -excess[i], unit, bound);
+      row(first ? label : "", buf);
+      first = false;
+    }
+  };
+  bound_rows("range", s.range_excess, "range", "leaves", "rad");
+  bound_rows("motor speed", s.motor_velocity_excess, "velocity limit", "exceeds", "rad/s");
   const bool sampled = s.method == "collocation";
   for (std::size_t i = 0; i < s.command.switch_times.size(); ++i) {
     std::string times;
