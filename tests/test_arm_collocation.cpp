@@ -56,8 +56,8 @@ TEST(ArmCollocation, AOneLinkArmGivesTheSingleJointsCollocation) {
 // The arm's NLP derivatives, the Hessian's structure included (only the directions along which
 // the model's Jacobian changes are differenced, and only the entries that can be non-zero are
 // kept), against central differences of the constraints and of the Lagrangian's gradient on
-// seeded random arms: every motor kind, linear and QA springs, some motors clipped at a torque
-// limit, some springs adjustable, some horizons free. The NLP's Hessian is itself a central
+// seeded random arms: every motor kind, linear, QA and measured springs, some motors clipped at a
+// torque limit, some springs adjustable, some horizons free. The NLP's Hessian is itself a central
 // difference of the analytic Jacobians, the reference one of the analytic gradient: both ~1e-10
 // relative to the largest entry (measured 1e-11 to 2e-10). Leaving out one differenced direction
 // (tried) gives 8e-9 to 3e-8: the entries of a light link sit far below a stiff motor's, hence
@@ -74,6 +74,23 @@ TEST(ArmCollocation, NlpDerivativesMatchCentralDifferencesOnRandomArms) {
         j.spring.adjustable = model::Range{0.5 * j.spring.stiffness, 1.5 * j.spring.stiffness};
     }
     if (trial % 2 == 0) p.final_time_range = model::Range{0.8 * p.final_time, p.final_time};
+    // The last two: the first joint's spring a measured table of ±0.03 rad (straight beyond its
+    // knots, so its curvature is found only by probes within them), the states near it.
+    const bool narrow_table = trial >= 4;
+    if (narrow_table) {
+      std::vector<double> phi, tau;
+      for (int k = -4; k <= 4; ++k) {
+        phi.push_back(0.0075 * k);
+        tau.push_back(40.0 * 0.0075 * k * (1.0 + 300.0 * 0.0075 * 0.0075 * k * k));
+      }
+      p.arm.joints[0].spring = model::SpringParams{};
+      p.arm.joints[0].spring.kind = model::SpringKind::table;
+      p.arm.joints[0].spring.table =
+          std::make_shared<model::SpringTable>(model::MonotoneCubic(phi, tau), true);
+      p.arm.joints[0].deflection_limit = model::DeflectionLimit{};
+      p.arm.chain.gravity.setZero();  // the soft table need not hold the arm up
+    }
+    const double spread = narrow_table ? 0.01 : 0.3;
     const auto transcription = std::make_shared<collocation::ArmTranscription>(p);
     const model::Dynamics& arm = transcription->dynamics();
     const collocation::Mesh mesh = collocation::uniform_mesh(3);
@@ -84,7 +101,7 @@ TEST(ArmCollocation, NlpDerivativesMatchCentralDifferencesOnRandomArms) {
     for (int j = 0; j < points; ++j) {
       auto x = z.segment(j * (n + m), n);
       auto u = z.segment(j * (n + m) + n, m);
-      for (int i = 0; i < n; ++i) x[i] = transcription->initial_state()[i] + 0.3 * d(rng);
+      for (int i = 0; i < n; ++i) x[i] = transcription->initial_state()[i] + spread * d(rng);
       for (int i = 0; i < m; ++i) {
         const model::Range& r = bounds[static_cast<std::size_t>(i)];
         u[i] = 0.5 * (r.min + r.max) + 0.4 * (r.max - r.min) * d(rng);
@@ -98,8 +115,12 @@ TEST(ArmCollocation, NlpDerivativesMatchCentralDifferencesOnRandomArms) {
     for (Eigen::Index i = 0; i < mu.size(); ++i) mu[i] = 10.0 * d(rng);
     ASSERT_TRUE(testing::hessian_is_lower(nlp));
     const testing::NlpDerivativeErrors e = testing::nlp_derivative_errors(nlp, z, mu);
-    EXPECT_LT(e.jacobian, 1e-9) << "trial " << trial;
-    EXPECT_LT(e.hessian, 1e-9) << "trial " << trial;
+    // A table's cubic pieces meet with a jump in τ'': a central difference across a knot is
+    // O(h) off there (measured up to 8.5e-10), hence 1e-8 on those arms; without the small
+    // probes their Hessian error was 1 (tried).
+    const double tolerance = narrow_table ? 1e-8 : 1e-9;
+    EXPECT_LT(e.jacobian, tolerance) << "trial " << trial;
+    EXPECT_LT(e.hessian, tolerance) << "trial " << trial;
     std::printf("trial %d: %d states, Jacobian error %.2g, Hessian error %.2g\n", trial, n,
                 e.jacobian, e.hessian);
   }

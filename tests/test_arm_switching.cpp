@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstdio>
 #include <limits>
 #include <random>
@@ -56,9 +57,15 @@ model::Vector values_of(const Evaluation& e) {
 /// and the sensitivities must match it to 2e-5. Where they do not, a peak moved to another
 /// extremum within ±h (no derivative there) or the value curves too fast for either step; such
 /// rows are counted, not checked, and must stay rare.
+struct GradientCounts {
+  int checked = 0, skipped = 0;
+  /// Checked peak rows whose reference is not 0, per sto::BoundKind: a bound's gradient really
+  /// compared, not only its placeholder rows (an interior peak without an extremum).
+  std::array<int, 3> nontrivial{};
+};
 template <class Evaluate>
 void check_gradients(const std::vector<double>& params, Evaluate&& evaluate, double h,
-                     const std::string& label, int& checked, int& skipped) {
+                     const std::string& label, GradientCounts& counts) {
   const auto e = evaluate(params, true);
   ASSERT_TRUE(e.ok) << label << ": " << e.message;
   const auto n = static_cast<Eigen::Index>(params.size());
@@ -82,10 +89,13 @@ void check_gradients(const std::vector<double>& params, Evaluate&& evaluate, dou
     for (Eigen::Index r = 0; r < fine.size(); ++r) {
       const double scale = std::max(1.0, std::abs(fine[r]));
       if (std::abs(coarse[r] - fine[r]) > 1e-5 * scale) {
-        ++skipped;
+        ++counts.skipped;
         continue;
       }
-      ++checked;
+      ++counts.checked;
+      if (r > 0 && std::abs(fine[r]) > 1e-6)
+        ++counts
+              .nontrivial[static_cast<std::size_t>(e.peaks[static_cast<std::size_t>(r) - 1].kind)];
       EXPECT_LT(std::abs(analytic(r, j) - fine[r]), 2e-5 * scale)
           << label << ": row " << r << " (0 = objective), parameter " << j << ": analytic "
           << analytic(r, j) << ", central " << fine[r];
@@ -102,7 +112,7 @@ sim::SimOptions exact_options(const ocp::ArmProblem& p) {
 
 /// The switch-time gradients of `command` (steps 1e-6 s).
 void check_switch_gradients(const ocp::ArmProblem& problem, const ocp::ArmCommand& command,
-                            const std::string& label, int& checked, int& skipped) {
+                            const std::string& label, GradientCounts& counts) {
   const chain::ArmModel arm = problem.model();
   const sim::SimOptions o = exact_options(problem);
   check_gradients(
@@ -111,21 +121,21 @@ void check_switch_gradients(const ocp::ArmProblem& problem, const ocp::ArmComman
         return sto::evaluate_arm_switching(problem, arm, sto::with_flat_switch_times(command, tau),
                                            o, gradients);
       },
-      1e-6, label, checked, skipped);
+      1e-6, label, counts);
 }
 
 TEST(ArmSwitching, GradientsMatchCentralDifferencesOnTheExample) {
   const ocp::ArmProblem p = io::load_arm_problem(kExamples + "two_link_throw.yaml");
-  int checked = 0, skipped = 0;
+  GradientCounts counts;
   check_switch_gradients(p, {{{0.08, 0.2}, {0.15, 0.3}}, {sim::Level::lower, sim::Level::lower}},
-                         "two_link_throw", checked, skipped);
-  EXPECT_GT(checked, 10);
-  EXPECT_LE(skipped, 1);
+                         "two_link_throw", counts);
+  EXPECT_GT(counts.checked, 10);
+  EXPECT_LE(counts.skipped, 1);
 }
 
 TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
   std::mt19937 rng(20261221);
-  int checked = 0, skipped = 0;
+  GradientCounts counts;
 #ifdef VSAOPT_SANITIZER_BUILD
   constexpr int kTrials = 2;  // ~15 s there
 #else
@@ -136,17 +146,20 @@ TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
     ocp::ArmProblem p = testing::random_arm(rng);
     if (trial % 2 == 1) p = testing::with_state_bounds(p, rng);
     const ocp::ArmCommand c = random_command(rng, p.arm.chain.dof(), p.final_time);
-    check_switch_gradients(p, c, "trial " + std::to_string(trial), checked, skipped);
+    check_switch_gradients(p, c, "trial " + std::to_string(trial), counts);
   }
-  EXPECT_GT(checked, 8 * kTrials);
-  EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
+  EXPECT_GT(counts.checked, 8 * kTrials);
+  EXPECT_LT(counts.skipped, counts.checked / 20)
+      << "skipped " << counts.skipped << " of " << counts.checked;
+  // Every kind of bound had gradients that are not zero compared.
+  for (int kind = 0; kind < 3; ++kind) EXPECT_GT(counts.nontrivial[kind], 3) << "kind " << kind;
 }
 
 // Direct shooting's gradients in the grid levels (steps 1e-4 rad/s) on seeded random arms with
 // random levels on 6 intervals.
 TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
   std::mt19937 rng(1221);
-  int checked = 0, skipped = 0;
+  GradientCounts counts;
 #ifdef VSAOPT_SANITIZER_BUILD
   constexpr int kTrials = 1;
 #else
@@ -166,10 +179,12 @@ TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
         [&](const std::vector<double>& levels, bool gradients) {
           return sto::evaluate_arm_grid(p, arm, {6, levels}, o, gradients);
         },
-        1e-4, "trial " + std::to_string(trial), checked, skipped);
+        1e-4, "trial " + std::to_string(trial), counts);
   }
-  EXPECT_GT(checked, 20 * kTrials);
-  EXPECT_LT(skipped, checked / 20) << "skipped " << skipped << " of " << checked;
+  EXPECT_GT(counts.checked, 20 * kTrials);
+  EXPECT_LT(counts.skipped, counts.checked / 20)
+      << "skipped " << counts.skipped << " of " << counts.checked;
+  for (int kind = 0; kind < 3; ++kind) EXPECT_GT(counts.nontrivial[kind], 3) << "kind " << kind;
 }
 
 // The grid command of a bang-bang one and the bang-bang reading of that: the same switches, on
@@ -296,11 +311,13 @@ TEST(ArmSwitching, AOneLinkArmKeepsItsRangeAsTheSingleJointDoes) {
 }
 
 // Seeded random two-link arms (every motor kind, deflection limits on most joints) whose joint
-// ranges cut the free answer's swing (40–80 % of it) and whose PD motors are limited to 70 % of
-// the free answer's peak |θ̇|: with one switch per joint the answer keeps every bound in an
-// independent simulation (ocp::evaluate_arm, its extremes located by watches), re-simulates to
-// its value and is never below the brute-force grid of such commands that keep the bounds (to
-// 1e-6 relative, as for the deflection limits above).
+// ranges cut the free answer's swing (70–95 % of it) and whose PD motors are limited to 95 % of
+// the free answer's peak |θ̇| (at least 1.01 times the command's bound, which a PD motor follows:
+// below it no bang-bang command keeps the limit): with one switch per joint the answer keeps
+// every bound in an independent simulation (ocp::evaluate_arm, its extremes located by watches),
+// re-simulates to its value (exactly: the same simulation of the same command) and is never
+// below the brute-force grid of such commands that keep the bounds (to 1e-6 relative, as for the
+// deflection limits above).
 TEST(ArmSwitching, KeepsRangesAndMotorVelocityLimitsAndIsNeverBelowTheGrid) {
 #ifdef VSAOPT_SANITIZER_BUILD
   GTEST_SKIP() << "minutes under ASan; the one-link test above takes the same code there";
@@ -314,10 +331,11 @@ TEST(ArmSwitching, KeepsRangesAndMotorVelocityLimitsAndIsNeverBelowTheGrid) {
     // An arm whose free answer keeps its deflection limits (one switch per joint cannot always).
     ocp::ArmProblem p;
     ocp::ArmSolution free;
-    do {
+    for (int draw = 0; draw < 10 && free.status != ocp::Status::converged; ++draw) {
       p = testing::random_arm(rng, true, 2);
       free = sto::solve_arm_switching_time(p, o);
-    } while (free.status != ocp::Status::converged);
+    }
+    ASSERT_EQ(free.status, ocp::Status::converged) << "no arm of 10 kept its limits";
     const chain::ArmModel arm = p.model();
     for (int i = 0; i < 2; ++i) {
       auto& joint = p.arm.joints[static_cast<std::size_t>(i)];

@@ -10,6 +10,7 @@
 #include <kdl/chain.hpp>
 #include <kdl/chaindynparam.hpp>
 #include <random>
+#include <stdexcept>
 
 #include "support/derivative_check.hpp"
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
@@ -139,6 +140,22 @@ TEST(ChainDynamics, ForwardDynamicsDerivativesMatchCentralDifferences) {
     EXPECT_LT(testing::jacobian_error(fd.d_q_dot, d_v), 1e-6) << "trial " << trial;
     EXPECT_LT(testing::jacobian_error(fd.d_tau, d_tau), 1e-6) << "trial " << trial;
   }
+}
+
+// Vectors of the wrong size are an error naming the function, never a read past their end.
+TEST(ChainDynamics, WrongSizesAreRefused) {
+  std::mt19937 rng(18);
+  const RigidChain c = random_chain(rng, 2);
+  const VectorXd two = VectorXd::Zero(2), one = VectorXd::Zero(1);
+  EXPECT_THROW((void)chain::mass_matrix(c, one), std::invalid_argument);
+  EXPECT_THROW((void)chain::forward_dynamics(c, two, one, two), std::invalid_argument);
+  EXPECT_THROW((void)chain::inverse_dynamics<double>(c, two, two, one), std::invalid_argument);
+  try {
+    (void)chain::mass_matrix(c, one);
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mass_matrix"), std::string::npos) << e.what();
+  }
+  EXPECT_NO_THROW((void)chain::forward_dynamics(c, two, two, two));
 }
 
 TEST(ChainDynamics, PowerOfTheTorquesIsTheRateOfKineticPlusPotentialEnergy) {

@@ -304,12 +304,8 @@ int run_solve_arm(const std::string& text, const std::string& file,
       plan = "switching-time optimization (" + shooting + counts + ")";
       break;
     default:
-      plan = sto::arm_solver_unsupported_reason(problem).empty()
-                 ? "auto: collocation, then switching-time optimization from its reading (" +
-                       shooting + counts + ")"
-                 : std::string(
-                       "auto: collocation alone (switching-time optimization does not "
-                       "take joint ranges or motor velocity limits yet)");
+      plan = "auto: collocation, then switching-time optimization from its reading (" + shooting +
+             counts + ")";
   }
   std::cerr << "vsaopt solve: arm " << plan << ", budget " << budget << " s ...\n";
   ProgressLine line("vsaopt solve");

@@ -42,11 +42,13 @@ Mat3<S> body_rotation(const Body& b, const S& q) {
   return b.joint_origin.linear().cast<S>() * rotation_about<S>(b.axis, q);
 }
 
-void check_sizes(const RigidChain& chain, Eigen::Index q, Eigen::Index q_dot, Eigen::Index q_ddot) {
+/// Throws std::invalid_argument, naming `what`, unless all three vectors have the chain's size.
+void check_sizes(const char* what, const RigidChain& chain, Eigen::Index a, Eigen::Index b,
+                 Eigen::Index c) {
   const auto n = static_cast<Eigen::Index>(chain.dof());
-  if (q != n || q_dot != n || q_ddot != n)
-    throw std::invalid_argument("chain::inverse_dynamics: vectors of " + std::to_string(n) +
-                                " joints expected");
+  if (a != n || b != n || c != n)
+    throw std::invalid_argument(std::string("chain::") + what + ": vectors of " +
+                                std::to_string(n) + " joints expected");
 }
 
 /// One value per body, on the stack for chains of up to kFixedChain joints: the recursions run
@@ -169,7 +171,7 @@ Accelerations<MaxN> accelerations(const RigidChain& chain, const Vector& q, cons
 template <typename S>
 VecX<S> inverse_dynamics(const RigidChain& chain, const VecX<S>& q, const VecX<S>& q_dot,
                          const VecX<S>& q_ddot, bool with_gravity) {
-  check_sizes(chain, q.size(), q_dot.size(), q_ddot.size());
+  check_sizes("inverse_dynamics", chain, q.size(), q_dot.size(), q_ddot.size());
   PerBody<Mat3<S>> rotation(chain.dof());
   body_rotations<S>(chain, q, rotation);
   VecX<S> tau(chain.dof());
@@ -204,6 +206,7 @@ template VecX<FixedAutoDiff<4>> inverse_dynamics<FixedAutoDiff<4>>(const RigidCh
                                                                    bool);
 
 Matrix mass_matrix(const RigidChain& chain, const Vector& q) {
+  check_sizes("mass_matrix", chain, q.size(), q.size(), q.size());
   PerBody<Eigen::Matrix3d> rotation(chain.dof());
   body_rotations<double>(chain, q, rotation);
   Matrix m(chain.dof(), chain.dof());
@@ -288,7 +291,7 @@ ForwardDynamics forward_dynamics_with(const RigidChain& chain, const Vector& q, 
 
 ForwardDynamics forward_dynamics(const RigidChain& chain, const Vector& q, const Vector& q_dot,
                                  const Vector& tau, bool with_derivatives) {
-  check_sizes(chain, q.size(), q_dot.size(), tau.size());
+  check_sizes("forward_dynamics", chain, q.size(), q_dot.size(), tau.size());
   return chain.dof() <= kFixedChain
              ? forward_dynamics_with<kFixedChain>(chain, q, q_dot, tau, with_derivatives)
              : forward_dynamics_with<Eigen::Dynamic>(chain, q, q_dot, tau, with_derivatives);

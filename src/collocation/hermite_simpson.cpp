@@ -120,13 +120,15 @@ void HermiteSimpson::find_derivative_patterns() {
 HermiteSimpson::Curvature HermiteSimpson::find_curvature(const model::Mode& mode,
                                                          std::mt19937& rng) const {
   // As for the Jacobian's pattern: a Jacobian entry that depends on a variable changes when the
-  // variable does, at almost every probe. Probes at three scales of the state, since a spring
-  // table or a friction law can be straight near rest and curved further out; an entry that
-  // changes only by rounding is kept (a wasted direction, never a wrong Hessian).
+  // variable does, at almost every probe. Probes at five scales of the state, 0.01 to 2 (rad,
+  // rad/s), since a model can be curved only in part of its state space: a measured spring's
+  // table is straight beyond its knots (its curvature found only by probes within them, a table
+  // of ±0.03 rad by the smallest scales), a spring law straight near rest. An entry that changes
+  // only by rounding is kept (a wasted direction, never a wrong Hessian).
   std::uniform_real_distribution<double> d(-1.0, 1.0);
   model::Matrix J0(n_, stride_), J1(n_, stride_);
   Pattern depends = Pattern::Constant(stride_, stride_, false);  // (direction, column of J)
-  for (const double scale : {0.1, 0.5, 2.0}) {
+  for (const double scale : {0.01, 0.03, 0.1, 0.5, 2.0}) {
     Vector z(stride_);
     for (int i = 0; i < n_; ++i) z[i] = scale * d(rng);
     for (int j = 0; j < m_; ++j)

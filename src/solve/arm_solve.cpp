@@ -36,9 +36,11 @@ bool has_command(const ocp::ArmSolution& s) {
          s.status == ocp::Status::time_limit;
 }
 
-/// A bang-bang answer keeps the limits within the arm switching-time solver's own rule (ten
-/// constraint tolerances, theory.md §13): a search cut short by the deadline may end on a point
-/// outside them, with status time_limit rather than infeasible.
+/// A bang-bang answer keeps its deflection limits within the arm switching-time solver's own
+/// rule (ten constraint tolerances, theory.md §13), its ranges and motor velocities within an
+/// answer's tolerances (ocp::limit_violation: 1e-6 rad, 1e-4 of the limit — looser than the
+/// solver's 1e-8): a search cut short by the deadline may end on a point outside them, with
+/// status time_limit rather than infeasible.
 constexpr double kBangBangDeflectionTolerance = 1e-8;
 
 std::string value_of(const ocp::ArmProblem& problem, double v) {

@@ -5,6 +5,7 @@
 // rates, and each one's peak with its gradient from the sensitivity columns carried beside the
 // state.
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -15,9 +16,10 @@
 
 namespace vsaopt::sto::detail {
 
-/// A point is ranked as keeping the limits when its peaks exceed them by at most this [rad or
-/// rad/s]: the searches aim 2e-8 inside, and the answer is simulated again and must keep the
-/// limits to 10 constraint tolerances (1e-8), as a single joint's.
+/// A point is ranked as keeping the limits when its peaks exceed them by at most this (in units
+/// of ArmPeak::scale: rad, or a motor velocity relative to max(1, its limit)): the searches aim
+/// 2e-8 inside, and the answer is simulated again and must keep the limits to 10 constraint
+/// tolerances (1e-8), as a single joint's.
 inline constexpr double kFeasible = 1e-8;
 
 /// Empty, or why the arm's sensitivities cannot be computed (Coulomb friction's state jumps in
@@ -133,6 +135,7 @@ inline ArmPeak peak_of(const ArmBound& b, int total) {
   p.joint = b.joint;
   p.kind = b.kind;
   p.limit = b.limit;
+  p.scale = b.kind == BoundKind::motor_velocity ? std::max(1.0, b.limit) : 1.0;
   p.abs_value = -1.0;
   p.gradient = model::Vector::Zero(total);
   return p;

@@ -141,7 +141,7 @@ void shooting_peaks(unsigned m, double* result, unsigned n, const double* x, dou
   for (unsigned i = 0; i < m; ++i) {
     result[i] = e.peaks[i].excess();
     if (grad)
-      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = e.peaks[i].gradient[j];
+      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = e.peaks[i].excess_gradient()[j];
   }
 }
 

@@ -113,12 +113,12 @@ double objective(unsigned n, const double* x, double* grad, void* data) {
   return e.objective;
 }
 
-/// The searches keep each peak this far inside its limit [rad or rad/s], so that the answer
+/// The searches keep each peak this far inside its limit (in ArmPeak::scale), so that the answer
 /// simulated again at the problem's tolerance keeps it too: the search's simulations (1e-9
 /// relative) put φ off by up to ~1e-8 (seen: 5.9e-9 over with a margin of 5e-9 on the example).
 constexpr double kLimitMargin = 2e-8;
 
-/// One constraint per peak: |value| − (limit − kLimitMargin) ≤ 0.
+/// One constraint per peak: its excess() + kLimitMargin ≤ 0.
 void peak_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
                       void* data) {
   const ArmSwitchingEvaluation& e = static_cast<Search*>(data)->at(x, n);
@@ -126,7 +126,7 @@ void peak_constraints(unsigned m, double* result, unsigned n, const double* x, d
     const ArmPeak& p = e.peaks[i];
     result[i] = p.excess() + kLimitMargin;
     if (grad)
-      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = p.gradient[j];
+      for (unsigned j = 0; j < n; ++j) grad[i * n + j] = p.excess_gradient()[j];
   }
 }
 
@@ -159,8 +159,8 @@ std::vector<std::pair<unsigned, unsigned>> ordering_pairs(const ocp::ArmCommand&
 /// Newton steps onto the limits where SLSQP stopped a hair outside one (roundoff-limited, seen
 /// 1.5e-7 rad over on a random arm, at a KKT point of that limit): from the highest point
 /// within kNearLimits, if it is higher than the best feasible one, the least-norm change of the
-/// switch times that puts every peak within 1e-6 rad of its limit 2 kLimitMargin inside it, to
-/// first order; at most three steps.
+/// switch times that puts every peak within 1e-6 (rad, or relative, ArmPeak::scale) of its limit 2
+/// kLimitMargin inside it, to first order; at most three steps.
 void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
   constexpr double kActive = 1e-6;
   ocp::ArmCommand from = s.best_near.command;
@@ -180,7 +180,7 @@ void restore_limits(Solve& s, const ocp::ArmCommand& shape) {
     Vector target(m);
     for (Eigen::Index r = 0; r < m; ++r) {
       const ArmPeak& p = *active[static_cast<std::size_t>(r)];
-      jac.row(r) = p.gradient.transpose();
+      jac.row(r) = p.excess_gradient().transpose();
       target[r] = -2.0 * kLimitMargin - p.excess();
     }
     const Vector dx = jac.completeOrthogonalDecomposition().solve(target);  // least norm
@@ -364,9 +364,9 @@ ocp::ArmCommand normalized(ocp::ArmCommand c, double t_f) {
   return c;
 }
 
-/// ‖∇J − Σ μ_i ∇c_i‖∞ with μ ≥ 0 over the constraints active at `e` (peaks within 1e-6 rad of
-/// their limits, switches on 0 or t_f, coinciding switches of a joint): an active set, the most
-/// negative multiplier leaving until none is.
+/// ‖∇J − Σ μ_i ∇c_i‖∞ with μ ≥ 0 over the constraints active at `e` (peaks within 1e-6 in
+/// ArmPeak::scale of their limits, switches on 0 or t_f, coinciding switches of a joint): an active
+/// set, the most negative multiplier leaving until none is.
 double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
                     const ArmSwitchingEvaluation& e) {
   constexpr double kActive = 1e-6;
@@ -375,7 +375,7 @@ double kkt_residual(const ocp::ArmProblem& p, const ocp::ArmCommand& c,
   if (n == 0) return 0.0;
   std::vector<Vector> columns;
   for (const ArmPeak& pk : e.peaks)
-    if (pk.excess() >= -kActive) columns.push_back(pk.gradient);
+    if (pk.excess() >= -kActive) columns.push_back(pk.excess_gradient());
   for (Eigen::Index j = 0; j < n; ++j) {
     if (x[static_cast<std::size_t>(j)] <= kActive) columns.push_back(-Vector::Unit(n, j));
     if (x[static_cast<std::size_t>(j)] >= p.final_time - kActive)
@@ -558,11 +558,14 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
       const ArmSwitchingEvaluation e =
           evaluate_arm_switching(problem, arm, s.best.command, check, true);
       if (e.ok) sol.kkt_residual = kkt_residual(problem, s.best.command, e);
-      // Every bound's excess: deflection and range [rad], motor velocity [rad/s].
+      // Every bound's excess as the searches measure it (ArmPeak::scale): deflection and range
+      // [rad], a motor velocity relative to max(1, its limit).
       double excess = -std::numeric_limits<double>::infinity();
-      for (const auto* per_joint :
-           {&sol.deflection_excess, &sol.range_excess, &sol.motor_velocity_excess})
+      for (const auto* per_joint : {&sol.deflection_excess, &sol.range_excess})
         for (double joint_excess : *per_joint) excess = std::max(excess, joint_excess);
+      for (std::size_t i = 0; i < sol.motor_velocity_excess.size(); ++i)
+        if (const auto& v = arm.joint(static_cast<int>(i)).params().motor.velocity_limit)
+          excess = std::max(excess, sol.motor_velocity_excess[i] / std::max(1.0, *v));
       auto say = [&](const std::string& m) {
         sol.message = sol.message.empty() ? m : m + "; " + sol.message;
       };

@@ -116,8 +116,9 @@ class HermiteSimpson final : public Nlp {
   };
   using Pattern = Eigen::Array<bool, Eigen::Dynamic, Eigen::Dynamic>;
   /// Per distinct branch: the directions of a point's (x, u) along which [f_x f_u] changes —
-  /// the only ones whose Hessian columns need differencing (a motor's states and command enter
-  /// f linearly) — and the lower-triangle entries (row ≥ col) its Hessian block can have.
+  /// the only ones whose Hessian columns need differencing (a PD motor's velocity and command,
+  /// for one, enter f linearly) — and the lower-triangle entries (row ≥ col) its Hessian block
+  /// can have.
   struct Curvature {
     std::vector<int> directions;
     std::vector<int> column_of;  ///< per entry of (x, u): its place in `directions`, or −1

@@ -32,7 +32,12 @@ struct ArmPeak {
   double abs_value = 0.0;  ///< [rad] (deflection, range) or [rad/s] (motor velocity)
   double limit = 0.0;      ///< the bound: φ_max, half the range's width, or v
   model::Vector gradient;  ///< ∂|value(t)|/∂τ_j over the flat switch times
-  double excess() const { return abs_value - limit; }
+  /// What the excess is measured in: 1 [rad] for angles, max(1, v) for a motor velocity (whose
+  /// simulation error grows with it), so that one margin and one tolerance serve every bound.
+  double scale = 1.0;
+  /// (|value| − limit) / scale, and its gradient: the constraint row the searches see.
+  double excess() const { return (abs_value - limit) / scale; }
+  model::Vector excess_gradient() const { return gradient / scale; }
 };
 
 struct ArmSwitchingEvaluation {
@@ -45,7 +50,7 @@ struct ArmSwitchingEvaluation {
   /// then every bound's end, the bounds joint by joint (deflection, range, motor velocity) —
   /// always the same count for a command of the same shape.
   std::vector<ArmPeak> peaks;
-  double limit_excess = 0.0;  ///< max over peaks of |value| − limit (−∞ without bounds)
+  double limit_excess = 0.0;  ///< max over peaks of excess() (−∞ without bounds)
 };
 
 /// Simulates the command over the fixed t_f with the forward sensitivities S_j = ∂x/∂τ_j:
