@@ -103,6 +103,18 @@ void check_gradients(const std::vector<double>& params, Evaluate&& evaluate, dou
   }
 }
 
+/// More than `at_least` rows compared, few skipped (under 5 %), and a non-zero gradient of every
+/// kind of bound among them; the counts are printed.
+void expect_enough_compared(const GradientCounts& counts, int at_least) {
+  EXPECT_GT(counts.checked, at_least);
+  EXPECT_LT(counts.skipped, counts.checked / 20)
+      << "skipped " << counts.skipped << " of " << counts.checked;
+  for (int kind = 0; kind < 3; ++kind)
+    EXPECT_GT(counts.nontrivial[kind], 0) << "kind " << kind << " (0 deflection, 1 range, 2 motor)";
+  std::printf("non-zero gradient rows compared: %d deflection, %d range, %d motor velocity\n",
+              counts.nontrivial[0], counts.nontrivial[1], counts.nontrivial[2]);
+}
+
 sim::SimOptions exact_options(const ocp::ArmProblem& p) {
   sim::SimOptions o = p.simulation;
   o.rel_tol = 1e-12;
@@ -149,14 +161,7 @@ TEST(ArmSwitching, GradientsMatchCentralDifferencesOnRandomArms) {
     const ocp::ArmCommand c = random_command(rng, p.arm.chain.dof(), p.final_time);
     check_switch_gradients(p, c, "trial " + std::to_string(trial), counts);
   }
-  EXPECT_GT(counts.checked, 8 * kTrials);
-  EXPECT_LT(counts.skipped, counts.checked / 20)
-      << "skipped " << counts.skipped << " of " << counts.checked;
-  // Every kind of bound had gradients that are not zero compared.
-  for (int kind = 0; kind < 3; ++kind)
-    EXPECT_GT(counts.nontrivial[kind], 0) << "kind " << kind << " (0 deflection, 1 range, 2 motor)";
-  std::printf("non-zero gradient rows compared: %d deflection, %d range, %d motor velocity\n",
-              counts.nontrivial[0], counts.nontrivial[1], counts.nontrivial[2]);
+  expect_enough_compared(counts, 8 * kTrials);
 }
 
 // Direct shooting's gradients in the grid levels (steps 1e-4 rad/s) on seeded random arms with
@@ -185,13 +190,7 @@ TEST(ArmShooting, GradientsMatchCentralDifferencesOnRandomArms) {
         },
         1e-4, "trial " + std::to_string(trial), counts);
   }
-  EXPECT_GT(counts.checked, 20 * kTrials);
-  EXPECT_LT(counts.skipped, counts.checked / 20)
-      << "skipped " << counts.skipped << " of " << counts.checked;
-  for (int kind = 0; kind < 3; ++kind)
-    EXPECT_GT(counts.nontrivial[kind], 0) << "kind " << kind << " (0 deflection, 1 range, 2 motor)";
-  std::printf("non-zero gradient rows compared: %d deflection, %d range, %d motor velocity\n",
-              counts.nontrivial[0], counts.nontrivial[1], counts.nontrivial[2]);
+  expect_enough_compared(counts, 20 * kTrials);
 }
 
 // The grid command of a bang-bang one and the bang-bang reading of that: the same switches, on

@@ -129,13 +129,19 @@ inline model::Vector bound_gradient(const chain::ArmModel& arm, const ArmBound& 
   return g;
 }
 
+/// ArmPeak::scale of a bound of this kind and limit: 1 for angles, max(1, v) for a motor
+/// velocity.
+inline double excess_scale(BoundKind kind, double limit) {
+  return kind == BoundKind::motor_velocity ? std::max(1.0, limit) : 1.0;
+}
+
 /// A fresh peak of bound `b`, to be set by the first value considered.
 inline ArmPeak peak_of(const ArmBound& b, int total) {
   ArmPeak p;
   p.joint = b.joint;
   p.kind = b.kind;
   p.limit = b.limit;
-  p.scale = b.kind == BoundKind::motor_velocity ? std::max(1.0, b.limit) : 1.0;
+  p.scale = excess_scale(b.kind, b.limit);
   p.abs_value = -1.0;
   p.gradient = model::Vector::Zero(total);
   return p;

@@ -565,7 +565,8 @@ ocp::ArmSolution solve_arm_switching_time(const ocp::ArmProblem& problem,
         for (double joint_excess : *per_joint) excess = std::max(excess, joint_excess);
       for (std::size_t i = 0; i < sol.motor_velocity_excess.size(); ++i)
         if (const auto& v = arm.joint(static_cast<int>(i)).params().motor.velocity_limit)
-          excess = std::max(excess, sol.motor_velocity_excess[i] / std::max(1.0, *v));
+          excess = std::max(excess, sol.motor_velocity_excess[i] /
+                                        detail::excess_scale(BoundKind::motor_velocity, *v));
       auto say = [&](const std::string& m) {
         sol.message = sol.message.empty() ? m : m + "; " + sol.message;
       };
