@@ -4,6 +4,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 #include <algorithm>
+#include <chrono>
 #include <mutex>
 
 namespace vsaopt::collocation {
@@ -198,12 +199,13 @@ NlpResult solve_with_ipopt(const Nlp& nlp, const NlpPoint& start, const NlpSetti
   std::unique_lock lock(one_at_a_time, std::defer_lock);
   NlpResult out;
   out.solver = "IPOPT";
-  if (settings.run.deadline.never()) {
-    lock.lock();
-  } else if (!lock.try_lock_until(settings.run.deadline.instant())) {
-    out.status = ocp::Status::time_limit;
-    out.message = "IPOPT: not started, the deadline passed waiting for another solve";
-    return out;
+  // Waiting in short slices sees a cancel flag as well as the deadline's time.
+  while (!lock.try_lock_for(std::chrono::milliseconds(20))) {
+    if (settings.run.deadline.passed()) {
+      out.status = ocp::Status::time_limit;
+      out.message = "IPOPT: not started, the deadline passed waiting for another solve";
+      return out;
+    }
   }
   try {
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();

@@ -14,7 +14,8 @@ sim::Deadline solve_deadline(const Problem& problem, const sim::Deadline& outer)
 
 sim::Deadline report_deadline(const sim::Deadline& deadline) {
   if (deadline.never()) return deadline;
-  return sim::Deadline::after(std::clamp(0.1 * deadline.budget_s(), 0.25, 10.0));
+  return sim::Deadline::after(std::clamp(0.1 * deadline.budget_s(), 0.25, 10.0))
+      .cancelled_with(deadline);
 }
 
 void mark_time_limit(Solution& solution, const sim::Deadline& deadline, const std::string& done) {

@@ -16,7 +16,8 @@ Deadline Deadline::after(double seconds) {
 }
 
 double Deadline::remaining_s() const {
-  if (never()) return std::numeric_limits<double>::infinity();
+  if (cancelled()) return 0.0;
+  if (at_ == Clock::time_point::max()) return std::numeric_limits<double>::infinity();
   const double left = std::chrono::duration<double>(at_ - Clock::now()).count();
   return std::max(left, 0.0);
 }

@@ -55,7 +55,8 @@ ocp::ArmSolution solve_auto(const ocp::ArmProblem& problem, const ocp::RunContro
   ocp::RunControl first = run;
   first.deadline = deadline.never()
                        ? deadline
-                       : sim::Deadline::after(kCollocationShare * deadline.remaining_s());
+                       : sim::Deadline::after(kCollocationShare * deadline.remaining_s())
+                             .cancelled_with(deadline);
   ocp::ArmSolution c = collocation::solve_arm_collocation(problem, collocation_options(first));
   // An answer marked infeasible (its command still exceeds a limit after the back-off) is not
   // compared, but its reading is still a good start for the bang-bang search.
