@@ -41,10 +41,12 @@ set(VSAOPT_CORE_SOURCES
   io/problem_loader.cpp
   io/arm_loader.cpp
   io/arm_outputs.cpp
+  io/arm_command.cpp
   io/outputs.cpp
   io/atomic_files.cpp
   io/plots.cpp
   io/report.cpp
+  version.cpp
 )
 set(VSAOPT_SOLVER_SOURCES
   pmp/resonant_law.cpp
@@ -76,11 +78,13 @@ set(VSAOPT_SOLVER_SOURCES
   nlp/interior_point.cpp
   solve/solve.cpp
   solve/arm_solve.cpp
+  solve/simulate_command.cpp
   sweep/sweep.cpp
   repro/paper_setups.cpp
   repro/figures.cpp
   repro/figures_collocation.cpp
   repro/paper_run.cpp
+  repro/reproduce.cpp
 )
 add_library(vsaopt SHARED ${VSAOPT_CORE_SOURCES} ${VSAOPT_SOLVER_SOURCES})
 add_library(vsaopt::vsaopt ALIAS vsaopt)

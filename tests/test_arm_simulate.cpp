@@ -238,11 +238,14 @@ TEST(ArmSimulate, TheCliWritesTheSummaryAndTheTrajectory) {
       EXPECT_NE(solved.out.find("\n  range          shoulder: "), std::string::npos) << solved.out;
       std::ifstream ranged_summary(ranged_out / "summary.json");
       const nlohmann::json answer = nlohmann::json::parse(ranged_summary);
-      if (method == "switching_time") EXPECT_EQ(answer["method"], "switching_time");
-      if (method == "auto")
+      if (method == "switching_time") {
+        EXPECT_EQ(answer["method"], "switching_time");
+      }
+      if (method == "auto") {
         EXPECT_NE(answer["message"].get<std::string>().find("; switching-time optimization "),
                   std::string::npos)
             << answer["message"];  // both methods ran
+      }
       ASSERT_EQ(answer["joints"].size(), 2u);
       for (const nlohmann::json& joint : answer["joints"]) {
         ASSERT_TRUE(joint.contains("range_excess")) << joint;  // the command was simulated

@@ -47,6 +47,28 @@ TEST(Sweep, GridPointsAreValidatedProblems) {
                io::InputError);
 }
 
+TEST(Sweep, ABracketedValueIsOneListValue) {
+  // A free t_f through --set (and Python's with_values): one value, a YAML list in the text.
+  const Axis a = parse_axis("horizon.final_time=[0.15, 0.5]");
+  EXPECT_EQ(a.values, (std::vector<std::string>{"[0.15, 0.5]"}));
+  const ocp::Problem p = with_settings(kQaThrow, "qa.yaml", {{a.key, a.values.front()}});
+  ASSERT_TRUE(p.final_time_range.has_value());
+  EXPECT_DOUBLE_EQ(p.final_time_range->min, 0.15);
+  EXPECT_DOUBLE_EQ(p.final_time_range->max, 0.5);
+  EXPECT_FALSE(with_settings(kQaThrow, "qa.yaml", {}).final_time_range.has_value());
+  for (const char* bad : {"[0.15, [1]]", "[0.15, {a: 1}]", "[0.15,"}) {
+    try {
+      with_settings(kQaThrow, "qa.yaml", {{"horizon.final_time", bad}});
+      ADD_FAILURE() << bad;
+    } catch (const io::InputError& e) {
+      EXPECT_EQ(e.key(), "horizon.final_time") << bad;
+    }
+  }
+  // Brackets that do not close at the end are a scalar, refused by the loader as usual.
+  EXPECT_THROW(with_settings(kQaThrow, "qa.yaml", {{"horizon.final_time", "[0.15"}}),
+               io::InputError);
+}
+
 TEST(Sweep, FailedPointsAreRowsNotAborts) {
   const auto points = expand(kQaThrow, "qa.yaml", {parse_axis("simulation.max_steps=10,200000")});
   const auto rows = run(points);

@@ -26,14 +26,13 @@
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/io/units.hpp"
 #include "vsaopt/ocp/solution.hpp"
-#include "vsaopt/pmp/linear_pmp.hpp"
-#include "vsaopt/pmp/resonant_law.hpp"
 #include "vsaopt/repro/figures.hpp"
-#include "vsaopt/sim/control_schedule.hpp"
+#include "vsaopt/solve/simulate_command.hpp"
 #include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 #include "vsaopt/sto/velocity_window.hpp"
 #include "vsaopt/sweep/sweep.hpp"
+#include "vsaopt/version.hpp"
 
 namespace {
 
@@ -116,23 +115,6 @@ int emit(const ocp::Problem& problem, const model::JointModel& model, const ocp:
   return sol.status == ocp::Status::failed ? kExitFailed : 0;
 }
 
-/// "resonant" or "T1,T2,..." (each a time, units allowed: "120ms").
-std::vector<double> parse_switch_times(const std::string& text) {
-  std::vector<double> times;
-  if (text.empty()) return times;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const auto t = io::parse_quantity(item, io::Dimension::time);
-    if (!t)
-      throw io::InputError(
-          "--switch-times", 0, "",
-          "expected times in seconds separated by commas (or 'resonant'), got '" + item + "'");
-    times.push_back(*t);
-  }
-  return times;
-}
-
 int run_check(const std::string& file) {
   // A multi-joint arm (robot:) or a single joint (joint:); standard input is read once.
   const std::string text = io::read_problem_text(file);
@@ -167,74 +149,9 @@ int run_simulate(const std::string& file, const SimulateFlags& f, const OutputFl
                          "T1,T2 --first-level upper|lower");
   const ocp::Problem problem = parse_with_flags(text, file, max_time);
   check_out(out.out_dir);
-  const model::JointModel model = problem.model();
-  const double t_f = problem.final_time;
-
-  std::vector<double> switches;
-  sim::Level first = sim::Level::upper;
-  if (f.switch_times == "resonant") {
-    // Eq. (10) (corrected sign), with ω of the spring linearized at φ = 0.
-    const pmp::BangBangLaw law =
-        pmp::resonant_switching(model.natural_frequency(problem.joint.spring.preset()), t_f);
-    switches = law.switch_times;
-    first = law.first_level;
-  } else {
-    switches = parse_switch_times(f.switch_times);
-  }
-  if (!f.first_level.empty() && f.first_level != "upper" && f.first_level != "lower")
-    throw io::InputError("--first-level", 0, "",
-                         "expected upper or lower, got '" + f.first_level + "'");
-  if (!f.first_level.empty())
-    first = f.first_level == "upper" ? sim::Level::upper : sim::Level::lower;
-  double rest = 0.0;
-  if (!f.rest_until.empty()) {
-    const auto r = io::parse_quantity(f.rest_until, io::Dimension::time);
-    if (!r || !(*r >= 0.0 && *r < t_f))
-      throw io::InputError("--rest-until", 0, "",
-                           "expected a time in [0, t_f = " + std::to_string(t_f) + " s), got '" +
-                               f.rest_until + "'");
-    if (*r > 0.0 && !(problem.motor_velocity.min <= 0.0 && 0.0 <= problem.motor_velocity.max))
-      throw io::InputError("--rest-until", 0, "",
-                           "a rest at u = 0 needs 0 within control.motor_velocity");
-    rest = *r;
-  }
-  for (std::size_t i = 0; i < switches.size(); ++i) {
-    if (!(switches[i] > rest && switches[i] < t_f) || (i > 0 && !(switches[i] > switches[i - 1])))
-      throw io::InputError("--switch-times", 0, "",
-                           "switch times must increase strictly and lie inside (" +
-                               std::string(rest > 0.0 ? "--rest-until" : "0") +
-                               ", t_f = " + std::to_string(t_f) + " s)");
-  }
-  std::optional<double> stiffness;
-  if (problem.joint.spring.adjustable) {
-    stiffness = problem.joint.spring.preset();
-    if (!f.stiffness.empty()) {
-      const bool linear = problem.joint.spring.kind == model::SpringKind::linear;
-      const auto s =
-          io::parse_quantity(f.stiffness, linear ? io::Dimension::plain : io::Dimension::angle);
-      const model::Range r = *problem.joint.spring.adjustable;
-      if (!s || *s < r.min || *s > r.max)
-        throw io::InputError("--stiffness", 0, "",
-                             "expected a value within the adjustable range [" +
-                                 std::to_string(r.min) + ", " + std::to_string(r.max) + "] " +
-                                 (linear ? "N m/rad" : "rad") + ", got '" + f.stiffness + "'");
-      stiffness = *s;
-    }
-  } else if (!f.stiffness.empty()) {
-    throw io::InputError("--stiffness", 0, "",
-                         "the joint's stiffness is not adjustable (no joint.spring.adjustable)");
-  }
-
-  const auto control = sim::bang_bang(switches, first, problem.motor_velocity.min,
-                                      problem.motor_velocity.max, t_f, stiffness, rest);
-  const auto start = std::chrono::steady_clock::now();
-  ocp::Solution sol = ocp::evaluate(problem, model, control);
-  sol.solve_time_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  sol.switch_times = switches;
-  sol.first_level = first;
-  sol.rest_until = rest;
-  return emit(problem, model, sol, out);
+  const ocp::Solution sol =
+      solve::simulate_command(problem, {f.switch_times, f.first_level, f.stiffness, f.rest_until});
+  return emit(problem, problem.model(), sol, out);
 }
 
 int run_solve(const std::string& file, const OutputFlags& out, const std::string& max_time,
@@ -387,7 +304,7 @@ int run_figure(const std::string& name, const std::string& out_dir) {
 int main(int argc, char** argv) {
   CLI::App app{"vsaopt — maximal link velocity of elastic and variable-stiffness joints"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "vsaopt 0.1.0");
+  app.set_version_flag("--version", "vsaopt " + version() + " (" + commit() + ")");
 
   std::string file;
   OutputFlags out;

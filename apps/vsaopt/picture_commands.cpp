@@ -1,7 +1,5 @@
 #include "picture_commands.hpp"
 
-#include <chrono>
-#include <ctime>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -11,45 +9,23 @@
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/plots.hpp"
 #include "vsaopt/io/report.hpp"
-#include "vsaopt/repro/paper_run.hpp"
+#include "vsaopt/repro/reproduce.hpp"
 
 namespace vsaopt::cli {
-namespace {
-
-std::string utc_now() {
-  const std::time_t now = std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
-  std::tm tm{};
-  gmtime_r(&now, &tm);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%d %H:%M UTC", &tm);
-  return buf;
-}
-
-}  // namespace
 
 int run_reproduce(const std::string& out_dir) {
-  io::check_output_folder(out_dir);  // before the 30 s of work, not after
-  const auto t0 = std::chrono::steady_clock::now();
-  const repro::PaperRun run = repro::run_paper(
-      [](const std::string& line) { std::cerr << "vsaopt reproduce " << line << " ...\n"; });
-  std::cerr << "vsaopt reproduce: drawing " << run.figures.size() << " figures ...\n";
-  std::vector<std::pair<std::string, std::string>> files;
-  for (const repro::FigureData& f : run.figures) {
-    const std::string csv = f.to_csv();
-    const std::string stem = f.file_name.substr(0, f.file_name.size() - 4);
-    for (auto& image : io::render_plot(io::paper_plot(f), csv, stem))
-      files.push_back(std::move(image));
-    files.emplace_back(f.file_name, csv);
-  }
-  files.emplace_back("report.md", io::paper_report(run, utc_now()));
-  io::write_files_atomically(out_dir, files);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const repro::Reproduction r = repro::reproduce(
+      out_dir, [](const std::string& line) {  // "[3/12] Fig. 7 and 8", "drawing 11 figures"
+        std::cerr << "vsaopt reproduce" << (line.rfind('[', 0) == 0 ? " " : ": ") << line
+                  << " ...\n";
+      });
   int agree = 0;
-  for (const auto& c : run.cases) agree += c.verdict.rfind("agrees", 0) == 0;
-  std::cout << "vsaopt reproduce: " << run.figures.size() << " figures and report.md in " << out_dir
-            << " (" << static_cast<int>(secs + 0.5) << " s)\n  cases A-H: " << agree << " of "
-            << run.cases.size() << " agree with the paper (see report.md for how and why)\n";
-  for (const auto& c : run.cases)
+  for (const auto& c : r.run.cases) agree += c.verdict.rfind("agrees", 0) == 0;
+  std::cout << "vsaopt reproduce: " << r.run.figures.size() << " figures and report.md in "
+            << out_dir << " (" << static_cast<int>(r.seconds + 0.5) << " s)\n  cases A-H: " << agree
+            << " of " << r.run.cases.size()
+            << " agree with the paper (see report.md for how and why)\n";
+  for (const auto& c : r.run.cases)
     std::cout << "    " << c.item << "  " << c.verdict << " — " << c.ours << '\n';
   return 0;
 }

@@ -256,11 +256,14 @@ ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& so
   return p;
 }
 
-ocp::ArmProblem load_arm_problem(const std::string& path) {
+std::string problem_folder(const std::string& path) {
   const std::string folder =
       path == "-" ? std::string(".") : std::filesystem::path(path).parent_path().string();
-  return parse_arm_problem(read_problem_text(path), source_name(path),
-                           folder.empty() ? "." : folder);
+  return folder.empty() ? "." : folder;
+}
+
+ocp::ArmProblem load_arm_problem(const std::string& path) {
+  return parse_arm_problem(read_problem_text(path), source_name(path), problem_folder(path));
 }
 
 }  // namespace vsaopt::io

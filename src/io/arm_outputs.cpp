@@ -85,33 +85,36 @@ std::string arm_summary_json(const ocp::ArmProblem& p, const ocp::ArmSolution& s
   return j.dump(2) + "\n";
 }
 
-std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& arm,
-                               const ocp::ArmSolution& s) {
+TrajectoryTable arm_trajectory_table(const ocp::ArmProblem& p, const chain::ArmModel& arm,
+                                     const ocp::ArmSolution& s) {
   const sim::Trajectory& tr = s.trajectory;
   const bool tip = p.objective.kind == ocp::ArmObjectiveKind::tip_speed;
-  std::ostringstream out;
-  out << "t";
+  TrajectoryTable table;
+  std::vector<std::string>& names = table.names;
+  names.emplace_back("t");
   for (int i = 0; i < arm.dof(); ++i) {
     const std::string& name = p.arm.chain.bodies[static_cast<std::size_t>(i)].joint;
-    out << ",u_" << name;
-    if (arm.joint(i).input_dim() > 1) out << ",s_" << name;
+    names.push_back("u_" + name);
+    if (arm.joint(i).input_dim() > 1) names.push_back("s_" + name);
   }
-  for (const std::string& name : arm.layout().names()) out << ',' << name;
-  for (const chain::Body& b : p.arm.chain.bodies) out << ",phi_" << b.joint << ",tau_j_" << b.joint;
-  if (tip) out << ",tip_x,tip_y,tip_z,tip_vx,tip_vy,tip_vz";
+  for (const std::string& name : arm.layout().names()) names.push_back(name);
+  for (const chain::Body& b : p.arm.chain.bodies) {
+    names.push_back("phi_" + b.joint);
+    names.push_back("tau_j_" + b.joint);
+  }
+  if (tip)
+    for (const char* name : {"tip_x", "tip_y", "tip_z", "tip_vx", "tip_vy", "tip_vz"})
+      names.emplace_back(name);
   for (const chain::Body& b : p.arm.chain.bodies)
-    out << ",origin_x_" << b.joint << ",origin_y_" << b.joint << ",origin_z_" << b.joint;
-  out << '\n';
-  char buf[32];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, ",%.17g", v);
-    out << buf;
-  };
+    for (const char* axis : {"x", "y", "z"})
+      names.push_back(std::string("origin_") + axis + "_" + b.joint);
+  table.values.resize(tr.size(), static_cast<Eigen::Index>(names.size()));
   for (int r = 0; r < tr.size(); ++r) {
     const model::Vector x = tr.x.row(r).transpose();
     const model::Vector u = tr.u.row(r).transpose();
-    std::snprintf(buf, sizeof buf, "%.17g", tr.t[static_cast<std::size_t>(r)]);
-    out << buf;
+    Eigen::Index c = 0;
+    auto put = [&](double v) { table.values(r, c++) = v; };
+    put(tr.t[static_cast<std::size_t>(r)]);
     for (Eigen::Index k = 0; k < u.size(); ++k) put(u[k]);
     for (Eigen::Index k = 0; k < x.size(); ++k) put(x[k]);
     const model::Vector tau = arm.joint_torques(x, u, arm.mode_at(x, u));
@@ -129,9 +132,13 @@ std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& 
     const auto origins = chain::joint_origins(p.arm.chain, arm.link_angles(x));
     for (Eigen::Index i = 0; i < origins.cols(); ++i)
       for (int k = 0; k < 3; ++k) put(origins(k, i));
-    out << '\n';
   }
-  return out.str();
+  return table;
+}
+
+std::string arm_trajectory_csv(const ocp::ArmProblem& p, const chain::ArmModel& arm,
+                               const ocp::ArmSolution& s) {
+  return table_csv(arm_trajectory_table(p, arm, s));
 }
 
 std::string arm_solution_report(const ocp::ArmProblem& p, const ocp::ArmSolution& s) {

@@ -145,28 +145,25 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   return j.dump(2) + "\n";
 }
 
-std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& sol) {
+TrajectoryTable trajectory_table(const model::JointModel& model, const ocp::Solution& sol) {
   const sim::Trajectory& tr = sol.trajectory;
   const bool costates = sol.costates.rows() == tr.size() && sol.costates.cols() > 0;
   const bool switching = sol.switching_function.size() == tr.size() && tr.size() > 0;
-  std::ostringstream out;
-  out << "t,u";
-  for (const std::string& name : model.layout().names()) out << ',' << name;
-  out << ",phi,tau_j,stiffness,k_j,energy";
+  TrajectoryTable table;
+  table.names = {"t", "u"};
+  for (const std::string& name : model.layout().names()) table.names.push_back(name);
+  for (const char* name : {"phi", "tau_j", "stiffness", "k_j", "energy"})
+    table.names.emplace_back(name);
   if (costates)
-    for (const std::string& name : model.layout().names()) out << ",lambda_" << name;
-  if (switching) out << ",switching_function";
-  out << '\n';
-  char buf[32];
-  auto put = [&](double v) {
-    std::snprintf(buf, sizeof buf, ",%.17g", v);
-    out << buf;
-  };
+    for (const std::string& name : model.layout().names()) table.names.push_back("lambda_" + name);
+  if (switching) table.names.emplace_back("switching_function");
+  table.values.resize(tr.size(), static_cast<Eigen::Index>(table.names.size()));
   for (int j = 0; j < tr.size(); ++j) {
     const model::Vector x = tr.x.row(j).transpose();
     const model::Vector u = tr.u.row(j).transpose();
-    std::snprintf(buf, sizeof buf, "%.17g", tr.t[static_cast<std::size_t>(j)]);
-    out << buf;
+    Eigen::Index c = 0;
+    auto put = [&](double v) { table.values(j, c++) = v; };
+    put(tr.t[static_cast<std::size_t>(j)]);
     put(u[0]);
     for (int i = 0; i < x.size(); ++i) put(x[i]);
     const double s = model.stiffness_variable(u);
@@ -179,6 +176,24 @@ std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& 
     if (costates)
       for (Eigen::Index i = 0; i < sol.costates.cols(); ++i) put(sol.costates(j, i));
     if (switching) put(sol.switching_function[j]);
+  }
+  return table;
+}
+
+std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& sol) {
+  return table_csv(trajectory_table(model, sol));
+}
+
+std::string table_csv(const TrajectoryTable& table) {
+  std::ostringstream out;
+  for (std::size_t c = 0; c < table.names.size(); ++c) out << (c ? "," : "") << table.names[c];
+  out << '\n';
+  char buf[32];
+  for (Eigen::Index j = 0; j < table.values.rows(); ++j) {
+    for (Eigen::Index c = 0; c < table.values.cols(); ++c) {
+      std::snprintf(buf, sizeof buf, c ? ",%.17g" : "%.17g", table.values(j, c));
+      out << buf;
+    }
     out << '\n';
   }
   return out.str();

@@ -1,6 +1,7 @@
 #include "vsaopt/sweep/sweep.hpp"
 
 #include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -69,6 +70,10 @@ Axis parse_axis(const std::string& spec) {
   Axis axis;
   axis.key = trim(spec.substr(0, eq));
   const std::string values = spec.substr(eq + 1);
+  if (const std::string v = trim(values); v.size() >= 2 && v.front() == '[' && v.back() == ']') {
+    axis.values.push_back(v);  // one value that is a list, e.g. a free t_f: [0.15, 0.8]
+    return axis;
+  }
   if (values.find(':') != std::string::npos) {
     const auto parts = split(values, ':');
     if (parts.size() != 3)
@@ -112,6 +117,29 @@ Axis parse_axis(const std::string& spec) {
   return axis;
 }
 
+namespace {
+
+/// A setting's value as YAML: "[a, b]" a list of scalars (a range such as a free t_f), anything
+/// else one scalar, written as it came.
+YAML::Node value_node(const std::string& value, const std::string& source, const std::string& key) {
+  const std::string v = trim(value);
+  if (v.size() < 2 || v.front() != '[' || v.back() != ']') return YAML::Node(value);
+  YAML::Node list;
+  try {
+    list = YAML::Load(v);
+  } catch (const YAML::Exception&) {
+    list = YAML::Node();
+  }
+  const bool scalars = list.IsSequence() && std::all_of(list.begin(), list.end(),
+                                                        [](const auto& n) { return n.IsScalar(); });
+  if (!scalars)
+    throw io::InputError(source, 0, key,
+                         "expected a list of values such as [0.15, 0.8], got " + io::quoted(value));
+  return list;
+}
+
+}  // namespace
+
 SetText with_settings_text(const std::string& problem_text, const std::string& source,
                            const std::vector<std::pair<std::string, std::string>>& settings) {
   YAML::Node root = YAML::Load(problem_text);
@@ -124,7 +152,7 @@ SetText with_settings_text(const std::string& problem_text, const std::string& s
       YAML::Node child = node[part];
       node.reset(child);
     }
-    node = value;
+    node = value_node(value, source, key);
     out.label += (out.label.empty() ? "" : ", ") + key + "=" + value;
   }
   YAML::Emitter emitter;
@@ -171,31 +199,36 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
 }
 
 std::vector<Row> run(const std::vector<Point>& points,
-                     const std::function<void(int, int)>& progress, const sim::Deadline& total) {
+                     const std::function<void(int, int)>& progress, const sim::Deadline& total,
+                     int threads) {
   std::vector<Row> rows(points.size());
   std::mutex lock;
   int done = 0;
-  tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
-    Row row;
-    row.values = points[i].values;
-    try {
-      if (total.passed()) {
-        row.solution.method = std::string(ocp::to_string(points[i].problem.solver.method));
-        row.solution.final_time = points[i].problem.final_time;
-        ocp::mark_time_limit(row.solution, total, "");
-        row.solution.message = "not started: " + row.solution.message;
-      } else {
-        row.solution = solve::solve(points[i].problem, ocp::RunControl{total, {}});
+  tbb::task_arena arena(threads > 0 ? threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
+      Row row;
+      row.values = points[i].values;
+      try {
+        if (total.passed()) {
+          row.solution.method = std::string(ocp::to_string(points[i].problem.solver.method));
+          row.solution.final_time = points[i].problem.final_time;
+          ocp::mark_time_limit(row.solution, total, "");
+          row.solution.message = "not started: " + row.solution.message;
+        } else {
+          row.solution = solve::solve(points[i].problem, ocp::RunControl{total, {}});
+        }
+      } catch (const std::exception& e) {  // a sweep records failures, it never aborts on one
+        row.solution = ocp::Solution{};
+        row.solution.message = e.what();
       }
-    } catch (const std::exception& e) {  // a sweep records failures, it never aborts on one
-      row.solution = ocp::Solution{};
-      row.solution.message = e.what();
-    }
-    row.speed_gain = row.solution.speed_gain(points[i].problem);
-    rows[i] = std::move(row);
-    const std::lock_guard<std::mutex> guard(lock);
-    ++done;
-    if (progress) progress(done, static_cast<int>(points.size()));
+      row.speed_gain = row.solution.speed_gain(points[i].problem);
+      row.cancelled = total.cancelled();
+      rows[i] = std::move(row);
+      const std::lock_guard<std::mutex> guard(lock);
+      ++done;
+      if (progress) progress(done, static_cast<int>(points.size()));
+    });
   });
   return rows;
 }

@@ -16,5 +16,8 @@ ocp::ArmProblem parse_arm_problem(const std::string& text, const std::string& so
                                   const std::string& folder);
 /// Reads the file (`-` for standard input).
 ocp::ArmProblem load_arm_problem(const std::string& path);
+/// Where the relative paths of the problem file at `path` start: its folder ("." for standard
+/// input and a file in the working folder).
+std::string problem_folder(const std::string& path);
 
 }  // namespace vsaopt::io

@@ -11,15 +11,23 @@ namespace vsaopt::io {
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& file, int line, const std::string& key, const std::string& message)
-      : std::runtime_error(format(file, line, key, message)), key_(key), line_(line) {}
+      : std::runtime_error(format(file, line, key, message)),
+        file_(file),
+        key_(key),
+        message_(message),
+        line_(line) {}
 
+  const std::string& file() const { return file_; }  ///< or the flag or argument named
   const std::string& key() const { return key_; }
+  const std::string& message() const { return message_; }  ///< what was expected
   int line() const { return line_; }
 
  private:
   static std::string format(const std::string& file, int line, const std::string& key,
                             const std::string& message);
+  std::string file_;
   std::string key_;
+  std::string message_;
   int line_;
 };
 

@@ -3,7 +3,9 @@
 /// What a run writes: the JSON summary, the CSV trajectory and the human-readable report.
 /// Formats are documented in docs/file-format.md.
 
+#include <Eigen/Core>
 #include <string>
+#include <vector>
 
 #include "vsaopt/model/joint_model.hpp"
 #include "vsaopt/ocp/arm_problem.hpp"
@@ -16,8 +18,21 @@ namespace vsaopt::io {
 /// final_time, switch_times, first_level, max_abs_deflection, solve_time_s, iterations.
 std::string summary_json(const ocp::Problem& problem, const ocp::Solution& solution);
 
-/// The trajectory as CSV with a header: t, u, every state by name, phi, tau_j, stiffness, k_j,
-/// energy, and, if the solution has them, lambda_<state> and switching_function.
+/// A trajectory's columns: one name per column, one row per time of the trajectory's grid.
+struct TrajectoryTable {
+  std::vector<std::string> names;
+  Eigen::MatrixXd values;  ///< rows × names.size(), column-major: each column is contiguous
+};
+
+/// The columns of trajectory.csv: t, u, every state by name, phi, tau_j, stiffness, k_j, energy,
+/// and, if the solution has them, lambda_<state> and switching_function.
+TrajectoryTable trajectory_table(const model::JointModel& model, const ocp::Solution& solution);
+
+/// A table as CSV with a header, every number to 17 significant digits (so that it reads back
+/// to the same doubles).
+std::string table_csv(const TrajectoryTable& table);
+
+/// trajectory_table as CSV (table_csv).
 std::string trajectory_csv(const model::JointModel& model, const ocp::Solution& solution);
 
 /// A short table with units for the terminal.

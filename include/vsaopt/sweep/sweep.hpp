@@ -24,7 +24,8 @@ struct Axis {
 /// Parses "KEY=VALUES". VALUES is a list "3,6,9deg" or a range "20deg/s:140deg/s:5deg/s"
 /// (start:stop:step, stop included when it falls on the grid); a unit written only on the last
 /// list item applies to every item. A list with a word in it ("auto,collocation") is kept as
-/// written, for the loader to check. Throws io::InputError naming "--set" for anything else.
+/// written, for the loader to check. "[a, b]" is one value, a list (a range such as a free
+/// t_f). Throws io::InputError naming "--set" for anything else.
 Axis parse_axis(const std::string& spec);
 
 /// A problem text with settings applied: the YAML with each (key path, value) set, and the
@@ -40,8 +41,9 @@ struct SetText {
   }
 };
 
-/// Sets each (key path, value) in the problem text (a joint's or an arm's); throws
-/// io::InputError naming `source` and the key for a path through a value that is not a map.
+/// Sets each (key path, value) in the problem text (a joint's or an arm's): a value "[a, b]" as
+/// a YAML list, any other as one scalar. Throws io::InputError naming `source` and the key for
+/// a path through a value that is not a map, or a bracketed value that is not a list of scalars.
 SetText with_settings_text(const std::string& problem_text, const std::string& source,
                            const std::vector<std::pair<std::string, std::string>>& settings);
 
@@ -68,16 +70,19 @@ struct Row {
   std::vector<std::string> values;
   ocp::Solution solution;
   double speed_gain = 0.0;
+  /// The total deadline's cancel flag was set before the point's solve ended (or began): not an
+  /// answer of the point, only of the interrupted sweep.
+  bool cancelled = false;
 };
 
 /// Solves every point in parallel (TBB); `progress(done, total)` is called from worker threads
 /// under a lock. Never throws for a failing point: its row carries the status and message.
 /// Each point has its own budget (`solver.max_time` from its start); `total` bounds the sweep:
 /// points still running then stop with `time_limit`, points not started are rows with status
-/// `time_limit` and "not started".
+/// `time_limit` and "not started". `threads` bounds the points solved at once (0: one per core).
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress = {},
-                     const sim::Deadline& total = {});
+                     const sim::Deadline& total = {}, int threads = 0);
 
 /// The rows as CSV: the swept keys, then status, method, objective [rad/s], objective_deg_s,
 /// speed_gain, final_time [s], switches, switch_times [s, space-separated],

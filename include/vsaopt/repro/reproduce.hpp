@@ -1,0 +1,27 @@
+#pragma once
+/// @file
+/// `vsaopt reproduce` as a library call (the CLI and the Python bindings share it): every
+/// experiment of the paper, its figures drawn and report.md written into one folder.
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "vsaopt/repro/paper_run.hpp"
+
+namespace vsaopt::repro {
+
+struct Reproduction {
+  PaperRun run;
+  std::vector<std::string> files;  ///< written into the folder, by name
+  double seconds = 0.0;            ///< wall time of the whole reproduction [s]
+};
+
+/// Runs every experiment (run_paper; `progress` hears one line per step, and "drawing N
+/// figures" before the plots) and writes each figure's CSV, PNG and SVG and report.md into
+/// `out_dir`, all or nothing. Throws io::InputError for a folder that cannot be written (before
+/// any work) and std::runtime_error if an experiment fails.
+Reproduction reproduce(const std::string& out_dir,
+                       const std::function<void(const std::string&)>& progress = {});
+
+}  // namespace vsaopt::repro
