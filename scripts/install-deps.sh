@@ -19,6 +19,8 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   gnuplot-nox            # figures
   python3-scipy          # the side-by-side baseline in bench/baseline (SciPy, as researchers use)
+  # the Python bindings (python/, docs/python.md): the module, its tests, the plotted example
+  python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest python3-matplotlib
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev librapidcheck-dev
   clang libclang-rt-14-dev  # libFuzzer (scripts/run-fuzz.sh)

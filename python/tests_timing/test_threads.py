@@ -1,0 +1,130 @@
+"""The GIL is released while the library works, Ctrl-C stops a sweep, and repeated solves do
+not grow the process. Wall-clock claims: ctest runs this file alone (RUN_SERIAL), so that no
+other test shares the two cores; each timing is the best of three, to keep a stray process from
+deciding it."""
+
+import os
+import pathlib
+import signal
+import sys
+import threading
+import time
+
+import pytest
+
+sys.path.insert(0, str(pathlib.Path(__file__).parents[1] / "tests"))
+from conftest import EXAMPLES  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def vsaopt():
+    import vsaopt as module
+    return module
+
+
+@pytest.fixture(scope="module")
+def qa(vsaopt):
+    # The QA throw by switching-time optimization: collocation's IPOPT solves take turns
+    # (MUMPS keeps global state; ipopt_adapter.cpp), so `auto` would not run two at once.
+    return vsaopt.Problem.from_file(str(EXAMPLES / "qa_joint.yaml")).with_values(
+        {"solver.method": "switching_time"})
+
+
+def best_of(runs, work):
+    times = []
+    for _ in range(runs):
+        start = time.perf_counter()
+        work()
+        times.append(time.perf_counter() - start)
+    return min(times)
+
+
+@pytest.mark.skipif(os.cpu_count() < 2, reason="two solves at once need two cores")
+def test_two_threads_solve_at_once(vsaopt, qa):
+    expected = vsaopt.solve(qa).objective
+
+    def two_at_once():
+        answers = []
+        threads = [threading.Thread(target=lambda: answers.append(vsaopt.solve(qa).objective))
+                   for _ in range(2)]
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        assert answers == [expected, expected]
+
+    one = best_of(3, lambda: vsaopt.solve(qa))
+    two = best_of(3, two_at_once)
+    print("one solve %.3f s, two in two threads %.3f s (%.2fx)" % (one, two, two / one))
+    assert two < 1.5 * one
+
+
+@pytest.mark.skipif(os.cpu_count() < 2, reason="a parallel sweep needs two cores")
+def test_a_sweep_on_two_threads_is_faster(vsaopt, qa):
+    grid = {"control.motor_velocity": ["%d deg/s" % v for v in (30, 45, 65, 80)]}
+    one = best_of(2, lambda: vsaopt.sweep(qa, grid, threads=1))
+    two = best_of(2, lambda: vsaopt.sweep(qa, grid, threads=2))
+    print("sweep of 4 points: 1 thread %.3f s, 2 threads %.3f s" % (one, two))
+    assert two < 0.8 * one
+
+
+def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_points(vsaopt, qa):
+    grid = {"control.motor_velocity": ["%g deg/s" % (20 + v) for v in range(40)]}
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    timer = threading.Timer(2.0, interrupt)
+    start = time.perf_counter()
+    timer.start()
+    with pytest.raises(KeyboardInterrupt) as caught:
+        vsaopt.sweep(qa, grid, threads=2)
+    latency = time.perf_counter() - sent[0]
+    print("KeyboardInterrupt %.3f s after SIGINT, %.1f s into the sweep" %
+          (latency, time.perf_counter() - start))
+    assert latency < 0.25  # the issue's ~0.1 s, with room for a loaded machine
+    partial = caught.value.partial
+    done = len(partial["status"])
+    assert 0 < done < 40
+    for i in range(done):  # each a finished answer of its point, as a solve alone gives it
+        alone = vsaopt.solve(qa.with_values(
+            {"control.motor_velocity": partial["control.motor_velocity"][i]}))
+        assert partial["status"][i] == alone.status
+        assert partial["objective"][i] == alone.objective
+
+
+def test_ctrl_c_stops_a_solve(vsaopt):
+    # The arm example runs for minutes; Ctrl-C ends it at once.
+    problem = vsaopt.Problem.from_file(str(EXAMPLES / "two_link_throw.yaml"))
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(1.0, interrupt).start()
+    with pytest.raises(KeyboardInterrupt):
+        vsaopt.solve(problem)
+    latency = time.perf_counter() - sent[0]
+    print("KeyboardInterrupt %.3f s after SIGINT" % latency)
+    assert latency < 0.5
+
+
+def rss_bytes():
+    with open("/proc/self/statm") as f:
+        return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+
+
+def test_no_leak_over_ten_thousand_solves(vsaopt):
+    problem = vsaopt.Problem.from_file(str(EXAMPLES / "case_a.yaml"))
+    for _ in range(1000):  # allocator pools and caches settle
+        vsaopt.solve(problem)
+    before = rss_bytes()
+    for _ in range(10000):
+        solution = vsaopt.solve(problem)
+        assert solution.status == "optimal"
+    after = rss_bytes()
+    print("RSS %.1f MB before, %.1f MB after 10 000 solves" % (before / 1e6, after / 1e6))
+    assert abs(after - before) <= 0.05 * before
