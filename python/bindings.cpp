@@ -92,17 +92,30 @@ py::tuple solution_parts(std::string summary, io::TrajectoryTable table) {
                         owned_columns(std::move(table.values)));
 }
 
-py::tuple solve(const LoadedProblem& p) {
-  if (p.arm) {
-    const ocp::ArmProblem& arm = *p.arm;
+/// Solves with `method` (empty: the file's) over solver.method, as `vsaopt solve --method`: a
+/// joint takes it as a setting checked by the loader; an arm, whose loader knows only its own
+/// methods, takes any method name and refuses the others as unsupported, as the CLI does.
+py::tuple solve(const LoadedProblem& given, const std::string& method) {
+  if (given.arm) {
+    ocp::ArmProblem arm = *given.arm;
+    if (!method.empty()) {
+      const std::optional<ocp::SolverMethod> m = ocp::solver_method_from_string(method);
+      if (!m)
+        throw io::InputError(
+            "method", 0, "",
+            "expected auto, pmp, switching_time, nelder_mead or collocation, got " +
+                io::quoted(method));
+      arm.solver.method = *m;
+    }
     if (const std::string why = solve::arm_unsupported_reason(arm, arm.solver.method); !why.empty())
-      throw io::UnsupportedProblem(p.source + ": " + why);
+      throw io::UnsupportedProblem(given.source + ": " + why);
     const ocp::ArmSolution sol = run_interruptible<ocp::ArmSolution>([&](const sim::Deadline& d) {
       return solve::solve_arm(arm, {d, {}});
     });
     return solution_parts(io::arm_summary_json(arm, sol),
                           io::arm_trajectory_table(arm, arm.model(), sol));
   }
+  const LoadedProblem p = method.empty() ? given : given.with({{"solver.method", method}});
   std::string why;
   if (!solve::resolve_method(*p.joint, why)) throw io::UnsupportedProblem(p.source + ": " + why);
   const ocp::Solution sol = run_interruptible<ocp::Solution>([&](const sim::Deadline& d) {
@@ -210,9 +223,15 @@ py::dict run_sweep(const LoadedProblem& p,
   return sweep_columns(axes, rows);
 }
 
+/// Thrown between the reproduction's steps once Ctrl-C cancelled it: nothing is written then.
+struct Interrupted : std::exception {};
+
 py::dict reproduce(const std::string& out_dir, const py::object& progress) {
-  const repro::Reproduction r = run_interruptible<repro::Reproduction>([&](const sim::Deadline&) {
+  // The paper's experiments have no cancel points of their own; the reproduction stops at the
+  // start of its next step (each of a few seconds) and writes nothing.
+  const repro::Reproduction r = run_interruptible<repro::Reproduction>([&](const sim::Deadline& d) {
     return repro::reproduce(out_dir, [&](const std::string& line) {
+      if (d.cancelled()) throw Interrupted{};
       if (progress.is_none()) return;
       py::gil_scoped_acquire locked;
       progress(line);

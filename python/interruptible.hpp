@@ -14,6 +14,7 @@
 #include <memory>
 #include <optional>
 #include <thread>
+#include <utility>
 
 #include "vsaopt/sim/deadline.hpp"
 
@@ -22,10 +23,28 @@ namespace vsaopt::python {
 /// The flag a deadline carries to be cancelled (sim::Deadline::cancelled_by).
 using Flag = std::shared_ptr<std::atomic<bool>>;
 
-/// Runs `work(deadline)` off the GIL with `deadline` cancelled by Ctrl-C. Returns its result, or,
-/// after a signal handler raised, calls `on_interrupt(result, error)` (with the GIL held: it may
-/// attach what was done to the exception) and raises that Python error; the work's own C++
-/// exceptions propagate unchanged.
+/// Joins the work's thread however the waiting ends, cancelling the work first if it has not
+/// finished: a std::thread destroyed unjoined would terminate the interpreter.
+class JoinOnExit {
+ public:
+  JoinOnExit(std::thread& worker, Flag flag) : worker_(worker), flag_(std::move(flag)) {}
+  JoinOnExit(const JoinOnExit&) = delete;
+  JoinOnExit& operator=(const JoinOnExit&) = delete;
+  ~JoinOnExit() {
+    flag_->store(true);  // a no-op for finished work
+    worker_.join();
+  }
+
+ private:
+  std::thread& worker_;
+  Flag flag_;
+};
+
+/// Runs `work(deadline)` off the GIL with `deadline` cancelled by Ctrl-C. Returns its result.
+/// After a signal handler raised, the Python error is raised (KeyboardInterrupt), whatever the
+/// work then returned or threw; where it returned, `on_interrupt(result, error)` (with the GIL
+/// held) may first attach what was done to the exception. The work's own C++ exceptions
+/// propagate unchanged otherwise.
 template <class Result>
 Result run_interruptible(
     const std::function<Result(const sim::Deadline&)>& work,
@@ -39,22 +58,23 @@ Result run_interruptible(
   {
     py::gil_scoped_release unlocked;
     std::thread worker(std::move(task));
+    const JoinOnExit join(worker, flag);
     while (done.wait_for(std::chrono::milliseconds(20)) != std::future_status::ready) {
-      if (interrupt) continue;
+      if (interrupt) continue;  // cancelled: waiting for the work to notice
       py::gil_scoped_acquire locked;
       if (PyErr_CheckSignals() != 0) {  // the handler raised (KeyboardInterrupt)
         interrupt.emplace();            // takes the Python error out of the interpreter
         flag->store(true);
       }
     }
-    worker.join();
   }
-  Result result = done.get();  // rethrows the work's own exception
-  if (interrupt) {
+  if (!interrupt) return done.get();  // or rethrows the work's own exception
+  try {
+    Result result = done.get();
     if (on_interrupt) on_interrupt(result, *interrupt);
-    throw std::move(*interrupt);
+  } catch (...) {  // the interrupt is what the user asked for: it wins over what came of it
   }
-  return result;
+  throw std::move(*interrupt);
 }
 
 }  // namespace vsaopt::python

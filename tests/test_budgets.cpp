@@ -8,15 +8,18 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "support/cli_run.hpp"
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/model/time_scale.hpp"
+#include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/switching_time.hpp"
 #include "vsaopt/sto/velocity_window.hpp"
@@ -175,6 +178,64 @@ TEST(Budgets, SweepsMarkThePointsThatRanOutAndGoOn) {
     not_started += r.solution.message.rfind("not started", 0) == 0;
   }
   EXPECT_GT(not_started, 0);
+}
+
+TEST(Budgets, ACancelFlagPassesADeadlineAndTravelsWithDerivedOnes) {
+  // What the Python bindings' Ctrl-C relies on (python/interruptible.hpp).
+  auto flag = std::make_shared<std::atomic<bool>>(false);
+  const sim::Deadline cancellable = sim::Deadline{}.cancelled_by(flag);
+  EXPECT_FALSE(cancellable.never());  // it can pass, though it has no time
+  EXPECT_FALSE(cancellable.passed());
+  EXPECT_TRUE(std::isinf(cancellable.remaining_s()));
+  EXPECT_TRUE(sim::Deadline{}.never());
+  // Derived deadlines keep the flag, whichever time is earlier.
+  const sim::Deadline soon = sim::Deadline::after(3600.0);
+  const sim::Deadline a = cancellable.earlier(soon), b = soon.earlier(cancellable);
+  const sim::Deadline c = soon.cancelled_with(cancellable);
+  const sim::Deadline budget =
+      ocp::solve_deadline(example("case_a"), cancellable);  // solver.max_time from now
+  const sim::Deadline grace = ocp::report_deadline(budget);
+  for (const sim::Deadline& d : {a, b, c, budget, grace}) {
+    EXPECT_FALSE(d.passed());
+    EXPECT_GT(d.remaining_s(), 0.0);
+  }
+  EXPECT_FALSE(soon.cancelled_with(sim::Deadline{}).cancelled());
+  flag->store(true);
+  for (const sim::Deadline& d : {cancellable, a, b, c, budget, grace}) {
+    EXPECT_TRUE(d.passed());
+    EXPECT_TRUE(d.cancelled());
+    EXPECT_EQ(d.remaining_s(), 0.0);
+  }
+  EXPECT_FALSE(soon.passed());  // the flag belongs to the deadlines that carry it
+}
+
+TEST(Budgets, ACancelledSweepMarksItsRowsAndCallsNoProgressForThem) {
+  const std::string qa =
+      "joint: {preset: qa_joint}\ncontrol: {motor_velocity: 65 deg/s}\n"
+      "horizon: {final_time: 0.5}\nsolver: {switches: 1}\nsimulation: {samples: 11}\n";
+  const auto points =
+      sweep::expand(qa, "qa.yaml", {sweep::parse_axis("joint.spring.sigma=3,9deg")});
+  auto flag = std::make_shared<std::atomic<bool>>(false);
+  int calls = 0;
+  const auto rows = sweep::run(
+      points, [&](int, int) { ++calls; }, sim::Deadline{}.cancelled_by(flag), 1);
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(calls, 2);
+  for (const auto& r : rows) EXPECT_FALSE(r.cancelled);
+  // The same points one at a time and on every core: the same answers.
+  const auto parallel = sweep::run(points);
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    EXPECT_EQ(rows[i].solution.objective, parallel[i].solution.objective);
+  flag->store(true);
+  calls = 0;
+  const auto cut = sweep::run(
+      points, [&](int, int) { ++calls; }, sim::Deadline{}.cancelled_by(flag), 1);
+  EXPECT_EQ(calls, 0);
+  for (const auto& r : cut) {
+    EXPECT_TRUE(r.cancelled);
+    EXPECT_EQ(r.solution.status, ocp::Status::time_limit);
+    EXPECT_EQ(r.solution.message.rfind("not started", 0), 0u) << r.solution.message;
+  }
 }
 
 TEST(Budgets, HorizonsBeyondTenThousandPeriodsAreBadInputAndBelowAreNot) {

@@ -69,6 +69,35 @@ TEST(Sweep, ABracketedValueIsOneListValue) {
                io::InputError);
 }
 
+TEST(Sweep, ListValuesAreAxesAndQuotedFieldsOfTheCsv) {
+  const Axis a = parse_axis("horizon.final_time=[0.3, 0.5],[0.35, 0.6]");
+  EXPECT_EQ(a.values, (std::vector<std::string>{"[0.3, 0.5]", "[0.35, 0.6]"}));
+  for (const char* bad : {"k=[1, 2],", "k=[1, 2] [3, 4]", "k=[1, 2],3", "k=[1, 2"})
+    EXPECT_THROW(parse_axis(bad), io::InputError) << bad;
+  const auto points = expand(kQaThrow, "qa.yaml", {a, parse_axis("joint.spring.sigma=3,9deg")});
+  ASSERT_EQ(points.size(), 4u);
+  EXPECT_DOUBLE_EQ(points[3].problem.final_time_range->max, 0.6);
+  // The CSV quotes a list value: every row has the header's number of fields.
+  std::vector<Row> rows(points.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i].values = points[i].values;
+  std::istringstream csv(to_csv({a, parse_axis("joint.spring.sigma=3,9deg")}, rows));
+  auto fields = [](const std::string& line) {  // commas outside quotes, + 1
+    std::size_t n = 1;
+    bool quoted = false;
+    for (char c : line) {
+      if (c == '"') quoted = !quoted;
+      n += c == ',' && !quoted;
+    }
+    return n;
+  };
+  std::string header, line;
+  std::getline(csv, header);
+  for (int r = 0; std::getline(csv, line); ++r) {
+    EXPECT_EQ(fields(line), fields(header)) << line;
+    EXPECT_EQ(line.rfind(r < 2 ? "\"[0.3, 0.5]\"," : "\"[0.35, 0.6]\",", 0), 0u) << line;
+  }
+}
+
 TEST(Sweep, FailedPointsAreRowsNotAborts) {
   const auto points = expand(kQaThrow, "qa.yaml", {parse_axis("simulation.max_steps=10,200000")});
   const auto rows = run(points);

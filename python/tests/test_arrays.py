@@ -38,15 +38,26 @@ def test_columns_outlive_their_solution(vsaopt):
     for _ in range(20):  # memory freed and reused would show here
         vsaopt.solve(vsaopt.Problem.from_file(str(EXAMPLES / "case_b.yaml")))
     np.testing.assert_array_equal(phi, expected)
-    assert phi.base is not None  # kept alive by the block it views
+    owner = phi.base  # the whole block, itself a view of the capsule that frees it
+    assert owner.shape[1] > 1 and type(owner.base).__name__ == "PyCapsule"
 
 
 def test_fields_are_summary_json(vsaopt, qa):
     solution = vsaopt.solve(qa)
     d = solution.to_dict()
-    for key in ("objective", "status", "method", "switch_times", "optimality", "final_time",
-                "max_abs_deflection", "solve_time_s", "iterations"):
+    # The fields docs/file-format.md promises, with their types (equality with the CLI's
+    # summary.json is test_same_answers.py's).
+    assert isinstance(solution.objective, float) and solution.objective > 0.0
+    assert solution.status in ("optimal", "converged", "suboptimal")
+    assert isinstance(solution.method, str) and isinstance(solution.iterations, int)
+    assert all(isinstance(t, float) for t in solution.switch_times)
+    assert solution.first_level in ("upper", "lower")
+    assert solution.final_time == pytest.approx(0.5)
+    assert isinstance(solution.optimality, dict) and "verdict" in solution.optimality
+    assert solution.units["objective"] == "rad/s"
+    for key in d:
         assert getattr(solution, key) == d[key]
+        assert key in dir(solution)
     with pytest.raises(AttributeError, match="summary.json's fields"):
         solution.no_such_field
     d["objective"] = 0.0  # a copy: the solution is unchanged
@@ -102,3 +113,51 @@ def test_reproduce_writes_every_figure_and_the_report(vsaopt, tmp_path):
     with pytest.raises(RuntimeError, match="cannot create the output folder.*not a folder"):
         vsaopt.reproduce(str(tmp_path / "a_file" / "paper"), progress=started.append)
     assert started == []
+
+
+def test_a_sweep_over_list_values(vsaopt, qa):
+    # A free release instant per point: a list value is one entry of its column.
+    fast = qa.with_values({"solver.method": "switching_time", "simulation.samples": 11})
+    ranges = [[0.3, 0.5], (0.35, 0.6)]
+    rows = vsaopt.sweep(fast, {"horizon.final_time": ranges, "joint.spring.sigma": ["9 deg"]})
+    column = rows["horizon.final_time"]
+    assert column.shape == (2,) and column.dtype == object
+    assert list(column) == ranges
+    for i, r in enumerate(ranges):
+        alone = vsaopt.solve(fast.with_values({"horizon.final_time": r,
+                                               "joint.spring.sigma": "9 deg"}))
+        assert rows["objective"][i] == alone.objective
+        assert r[0] <= rows["final_time"][i] <= r[1]
+
+
+def test_arms_are_refused_where_the_cli_refuses_them(vsaopt):
+    from conftest import run_cli
+    arm = vsaopt.Problem.from_file(str(EXAMPLES / "two_link_throw.yaml"))
+    with pytest.raises(vsaopt.UnsupportedProblem, match="single joints"):
+        vsaopt.sweep(arm, {"horizon.final_time": [0.4, 0.5]})
+    cli = run_cli("solve", EXAMPLES / "two_link_throw.yaml", "--method", "pmp", check=False)
+    assert cli.returncode == 3
+    with pytest.raises(vsaopt.UnsupportedProblem) as caught:
+        vsaopt.solve(arm, method="pmp")
+    assert cli.stderr == "vsaopt: " + str(caught.value) + "\n"
+    with pytest.raises(vsaopt.InputError) as caught:
+        vsaopt.solve(arm, method="simplex")
+    assert caught.value.file == "method"
+    with pytest.raises(vsaopt.InputError) as caught:
+        vsaopt.simulate(arm, {"shoulder": [0.1]}, stiffness=3.0)
+    assert caught.value.file == "stiffness"
+
+
+def test_the_version_names_the_commit(vsaopt):
+    import re
+    assert re.fullmatch(r"\d+\.\d+\.\d+(\+g[0-9a-f]{4,40}(\.dirty)?)?", vsaopt.__version__)
+    if vsaopt.commit.split()[0] != "unknown":
+        assert vsaopt.__version__.split("+g")[1].split(".")[0] == vsaopt.commit.split()[0]
+        assert ("uncommitted" in vsaopt.commit) == vsaopt.__version__.endswith(".dirty")
+    version = run_version()
+    assert version == "vsaopt %s (%s)" % (vsaopt.__version__.split("+")[0], vsaopt.commit)
+
+
+def run_version():
+    from conftest import run_cli
+    return run_cli("--version").stdout.strip()

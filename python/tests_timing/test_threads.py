@@ -95,6 +95,40 @@ def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_points(vsaopt, qa):
         assert partial["objective"][i] == alone.objective
 
 
+def test_ctrl_c_is_not_held_up_by_a_slow_progress_printer(vsaopt, qa):
+    grid = {"control.motor_velocity": ["%g deg/s" % (20 + v) for v in range(40)]}
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(1.5, interrupt).start()
+    with pytest.raises(KeyboardInterrupt):
+        vsaopt.sweep(qa, grid, threads=2, progress=lambda done, total: time.sleep(0.2))
+    latency = time.perf_counter() - sent[0]
+    print("with a 0.2 s progress printer: KeyboardInterrupt %.3f s after SIGINT" % latency)
+    assert latency < 0.5  # at most the printer call under way, not one per point left
+
+
+def test_ctrl_c_stops_a_reproduction_at_its_next_step(vsaopt, tmp_path):
+    sent = []
+
+    def interrupt():
+        sent.append(time.perf_counter())
+        os.kill(os.getpid(), signal.SIGINT)
+
+    threading.Timer(1.0, interrupt).start()
+    with pytest.raises(KeyboardInterrupt):
+        vsaopt.reproduce(str(tmp_path / "paper"), progress=None)
+    latency = time.perf_counter() - sent[0]
+    print("reproduce: KeyboardInterrupt %.3f s after SIGINT" % latency)
+    # It stops at its next step: the signal comes during the longest, Fig. 6's 20 collocation
+    # solves (11.6 s here, ~2x that on a slower machine), which have no cancel points.
+    assert latency < 40.0
+    assert not (tmp_path / "paper").exists()  # nothing written
+
+
 def test_ctrl_c_stops_a_solve(vsaopt):
     # The arm example runs for minutes; Ctrl-C ends it at once.
     problem = vsaopt.Problem.from_file(str(EXAMPLES / "two_link_throw.yaml"))

@@ -192,14 +192,10 @@ def solve(problem, method=None, **solver_options):
     ``solver:`` section (``max_time=10``, ``switches=3``, ...) override the problem's. Raises
     UnsupportedProblem where the method cannot take the problem. Ctrl-C stops the solve and
     raises KeyboardInterrupt; the GIL is released while it runs."""
-    settings = {}
-    if method is not None:
-        settings["solver.method"] = method
-    for key, value in solver_options.items():
-        settings["solver." + key] = value
+    settings = {"solver." + key: value for key, value in solver_options.items()}
     if settings:
         problem = problem.with_values(settings)
-    return Solution(_vsaopt.solve(problem._loaded))
+    return Solution(_vsaopt.solve(problem._loaded, "" if method is None else str(method)))
 
 
 def simulate(problem, switch_times, first_level=None, stiffness=None, rest_until=None):
@@ -285,11 +281,23 @@ def sweep(problem, grid, threads=None, progress=None):
     return _columns(raw, axes, originals, np)
 
 
+def _object_column(values, np):
+    """One entry per point, each a list or array of its own (never broadcast into 2-D)."""
+    column = np.empty(len(values), dtype=object)
+    for i, v in enumerate(values):
+        column[i] = v
+    return column
+
+
 def _columns(raw, axes, originals, np):
     """The C++ sweep's lists as numpy columns (a DataFrame with pandas), axes as given."""
     out = {}
     for (key, _), original in zip(axes, originals):
-        out[key] = np.array([original[t] for t in raw[key]])
+        given = [original[t] for t in raw[key]]
+        if any(isinstance(v, (list, tuple)) for v in given):  # list values: one entry each
+            out[key] = _object_column(given, np)
+        else:
+            out[key] = np.array(given)
     for name in ("status", "method", "message"):
         out[name] = np.array(raw[name], dtype=object)
     for name in ("objective", "speed_gain", "final_time", "max_abs_deflection",
@@ -298,9 +306,8 @@ def _columns(raw, axes, originals, np):
     out["objective_deg_s"] = out["objective"] * (180.0 / math.pi)
     for name in ("switches", "iterations"):
         out[name] = np.asarray(raw[name], dtype=np.int64)
-    switch_times = np.empty(len(raw["switch_times"]), dtype=object)
-    switch_times[:] = [np.asarray(t, dtype=np.float64) for t in raw["switch_times"]]
-    out["switch_times"] = switch_times
+    out["switch_times"] = _object_column(
+        [np.asarray(t, dtype=np.float64) for t in raw["switch_times"]], np)
     order = [k for k, _ in axes] + [
         "status", "method", "objective", "objective_deg_s", "speed_gain", "final_time",
         "switches", "switch_times", "max_abs_deflection", "deflection_excess", "solve_time_s",

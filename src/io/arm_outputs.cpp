@@ -113,7 +113,7 @@ TrajectoryTable arm_trajectory_table(const ocp::ArmProblem& p, const chain::ArmM
     const model::Vector x = tr.x.row(r).transpose();
     const model::Vector u = tr.u.row(r).transpose();
     Eigen::Index c = 0;
-    auto put = [&](double v) { table.values(r, c++) = v; };
+    auto put = [&](double v) { table.values(r, checked_column(table, c++)) = v; };
     put(tr.t[static_cast<std::size_t>(r)]);
     for (Eigen::Index k = 0; k < u.size(); ++k) put(u[k]);
     for (Eigen::Index k = 0; k < x.size(); ++k) put(x[k]);

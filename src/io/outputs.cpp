@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 
 #include "vsaopt/chain/rigid_body_dynamics.hpp"
 #include "vsaopt/model/spring.hpp"
@@ -145,9 +146,17 @@ std::string summary_json(const ocp::Problem& problem, const ocp::Solution& s) {
   return j.dump(2) + "\n";
 }
 
+Eigen::Index checked_column(const TrajectoryTable& table, Eigen::Index c) {
+  if (c >= table.values.cols())
+    throw std::logic_error("trajectory table: more values than its " +
+                           std::to_string(table.names.size()) + " column names");
+  return c;
+}
+
 TrajectoryTable trajectory_table(const model::JointModel& model, const ocp::Solution& sol) {
   const sim::Trajectory& tr = sol.trajectory;
-  const bool costates = sol.costates.rows() == tr.size() && sol.costates.cols() > 0;
+  const auto states = static_cast<Eigen::Index>(model.layout().names().size());
+  const bool costates = sol.costates.rows() == tr.size() && sol.costates.cols() == states;
   const bool switching = sol.switching_function.size() == tr.size() && tr.size() > 0;
   TrajectoryTable table;
   table.names = {"t", "u"};
@@ -162,7 +171,7 @@ TrajectoryTable trajectory_table(const model::JointModel& model, const ocp::Solu
     const model::Vector x = tr.x.row(j).transpose();
     const model::Vector u = tr.u.row(j).transpose();
     Eigen::Index c = 0;
-    auto put = [&](double v) { table.values(j, c++) = v; };
+    auto put = [&](double v) { table.values(j, checked_column(table, c++)) = v; };
     put(tr.t[static_cast<std::size_t>(j)]);
     put(u[0]);
     for (int i = 0; i < x.size(); ++i) put(x[i]);

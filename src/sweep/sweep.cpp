@@ -58,6 +58,37 @@ std::vector<std::string> split(const std::string& s, char sep) {
   return parts;
 }
 
+/// "[a, b],[c, d]": the lists, each kept as written ("[a, b]") for the loader; throws
+/// io::InputError for text between or after them, or a bracket left open.
+std::vector<std::string> bracketed_lists(const std::string& spec, const std::string& values) {
+  std::vector<std::string> out;
+  std::size_t i = 0;
+  while (i < values.size()) {
+    while (i < values.size() && (values[i] == ' ' || values[i] == '\t')) ++i;
+    const std::size_t close = values.find(']', i);
+    if (i >= values.size() || values[i] != '[' || close == std::string::npos)
+      throw io::InputError("--set", 0, "",
+                           io::quoted(spec) + ": expected lists such as [0.15, 0.8],[0.2, 1.0]");
+    out.push_back(values.substr(i, close + 1 - i));
+    i = close + 1;
+    while (i < values.size() && (values[i] == ' ' || values[i] == '\t')) ++i;
+    if (i < values.size() && values[i] != ',')
+      throw io::InputError("--set", 0, "",
+                           io::quoted(spec) + ": expected a comma between the lists");
+    if (i < values.size() && ++i == values.size())
+      throw io::InputError("--set", 0, "", io::quoted(spec) + ": a list after the last comma");
+  }
+  return out;
+}
+
+/// A value as one CSV field: quoted where it holds a comma or a quote (a list value).
+std::string csv_field(const std::string& v) {
+  if (v.find_first_of(",\"") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 }  // namespace
 
 Axis parse_axis(const std::string& spec) {
@@ -70,8 +101,8 @@ Axis parse_axis(const std::string& spec) {
   Axis axis;
   axis.key = trim(spec.substr(0, eq));
   const std::string values = spec.substr(eq + 1);
-  if (const std::string v = trim(values); v.size() >= 2 && v.front() == '[' && v.back() == ']') {
-    axis.values.push_back(v);  // one value that is a list, e.g. a free t_f: [0.15, 0.8]
+  if (!trim(values).empty() && trim(values).front() == '[') {
+    axis.values = bracketed_lists(spec, values);  // e.g. free t_f ranges: [0.15, 0.8],[0.2, 1]
     return axis;
   }
   if (values.find(':') != std::string::npos) {
@@ -227,7 +258,9 @@ std::vector<Row> run(const std::vector<Point>& points,
       rows[i] = std::move(row);
       const std::lock_guard<std::mutex> guard(lock);
       ++done;
-      if (progress) progress(done, static_cast<int>(points.size()));
+      // Once cancelled, the rest are "not started" rows at once: no progress for them (a
+      // caller's slow printer would otherwise delay the stop by one call per point).
+      if (progress && !total.cancelled()) progress(done, static_cast<int>(points.size()));
     });
   });
   return rows;
@@ -244,7 +277,7 @@ std::string to_csv(const std::vector<Axis>& axes, const std::vector<Row>& rows) 
     return std::string(buf);
   };
   for (const Row& r : rows) {
-    for (const std::string& v : r.values) out << v << ',';
+    for (const std::string& v : r.values) out << csv_field(v) << ',';
     const ocp::Solution& s = r.solution;
     std::string times;
     for (double t : s.switch_times) times += (times.empty() ? "" : " ") + num(t);

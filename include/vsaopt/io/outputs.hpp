@@ -28,6 +28,10 @@ struct TrajectoryTable {
 /// and, if the solution has them, lambda_<state> and switching_function.
 TrajectoryTable trajectory_table(const model::JointModel& model, const ocp::Solution& solution);
 
+/// Column `c` of the table; throws std::logic_error past its last column (a row filled with
+/// more values than the table has names: a bug, never a wrong file).
+Eigen::Index checked_column(const TrajectoryTable& table, Eigen::Index c);
+
 /// A table as CSV with a header, every number to 17 significant digits (so that it reads back
 /// to the same doubles).
 std::string table_csv(const TrajectoryTable& table);
