@@ -68,24 +68,29 @@ def test_a_sweep_on_two_threads_is_faster(vsaopt, qa):
     assert two < 0.8 * one
 
 
-def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_points(vsaopt, qa):
-    grid = {"control.motor_velocity": ["%g deg/s" % (20 + v) for v in range(40)]}
+def interrupted(after_s, work):
+    """Runs work() with a SIGINT sent after `after_s` seconds: the KeyboardInterrupt it raised
+    and how long after the signal it came [s]."""
     sent = []
 
     def interrupt():
         sent.append(time.perf_counter())
         os.kill(os.getpid(), signal.SIGINT)
 
-    timer = threading.Timer(2.0, interrupt)
-    start = time.perf_counter()
-    timer.start()
+    threading.Timer(after_s, interrupt).start()
     with pytest.raises(KeyboardInterrupt) as caught:
-        vsaopt.sweep(qa, grid, threads=2)
-    latency = time.perf_counter() - sent[0]
-    print("KeyboardInterrupt %.3f s after SIGINT, %.1f s into the sweep" %
-          (latency, time.perf_counter() - start))
+        work()
+    return caught.value, time.perf_counter() - sent[0]
+
+
+FORTY_POINTS = {"control.motor_velocity": ["%g deg/s" % (20 + v) for v in range(40)]}
+
+
+def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_points(vsaopt, qa):
+    error, latency = interrupted(2.0, lambda: vsaopt.sweep(qa, FORTY_POINTS, threads=2))
+    print("KeyboardInterrupt %.3f s after SIGINT, 2 s into the sweep" % latency)
     assert latency < 0.25  # the issue's ~0.1 s, with room for a loaded machine
-    partial = caught.value.partial
+    partial = error.partial
     done = len(partial["status"])
     assert 0 < done < 40
     for i in range(done):  # each a finished answer of its point, as a solve alone gives it
@@ -96,32 +101,15 @@ def test_ctrl_c_stops_a_sweep_and_keeps_the_finished_points(vsaopt, qa):
 
 
 def test_ctrl_c_is_not_held_up_by_a_slow_progress_printer(vsaopt, qa):
-    grid = {"control.motor_velocity": ["%g deg/s" % (20 + v) for v in range(40)]}
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    threading.Timer(1.5, interrupt).start()
-    with pytest.raises(KeyboardInterrupt):
-        vsaopt.sweep(qa, grid, threads=2, progress=lambda done, total: time.sleep(0.2))
-    latency = time.perf_counter() - sent[0]
+    _, latency = interrupted(1.5, lambda: vsaopt.sweep(
+        qa, FORTY_POINTS, threads=2, progress=lambda done, total: time.sleep(0.2)))
     print("with a 0.2 s progress printer: KeyboardInterrupt %.3f s after SIGINT" % latency)
     assert latency < 0.5  # at most the printer call under way, not one per point left
 
 
 def test_ctrl_c_stops_a_reproduction_at_its_next_step(vsaopt, tmp_path):
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    threading.Timer(1.0, interrupt).start()
-    with pytest.raises(KeyboardInterrupt):
-        vsaopt.reproduce(str(tmp_path / "paper"), progress=None)
-    latency = time.perf_counter() - sent[0]
+    _, latency = interrupted(
+        1.0, lambda: vsaopt.reproduce(str(tmp_path / "paper"), progress=None))
     print("reproduce: KeyboardInterrupt %.3f s after SIGINT" % latency)
     # It stops at its next step: the signal comes during the longest, Fig. 6's 20 collocation
     # solves (11.6 s here, ~2x that on a slower machine), which have no cancel points.
@@ -132,16 +120,7 @@ def test_ctrl_c_stops_a_reproduction_at_its_next_step(vsaopt, tmp_path):
 def test_ctrl_c_stops_a_solve(vsaopt):
     # The arm example runs for minutes; Ctrl-C ends it at once.
     problem = vsaopt.Problem.from_file(str(EXAMPLES / "two_link_throw.yaml"))
-    sent = []
-
-    def interrupt():
-        sent.append(time.perf_counter())
-        os.kill(os.getpid(), signal.SIGINT)
-
-    threading.Timer(1.0, interrupt).start()
-    with pytest.raises(KeyboardInterrupt):
-        vsaopt.solve(problem)
-    latency = time.perf_counter() - sent[0]
+    _, latency = interrupted(1.0, lambda: vsaopt.solve(problem))
     print("KeyboardInterrupt %.3f s after SIGINT" % latency)
     assert latency < 0.5
 
