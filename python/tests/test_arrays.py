@@ -161,3 +161,20 @@ def test_the_version_names_the_commit(vsaopt):
 def run_version():
     from conftest import run_cli
     return run_cli("--version").stdout.strip()
+
+
+def test_a_sweep_is_a_dataframe_where_pandas_is_there(vsaopt, monkeypatch):
+    # Debian's test machines have no pandas; a stand-in module shows the columns handed over.
+    import sys
+    import types
+    handed = []
+    fake = types.ModuleType("pandas")
+    fake.DataFrame = lambda columns: handed.append(columns) or "a DataFrame"
+    monkeypatch.setitem(sys.modules, "pandas", fake)
+    problem = vsaopt.Problem.from_file(str(EXAMPLES / "case_a.yaml"))
+    assert vsaopt.sweep(problem, {"control.motor_velocity": [0.5, 1.0]}) == "a DataFrame"
+    columns = handed[0]
+    assert list(columns)[:3] == ["control.motor_velocity", "status", "method"]
+    assert all(len(c) == 2 for c in columns.values())
+    monkeypatch.setitem(sys.modules, "pandas", None)  # import fails: the dict of columns
+    assert isinstance(vsaopt.sweep(problem, {"control.motor_velocity": [0.5]}), dict)

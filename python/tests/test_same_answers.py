@@ -128,3 +128,19 @@ def test_an_arm_simulate_equals_the_cli(vsaopt, tmp_path, name):
     with pytest.raises(vsaopt.InputError) as caught:
         vsaopt.simulate(problem, {"wrist": [0.1]})
     assert caught.value.file == "switch_times" and "a joint of the arm, got 'wrist=0.1'" in str(caught.value)
+
+
+@pytest.mark.heavy
+@pytest.mark.parametrize("name", ARM_EXAMPLES)
+def test_an_arm_example_solve_equals_the_cli(vsaopt, tmp_path, name):
+    # The examples' own `auto` solves take minutes and stop at their time budget, where no two
+    # runs stop at the same point; switching-time optimization with one switch per joint and no
+    # direct shooting ends on its own in a few seconds, and exactly reproducibly.
+    summary, names, rows = cli_answer(
+        "solve", EXAMPLES / name, tmp_path, "--method", "switching_time",
+        "--set", "solver.switches=1", "--set", "solver.shooting_intervals=0")
+    problem = vsaopt.Problem.from_file(str(EXAMPLES / name))
+    solution = vsaopt.solve(problem, method="switching_time", switches=1, shooting_intervals=0)
+    assert solution.status == "converged"
+    assert_same_summary(solution.to_dict(), summary)
+    assert_same_trajectory(solution, names, rows)
