@@ -67,6 +67,12 @@ def test_text_and_dicts_are_checked_like_files(vsaopt):
     from_dict = vsaopt.solve(vsaopt.Problem.from_dict(as_dict))
     assert from_dict.objective == pytest.approx(from_file.objective, rel=1e-14)
     assert from_dict.switch_times == pytest.approx(from_file.switch_times, rel=1e-14)
+    import numpy as np  # numpy numbers, as a script computes them, are numbers in the dict
+    as_dict["joint"]["spring"]["stiffness"] = np.int64(100)
+    as_dict["joint"]["link_inertia"] = np.float32(1.0)
+    assert vsaopt.solve(vsaopt.Problem.from_dict(as_dict)).objective == from_dict.objective
+    with pytest.raises(vsaopt.InputError, match="expected numbers, text"):
+        vsaopt.Problem.from_dict({"joint": {"link_inertia": object()}})
     yaml = vsaopt.Problem.from_yaml((EXAMPLES / "case_a.yaml").read_text())
     assert vsaopt.solve(yaml).objective == from_file.objective
 

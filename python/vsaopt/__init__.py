@@ -78,6 +78,13 @@ def _as_text(value):
     raise _bad_argument("value", "expected a number or text, got " + repr(value))
 
 
+def _json_value(value):
+    """What json cannot write by itself: numpy scalars and arrays, as numbers and lists."""
+    if hasattr(value, "tolist"):
+        return value.tolist()
+    raise _bad_argument("dict", "expected numbers, text, lists and dicts, got " + repr(value))
+
+
 def _bad_argument(name, message):
     """An InputError for a Python argument, with the fields the library's errors carry."""
     error = InputError(name + ": " + message)
@@ -107,7 +114,7 @@ class Problem:
     def from_dict(cls, d, source="<dict>"):
         """Validates a problem given as a dict with the file's keys (values as in a file: numbers
         in SI units, or text with units such as "9 deg")."""
-        return cls(_vsaopt.parse(json.dumps(d, indent=2, default=_as_text), source))
+        return cls(_vsaopt.parse(json.dumps(d, indent=2, default=_json_value), source))
 
     def with_values(self, values):
         """A new problem with each key path set, e.g. ``{"joint.spring.sigma": "9 deg",
