@@ -8,6 +8,7 @@
 #include <pybind11/stl.h>
 
 #include <Eigen/Core>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <utility>
@@ -98,17 +99,8 @@ py::tuple solution_parts(std::string summary, io::TrajectoryTable table) {
 py::tuple solve(const LoadedProblem& given, const std::string& method) {
   if (given.arm) {
     ocp::ArmProblem arm = *given.arm;
-    if (!method.empty()) {
-      const std::optional<ocp::SolverMethod> m = ocp::solver_method_from_string(method);
-      if (!m)
-        throw io::InputError(
-            "method", 0, "",
-            "expected auto, pmp, switching_time, nelder_mead or collocation, got " +
-                io::quoted(method));
-      arm.solver.method = *m;
-    }
-    if (const std::string why = solve::arm_unsupported_reason(arm, arm.solver.method); !why.empty())
-      throw io::UnsupportedProblem(given.source + ": " + why);
+    if (!method.empty()) arm.solver.method = solve::arm_method_named(method, "method");
+    solve::require_arm_method(arm);
     const ocp::ArmSolution sol = run_interruptible<ocp::ArmSolution>([&](const sim::Deadline& d) {
       return solve::solve_arm(arm, {d, {}});
     });
@@ -162,7 +154,8 @@ py::tuple simulate(const LoadedProblem& p, const std::string& switch_times,
   return solution_parts(io::summary_json(problem, sol), io::trajectory_table(problem.model(), sol));
 }
 
-/// The rows of a sweep as columns named as sweep.csv's (sweep::to_csv), plus `cancelled`.
+/// The rows of a sweep as columns named and ordered as sweep.csv's (sweep::to_csv), then
+/// `cancelled` (which rows are answers).
 py::dict sweep_columns(const std::vector<sweep::Axis>& axes, const std::vector<sweep::Row>& rows) {
   py::dict out;
   for (std::size_t a = 0; a < axes.size(); ++a) {
@@ -180,6 +173,7 @@ py::dict sweep_columns(const std::vector<sweep::Axis>& axes, const std::vector<s
   column("status", [](S s, R) { return std::string(ocp::to_string(s.status)); });
   column("method", [](S s, R) { return s.method; });
   column("objective", [](S s, R) { return s.objective; });
+  column("objective_deg_s", [](S s, R) { return s.objective * 180.0 / std::numbers::pi; });
   column("speed_gain", [](S, R r) { return r.speed_gain; });
   column("final_time", [](S s, R) { return s.final_time; });
   column("switches", [](S s, R) { return s.switch_times.size(); });

@@ -302,6 +302,19 @@ TEST(Cli, SolveTakesSetAndMethodOverTheFile) {
   const CliRun a_list = run("solve " + kExamples + "case_a.yaml --set horizon.final_time=1,2");
   EXPECT_EQ(a_list.status, 2);
   EXPECT_NE(a_list.err.find("one value per key"), std::string::npos) << a_list.err;
+  // A bracketed value is one value, a YAML list: t_f free in a range.
+  const CliRun free_t_f = run("solve " + kExamples +
+                              "case_a.yaml --json --method switching_time --set "
+                              "'horizon.final_time=[0.6, 1.2]'");
+  ASSERT_EQ(free_t_f.status, 0) << free_t_f.err;
+  const double t_f = nlohmann::json::parse(free_t_f.out)["final_time"].get<double>();
+  EXPECT_GE(t_f, 0.6);
+  EXPECT_LE(t_f, 1.2);
+  const CliRun nested =
+      run("solve " + kExamples + "case_a.yaml --set 'horizon.final_time=[0.6, [1.2]]'");
+  EXPECT_EQ(nested.status, 2);
+  EXPECT_NE(nested.err.find("horizon.final_time: expected a list of values"), std::string::npos)
+      << nested.err;
 }
 
 // Issue 19, item 6: - reads standard input for check, simulate and solve.

@@ -1,15 +1,7 @@
 #include "arm_commands.hpp"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <fstream>
 #include <iostream>
-#include <map>
-#include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "progress_line.hpp"
 #include "vsaopt/io/arm_command.hpp"
@@ -17,12 +9,9 @@
 #include "vsaopt/io/arm_outputs.hpp"
 #include "vsaopt/io/atomic_files.hpp"
 #include "vsaopt/io/input_error.hpp"
-#include "vsaopt/io/outputs.hpp"
 #include "vsaopt/io/problem_loader.hpp"
-#include "vsaopt/io/units.hpp"
 #include "vsaopt/solve/arm_solve.hpp"
 #include "vsaopt/solve/simulate_command.hpp"
-#include "vsaopt/sto/arm_switching_time.hpp"
 #include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::cli {
@@ -102,11 +91,7 @@ int run_solve_arm(const std::string& text, const std::string& file,
       keys.emplace_back(key, value);
       continue;
     }
-    method = ocp::solver_method_from_string(value);
-    if (!method)
-      throw io::InputError(
-          "--method", 0, "",
-          "expected auto, pmp, switching_time, nelder_mead or collocation, got '" + value + "'");
+    method = solve::arm_method_named(value, "--method");
   }
   if (!keys.empty()) {
     const sweep::SetText set = sweep::with_settings_text(text, io::source_name(file), keys);
@@ -114,9 +99,7 @@ int run_solve_arm(const std::string& text, const std::string& file,
   }
   if (method) problem.solver.method = *method;
   if (!out_dir.empty()) io::check_output_folder(out_dir);
-  if (const std::string why = solve::arm_unsupported_reason(problem, problem.solver.method);
-      !why.empty())
-    throw io::UnsupportedProblem(io::source_name(file) + ": " + why);
+  solve::require_arm_method(problem);
   const double budget = max_time.empty() ? problem.solver.max_time : parse_max_time(max_time);
   problem.solver.max_time = budget;  // --max-time replaces the file's
   ocp::RunControl run;

@@ -14,7 +14,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 
 #include "arm_commands.hpp"
 #include "picture_commands.hpp"

@@ -14,7 +14,6 @@ as text may carry units as in problem files ("9 deg", "65 deg/s", "120ms").
 """
 
 import json
-import math
 import sys
 
 from . import _vsaopt
@@ -297,30 +296,21 @@ def _object_column(values, np):
 
 
 def _columns(raw, axes, originals, np):
-    """The C++ sweep's lists as numpy columns (a DataFrame with pandas), axes as given."""
+    """The C++ sweep's lists (sweep.csv's columns, in its order) as numpy columns, the axes'
+    values as given; a DataFrame with pandas."""
+    given = {key: original for (key, _), original in zip(axes, originals)}
     out = {}
-    for (key, _), original in zip(axes, originals):
-        given = [original[t] for t in raw[key]]
-        if any(isinstance(v, (list, tuple)) for v in given):  # list values: one entry each
-            out[key] = _object_column(given, np)
+    for name, values in raw.items():
+        if name == "cancelled":  # which rows are answers: .partial has only those
+            continue
+        if name in given:
+            values = [given[name][text] for text in values]
+        if name == "switch_times":
+            out[name] = _object_column([np.asarray(t, dtype=np.float64) for t in values], np)
+        elif any(isinstance(v, (str, list, tuple)) for v in values):
+            out[name] = _object_column(values, np)
         else:
-            out[key] = np.array(given)
-    for name in ("status", "method", "message"):
-        out[name] = np.array(raw[name], dtype=object)
-    for name in ("objective", "speed_gain", "final_time", "max_abs_deflection",
-                 "deflection_excess", "solve_time_s"):
-        out[name] = np.asarray(raw[name], dtype=np.float64)
-    out["objective_deg_s"] = out["objective"] * (180.0 / math.pi)
-    for name in ("switches", "iterations"):
-        out[name] = np.asarray(raw[name], dtype=np.int64)
-    out["switch_times"] = _object_column(
-        [np.asarray(t, dtype=np.float64) for t in raw["switch_times"]], np)
-    order = [k for k, _ in axes] + [
-        "status", "method", "objective", "objective_deg_s", "speed_gain", "final_time",
-        "switches", "switch_times", "max_abs_deflection", "deflection_excess", "solve_time_s",
-        "iterations", "message",
-    ]
-    out = {k: out[k] for k in order}
+            out[name] = np.asarray(values)
     try:
         import pandas
     except ImportError:

@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "vsaopt/collocation/arm_collocation.hpp"
+#include "vsaopt/io/input_error.hpp"
 #include "vsaopt/solve/solve.hpp"
 #include "vsaopt/sto/arm_switching_time.hpp"
 
@@ -114,6 +116,20 @@ std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMe
       return "a multi-joint arm is solved by auto, switching_time or collocation, not " +
              std::string(ocp::to_string(method));
   }
+}
+
+ocp::SolverMethod arm_method_named(const std::string& text, const std::string& name) {
+  const std::optional<ocp::SolverMethod> method = ocp::solver_method_from_string(text);
+  if (!method)
+    throw io::InputError(
+        name, 0, "",
+        "expected auto, pmp, switching_time, nelder_mead or collocation, got " + io::quoted(text));
+  return *method;
+}
+
+void require_arm_method(const ocp::ArmProblem& problem) {
+  if (const std::string why = arm_unsupported_reason(problem, problem.solver.method); !why.empty())
+    throw io::UnsupportedProblem(problem.source + ": " + why);
 }
 
 ocp::ArmSolution solve_arm(const ocp::ArmProblem& problem, const ocp::RunControl& call) {

@@ -57,8 +57,7 @@ std::optional<double> stiffness_of(const ocp::Problem& problem, const std::strin
   return *s;
 }
 
-}  // namespace
-
+/// "T1,T2,…" as times [s]; throws io::InputError (naming `name`) for an item that is not a time.
 std::vector<double> parse_switch_times(const std::string& text, const std::string& name) {
   std::vector<double> times;
   if (text.empty()) return times;
@@ -74,6 +73,8 @@ std::vector<double> parse_switch_times(const std::string& text, const std::strin
   }
   return times;
 }
+
+}  // namespace
 
 ocp::Solution simulate_command(const ocp::Problem& problem, const CommandText& command,
                                const CommandNames& names) {

@@ -65,8 +65,12 @@ std::vector<std::string> bracketed_lists(const std::string& spec, const std::str
   std::size_t i = 0;
   while (i < values.size()) {
     while (i < values.size() && (values[i] == ' ' || values[i] == '\t')) ++i;
-    const std::size_t close = values.find(']', i);
-    if (i >= values.size() || values[i] != '[' || close == std::string::npos)
+    std::size_t close = i;  // the bracket that closes this list (a nested one is the loader's)
+    for (int depth = 0; close < values.size(); ++close) {
+      depth += values[close] == '[' ? 1 : values[close] == ']' ? -1 : 0;
+      if (depth == 0) break;
+    }
+    if (i >= values.size() || values[i] != '[' || close >= values.size())
       throw io::InputError("--set", 0, "",
                            io::quoted(spec) + ": expected lists such as [0.15, 0.8],[0.2, 1.0]");
     out.push_back(values.substr(i, close + 1 - i));

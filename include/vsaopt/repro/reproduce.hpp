@@ -19,8 +19,9 @@ struct Reproduction {
 
 /// Runs every experiment (run_paper; `progress` hears one line per step, and "drawing N
 /// figures" before the plots) and writes each figure's CSV, PNG and SVG and report.md into
-/// `out_dir`, all or nothing. Throws io::InputError for a folder that cannot be written (before
-/// any work) and std::runtime_error if an experiment fails.
+/// `out_dir`, all or nothing. Throws std::runtime_error for a folder that cannot be written
+/// (io::check_output_folder, before any work) and if an experiment fails; whatever `progress`
+/// throws ends the run before anything is written.
 Reproduction reproduce(const std::string& out_dir,
                        const std::function<void(const std::string&)>& progress = {});
 

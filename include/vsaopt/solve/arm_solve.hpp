@@ -18,6 +18,15 @@ namespace vsaopt::solve {
 /// collocation::arm_collocation_unsupported_reason).
 std::string arm_unsupported_reason(const ocp::ArmProblem& problem, ocp::SolverMethod method);
 
+/// `text` as a solver method for an arm, as `--method` (and Python's `method=`) give it: any
+/// method name, so that the ones arms cannot take are refused as unsupported, not as bad input
+/// (require_arm_method); throws io::InputError naming `name` for a word that is no method.
+ocp::SolverMethod arm_method_named(const std::string& text, const std::string& name);
+
+/// Throws io::UnsupportedProblem ("SOURCE: why") where problem.solver.method cannot take the
+/// arm (arm_unsupported_reason).
+void require_arm_method(const ocp::ArmProblem& problem);
+
 /// Solves by problem.solver.method within problem.solver's options (its max_time too) and `run`
 /// (its deadline, if earlier, and progress; the problem's own simulation deadline applies as
 /// well). `auto` gives collocation

@@ -5,7 +5,6 @@
 /// evaluation of the motion.
 
 #include <string>
-#include <vector>
 
 #include "vsaopt/ocp/arm_evaluate.hpp"
 #include "vsaopt/ocp/problem.hpp"
@@ -33,9 +32,6 @@ struct CommandNames {
   std::string stiffness = "--stiffness";
   std::string rest_until = "--rest-until";
 };
-
-/// "T1,T2,…" as times [s]; throws io::InputError (naming `name`) for an item that is not a time.
-std::vector<double> parse_switch_times(const std::string& text, const std::string& name);
 
 /// Checks the command against the problem (switch times strictly increasing inside
 /// (rest_until, t_f), the stiffness within the adjustable range, a rest only where 0 is an
