@@ -80,6 +80,8 @@ set(VSAOPT_SOLVER_SOURCES
   solve/arm_solve.cpp
   solve/simulate_command.cpp
   sweep/sweep.cpp
+  sweep/shard.cpp
+  sweep/journal.cpp
   repro/paper_setups.cpp
   repro/figures.cpp
   repro/figures_collocation.cpp

@@ -18,6 +18,7 @@
 #include "arm_commands.hpp"
 #include "picture_commands.hpp"
 #include "progress_line.hpp"
+#include "sweep_commands.hpp"
 #include "vsaopt/io/arm_loader.hpp"
 #include "vsaopt/io/atomic_files.hpp"
 #include "vsaopt/io/input_error.hpp"
@@ -178,63 +179,6 @@ int run_solve(const std::string& file, const OutputFlags& out, const std::string
   return emit(problem, problem.model(), solve::solve(problem, {{}, line.callback()}), out);
 }
 
-int run_sweep(const std::string& file, const std::vector<std::string>& sets,
-              const std::string& out_dir, const std::string& max_time,
-              const std::string& max_total_time) {
-  if (file == "-")
-    throw io::InputError("-", 0, "", "a sweep reads its problem from a file, not standard input");
-  const ocp::Problem base = load_with_flags(file, max_time);  // the file itself must be valid
-  const double total_budget = max_total_time.empty()
-                                  ? std::numeric_limits<double>::infinity()
-                                  : cli::parse_max_time(max_total_time, "--max-total-time");
-  check_out(out_dir);
-  std::vector<sweep::Axis> axes;
-  for (const std::string& spec : sets) axes.push_back(sweep::parse_axis(spec));
-  std::vector<sweep::Point> points = sweep::expand(io::read_problem_text(file), file, axes);
-  if (!max_time.empty())
-    for (sweep::Point& p : points) p.problem.solver.max_time = base.solver.max_time;
-  const sim::Deadline sweep_deadline = sim::Deadline::after(total_budget);  // from the first solve
-  std::cerr << "vsaopt sweep: " << points.size() << " points of " << base.source << '\n';
-  const auto start = std::chrono::steady_clock::now();
-  int next_report = 1;
-  double last_line = 0.0;
-  // A line at every tenth of the points, and at least every 5 s while points finish.
-  const auto rows = sweep::run(
-      points,
-      [&](int done, int total) {
-        const double s =
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-        if (done * 10 >= next_report * total || done == total || s - last_line >= 5.0) {
-          const double rate = done / std::max(s, 1e-9);
-          std::fprintf(stderr,
-                       "vsaopt sweep: %d/%d points, %.1f s, %.3g points/s, about %.0f s left\n",
-                       done, total, s, rate, (total - done) / rate);
-          last_line = s;
-          while (next_report * total <= done * 10) ++next_report;
-        }
-      },
-      sweep_deadline);
-  io::write_files_atomically(out_dir, {{"sweep.csv", sweep::to_csv(axes, rows)}});
-  int ok = 0;
-  const sweep::Row* best = nullptr;
-  for (const auto& r : rows) {
-    const bool good = ocp::answered(r.solution.status);
-    ok += good;
-    if (good && (!best || r.speed_gain > best->speed_gain)) best = &r;
-  }
-  std::cout << "  points         " << rows.size() << " (" << ok << " solved, " << rows.size() - ok
-            << " not)\n";
-  if (best) {
-    std::string where;
-    for (std::size_t a = 0; a < axes.size(); ++a)
-      where += (a ? ", " : "") + axes[a].key + " = " + best->values[a];
-    std::printf("  best gain      %.4g at %s (q_dot(t_f) %.6g rad/s)\n", best->speed_gain,
-                where.c_str(), best->solution.objective);
-  }
-  std::cout << "  wrote          " << out_dir << "/sweep.csv\n";
-  return ok == static_cast<int>(rows.size()) ? 0 : kExitFailed;
-}
-
 int run_window(const std::string& file, const std::string& from, const std::string& to,
                const std::string& resolution, bool json, const std::string& max_time) {
   const ocp::Problem problem = load_with_flags(file, max_time);
@@ -352,26 +296,48 @@ int main(int argc, char** argv) {
                     "Wall-clock budget of the solve, e.g. 30s or 2min (default: solver.max_time, "
                     "60 s); past it: status time_limit with the best point so far");
 
-  std::vector<std::string> sweep_sets;
-  std::string sweep_out = "out/sweep";
+  cli::SweepFlags sweep_flags;
   CLI::App* sweep_cmd =
       app.add_subcommand("sweep", "Solve a grid of variants of a problem in parallel");
   sweep_cmd->add_option("FILE", file, "Problem file (YAML)")->required();
   sweep_cmd
       ->add_option(
-          "--set", sweep_sets,
+          "--set", sweep_flags.sets,
           "KEY=VALUES: a key path and a list (3,6,9deg) or range (20deg/s:140deg/s:5deg/s)")
       ->required();
-  sweep_cmd->add_option("--out", sweep_out, "Output folder for sweep.csv")
+  sweep_cmd
+      ->add_option("--out", sweep_flags.out_dir,
+                   "Output folder for sweep.csv and the journal of finished points")
       ->type_name("DIR")
       ->capture_default_str();
-  std::string sweep_total_time;
-  add_max_time_flag(sweep_cmd, max_time, "Budget of each point (default: solver.max_time, 60 s)");
+  add_max_time_flag(sweep_cmd, sweep_flags.max_time,
+                    "Budget of each point (default: solver.max_time, 60 s)");
   sweep_cmd
-      ->add_option("--max-total-time", sweep_total_time,
+      ->add_option("--max-total-time", sweep_flags.max_total_time,
                    "Budget of the whole sweep; points not done by then are rows with status "
                    "time_limit (default: none, each point bounded by its own)")
       ->type_name("T");
+  sweep_cmd->add_flag("--resume", sweep_flags.resume,
+                      "Continue the sweep journaled in --out: solve only the points not done");
+  sweep_cmd
+      ->add_option("--shard", sweep_flags.shard,
+                   "Solve only shard K of N of the grid (points i with i mod N = K-1), e.g. for "
+                   "a job array; join the shards with vsaopt merge")
+      ->type_name("K/N");
+  sweep_cmd
+      ->add_option("--progress", sweep_flags.progress,
+                   "Progress on stderr: auto (a bar on a terminal, else lines), bar, lines, json")
+      ->type_name("STYLE")
+      ->capture_default_str();
+
+  std::vector<std::string> merge_dirs;
+  std::string merge_out = "out/sweep";
+  CLI::App* merge = app.add_subcommand(
+      "merge", "Join the shards of a sweep (their output folders) into one sweep.csv");
+  merge->add_option("DIR", merge_dirs, "Output folders of the shards' sweeps")->required();
+  merge->add_option("--out", merge_out, "Output folder for the joined sweep.csv")
+      ->type_name("DIR")
+      ->capture_default_str();
 
   std::string window_from = "5 deg/s", window_to = "300 deg/s", window_resolution = "0.5 deg/s";
   bool window_json = false;
@@ -426,8 +392,8 @@ int main(int argc, char** argv) {
     if (figure->parsed()) return run_figure(figure_name, figure_out);
     if (reproduce->parsed()) return cli::run_reproduce(reproduce_out);
     if (plot->parsed()) return cli::run_plot(plot_dir);
-    if (sweep_cmd->parsed())
-      return run_sweep(file, sweep_sets, sweep_out, max_time, sweep_total_time);
+    if (sweep_cmd->parsed()) return cli::run_sweep(file, sweep_flags);
+    if (merge->parsed()) return cli::run_merge(merge_dirs, merge_out);
     if (window->parsed())
       return run_window(file, window_from, window_to, window_resolution, window_json, max_time);
   } catch (const io::InputError& e) {

@@ -222,6 +222,7 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
       point.values.push_back(axes[a].values[index[a]]);
     }
     point.problem = with_settings(problem_text, source, settings);
+    point.index = points.size();
     points.push_back(std::move(point));
     std::size_t a = 0;  // odometer over the axes, last axis fastest
     for (a = axes.size(); a-- > 0;) {
@@ -235,7 +236,7 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
 
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress, const sim::Deadline& total,
-                     int threads) {
+                     int threads, const RowFn& finished) {
   std::vector<Row> rows(points.size());
   std::mutex lock;
   int done = 0;
@@ -243,6 +244,7 @@ std::vector<Row> run(const std::vector<Point>& points,
   arena.execute([&] {
     tbb::parallel_for(std::size_t{0}, points.size(), [&](std::size_t i) {
       Row row;
+      row.index = points[i].index;
       row.values = points[i].values;
       try {
         if (total.passed()) {
@@ -259,8 +261,11 @@ std::vector<Row> run(const std::vector<Point>& points,
       }
       row.speed_gain = row.solution.speed_gain(points[i].problem);
       row.cancelled = total.cancelled();
-      rows[i] = std::move(row);
+      row.interrupted =
+          row.cancelled || (row.solution.status == ocp::Status::time_limit && total.passed());
       const std::lock_guard<std::mutex> guard(lock);
+      if (finished) finished(row);
+      rows[i] = std::move(row);
       ++done;
       // Once cancelled, the rest are "not started" rows at once: no progress for them (a
       // caller's slow printer would otherwise delay the stop by one call per point).
@@ -296,6 +301,12 @@ std::string to_csv(const std::vector<Axis>& axes, const std::vector<Row>& rows) 
         << num(s.solve_time_s) << ',' << s.iterations << ",\"" << message << "\"\n";
   }
   return out.str();
+}
+
+std::vector<Axis> axes_named(const std::vector<std::string>& keys) {
+  std::vector<Axis> axes;
+  for (const std::string& k : keys) axes.push_back({k, {}});
+  return axes;
 }
 
 }  // namespace vsaopt::sweep

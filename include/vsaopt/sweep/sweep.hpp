@@ -55,6 +55,9 @@ ocp::Problem with_settings(const std::string& problem_text, const std::string& s
 struct Point {
   std::vector<std::string> values;  ///< one per axis
   ocp::Problem problem;
+  /// Its place in the whole grid (0-based, last axis fastest): the name by which a journal, a
+  /// shard and a merge know it, whichever subset of the grid a run solves.
+  std::size_t index = 0;
 };
 
 /// Most points one sweep may have: each is parsed and kept in memory before any solve.
@@ -67,26 +70,38 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
                           const std::vector<Axis>& axes);
 
 struct Row {
+  std::size_t index = 0;  ///< the point's Point::index
   std::vector<std::string> values;
   ocp::Solution solution;
   double speed_gain = 0.0;
   /// The total deadline's cancel flag was set before the point's solve ended (or began): not an
   /// answer of the point, only of the interrupted sweep.
   bool cancelled = false;
+  /// Stopped by the sweep's total budget or cancel flag rather than by its own: a row that a
+  /// journal does not keep, so that a resumed sweep solves the point again.
+  bool interrupted = false;
 };
+
+/// Called once per finished point, from worker threads under the sweep's lock (in no particular
+/// order), before the progress call for it: where a journal records the point.
+using RowFn = std::function<void(const Row&)>;
 
 /// Solves every point in parallel (TBB); `progress(done, total)` is called from worker threads
 /// under a lock. Never throws for a failing point: its row carries the status and message.
 /// Each point has its own budget (`solver.max_time` from its start); `total` bounds the sweep:
 /// points still running then stop with `time_limit`, points not started are rows with status
 /// `time_limit` and "not started". `threads` bounds the points solved at once (0: one per core).
+/// `finished(row)` sees each row as it is done (see RowFn).
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress = {},
-                     const sim::Deadline& total = {}, int threads = 0);
+                     const sim::Deadline& total = {}, int threads = 0, const RowFn& finished = {});
 
 /// The rows as CSV: the swept keys, then status, method, objective [rad/s], objective_deg_s,
 /// speed_gain, final_time [s], switches, switch_times [s, space-separated],
 /// max_abs_deflection [rad], deflection_excess [rad], solve_time_s, iterations, message.
 std::string to_csv(const std::vector<Axis>& axes, const std::vector<Row>& rows);
+
+/// The swept keys of `axes`, for to_csv when only the keys are known (a journal's, a merge's).
+std::vector<Axis> axes_named(const std::vector<std::string>& keys);
 
 }  // namespace vsaopt::sweep
