@@ -82,6 +82,9 @@ set(VSAOPT_SOLVER_SOURCES
   sweep/sweep.cpp
   sweep/shard.cpp
   sweep/journal.cpp
+  design/design_spec.cpp
+  design/design.cpp
+  design/design_outputs.cpp
   repro/paper_setups.cpp
   repro/figures.cpp
   repro/figures_collocation.cpp

@@ -16,6 +16,7 @@
 #include <optional>
 
 #include "arm_commands.hpp"
+#include "design_command.hpp"
 #include "picture_commands.hpp"
 #include "progress_line.hpp"
 #include "sweep_commands.hpp"
@@ -330,6 +331,50 @@ int main(int argc, char** argv) {
       ->type_name("STYLE")
       ->capture_default_str();
 
+  cli::DesignFlags design_flags;
+  CLI::App* design_cmd = app.add_subcommand(
+      "design",
+      "Find the values of some keys that make the best throws over a band of operating "
+      "points (which actuator to build)");
+  design_cmd->add_option("FILE", file, "Problem file (YAML)")->required();
+  design_cmd
+      ->add_option("--vary", design_flags.vary,
+                   "KEY=LOW:HIGH: a numeric key of the file and its bounds, e.g. "
+                   "joint.spring.a=20:80 or joint.spring.sigma=3deg:15deg")
+      ->type_name("KEY=LOW:HIGH")
+      ->required();
+  design_cmd
+      ->add_option("--over", design_flags.over,
+                   "KEY=VALUES: the band every design is solved over, as sweep's --set, e.g. "
+                   "control.motor_velocity=40deg/s:120deg/s:10deg/s")
+      ->type_name("KEY=VALUES")
+      ->required();
+  design_cmd
+      ->add_option("--metric", design_flags.metric,
+                   "AGG:OUTPUT to maximize over the band: mean, min or max of objective or "
+                   "speed_gain")
+      ->capture_default_str();
+  design_cmd
+      ->add_option("--constraint", design_flags.constraints,
+                   "AGG:OUTPUT<=BOUND or >=BOUND over the band, e.g. max:tau_j<=60 (a "
+                   "trajectory column is its peak |value|)")
+      ->type_name("SPEC");
+  design_cmd
+      ->add_option("--max-evaluations", design_flags.max_evaluations,
+                   "Designs evaluated at most (each one band of solves)")
+      ->capture_default_str();
+  design_cmd->add_option("--samples", design_flags.samples,
+                         "Space-filling designs before the local searches (default 2d+2)");
+  add_max_time_flag(design_cmd, design_flags.max_time,
+                    "Budget of each band point (default: solver.max_time, 60 s)");
+  design_cmd
+      ->add_option("--max-total-time", design_flags.max_total_time,
+                   "Budget of the whole study; the best design so far is kept")
+      ->type_name("T");
+  design_cmd->add_option("--out", design_flags.out_dir, "Output folder")
+      ->type_name("DIR")
+      ->capture_default_str();
+
   std::vector<std::string> merge_dirs;
   std::string merge_out = "out/sweep";
   CLI::App* merge = app.add_subcommand(
@@ -394,6 +439,7 @@ int main(int argc, char** argv) {
     if (plot->parsed()) return cli::run_plot(plot_dir);
     if (sweep_cmd->parsed()) return cli::run_sweep(file, sweep_flags);
     if (merge->parsed()) return cli::run_merge(merge_dirs, merge_out);
+    if (design_cmd->parsed()) return cli::run_design(file, design_flags);
     if (window->parsed())
       return run_window(file, window_from, window_to, window_resolution, window_json, max_time);
   } catch (const io::InputError& e) {

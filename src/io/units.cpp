@@ -68,6 +68,13 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d) {
   return std::nullopt;
 }
 
+std::optional<std::pair<double, Dimension>> parse_any_quantity(std::string_view text) {
+  for (Dimension d :
+       {Dimension::plain, Dimension::angle, Dimension::angular_velocity, Dimension::time})
+    if (const auto v = parse_quantity(text, d)) return std::pair{*v, d};
+  return std::nullopt;
+}
+
 std::string accepted_units(Dimension d) {
   std::string out;
   for (const Unit& u : kUnits) {

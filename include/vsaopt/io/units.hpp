@@ -5,6 +5,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace vsaopt::io {
 
@@ -21,6 +22,11 @@ std::string_view si_unit(Dimension d);
 /// Parses "<number>[ ]<unit>" or a bare number (taken as SI) into SI. Returns nullopt if the
 /// text is no finite number or the unit does not fit the dimension.
 std::optional<double> parse_quantity(std::string_view text, Dimension d);
+
+/// A number with any unit vsaopt knows (or none) in SI, and the dimension its unit gives
+/// (`plain` for a bare number): for values whose key says nothing of their dimension (a design
+/// variable, a swept value). nullopt if the text is no finite number or the unit is unknown.
+std::optional<std::pair<double, Dimension>> parse_any_quantity(std::string_view text);
 
 /// The units accepted for a dimension, for messages: "rad, deg, mrad".
 std::string accepted_units(Dimension d);
