@@ -11,6 +11,7 @@ option(VSAOPT_BUILD_TESTS "Build the tests" ON)
 option(VSAOPT_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(VSAOPT_BUILD_FUZZERS "Build the libFuzzer targets (needs clang)" OFF)
 option(VSAOPT_PYTHON "Build the Python module vsaopt (needs pybind11 and python3-dev)" ON)
+option(VSAOPT_MPI "Let the CLI's sweep and design run over MPI when OpenMPI is found" OFF)
 
 include(GNUInstallDirs)
 # The CLI finds libvsaopt.so next to itself when installed.

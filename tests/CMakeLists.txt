@@ -96,3 +96,9 @@ add_test(NAME install_and_consume
     "-DCXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DEXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(install_and_consume PROPERTIES TIMEOUT 300)
+# Sweeps and designs over MPI (issue 18): mpirun on this machine, 3 ranks on 2 cores.
+if(VSAOPT_MPI_FOUND)
+  vsaopt_test(test_mpi_sweep)
+  target_compile_definitions(test_mpi_sweep PRIVATE VSAOPT_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  add_dependencies(test_mpi_sweep vsaopt_cli)
+endif()

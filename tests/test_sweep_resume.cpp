@@ -16,6 +16,7 @@
 #include <thread>
 
 #include "support/cli_run.hpp"
+#include "support/sweep_csv.hpp"
 
 namespace vsaopt {
 namespace {
@@ -71,51 +72,15 @@ void wait_for_points(pid_t pid, const fs::path& dir, int points) {
   }
 }
 
-using Table = std::vector<std::map<std::string, std::string>>;
+using testing::read_sweep_csv;
+using testing::SweepTable;
 
-/// sweep.csv as rows of named fields, without solve_time_s (the only one that differs between
-/// two runs of a point: a wall-clock time).
-Table read_csv(const fs::path& file) {
-  std::ifstream in(file);
-  auto fields = [](const std::string& line) {
-    std::vector<std::string> out{""};
-    bool quoted = false;
-    for (std::size_t i = 0; i < line.size(); ++i) {
-      const char c = line[i];
-      if (c == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') {
-        out.back() += '"';
-        ++i;
-      } else if (c == '"') {
-        quoted = !quoted;
-      } else if (c == ',' && !quoted) {
-        out.emplace_back();
-      } else {
-        out.back() += c;
-      }
-    }
-    return out;
-  };
-  std::string line;
-  std::getline(in, line);
-  const auto names = fields(line);
-  Table t;
-  while (std::getline(in, line)) {
-    const auto f = fields(line);
-    EXPECT_EQ(f.size(), names.size()) << line;
-    std::map<std::string, std::string> row;
-    for (std::size_t i = 0; i < f.size() && i < names.size(); ++i)
-      if (names[i] != "solve_time_s") row[names[i]] = f[i];
-    t.push_back(row);
-  }
-  return t;
-}
-
-const Table& uninterrupted() {
-  static const Table table = [] {
+const SweepTable& uninterrupted() {
+  static const SweepTable table = [] {
     const fs::path dir = fresh_dir("whole");
     const auto r = run("sweep " + kSweep + " --out " + dir.string());
     EXPECT_EQ(r.status, 0) << r.err;
-    return read_csv(dir / "sweep.csv");
+    return read_sweep_csv(dir / "sweep.csv");
   }();
   return table;
 }
@@ -151,7 +116,7 @@ TEST(SweepResume, AKilledSweepResumedEqualsAnUninterruptedOne) {
   ASSERT_EQ(resumed.status, 0) << resumed.err;
   EXPECT_NE(resumed.err.find(std::to_string(kept) + " done before"), std::string::npos)
       << resumed.err;
-  EXPECT_EQ(read_csv(dir / "sweep.csv"), uninterrupted());
+  EXPECT_EQ(read_sweep_csv(dir / "sweep.csv"), uninterrupted());
   EXPECT_EQ(journaled_points(dir), 20 + 1);  // 20 points and the "complete" line
 }
 
@@ -182,7 +147,7 @@ TEST(SweepResume, SigintAndSigtermStopPromptlyKeepingEveryFinishedPoint) {
     // uninterrupted run's row.
     const auto resumed = run("sweep " + kSweep + " --out " + dir.string() + " --resume");
     ASSERT_EQ(resumed.status, 0) << resumed.err;
-    EXPECT_EQ(read_csv(dir / "sweep.csv"), uninterrupted());
+    EXPECT_EQ(read_sweep_csv(dir / "sweep.csv"), uninterrupted());
   }
 }
 
@@ -193,7 +158,7 @@ TEST(SweepResume, ShardsMergedEqualTheWholeGridAndGapsAreReported) {
     const auto r = run("sweep " + kSweep + " --shard " + std::to_string(k) + "/3 --out " +
                        dirs.back() + " --progress json");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(read_csv(fs::path(dirs.back()) / "sweep.csv").size(), k == 3 ? 6u : 7u);
+    EXPECT_EQ(read_sweep_csv(fs::path(dirs.back()) / "sweep.csv").size(), k == 3 ? 6u : 7u);
     // Machine-readable progress: every line after the first is one JSON object.
     std::istringstream lines(r.err);
     std::string line;
@@ -210,7 +175,7 @@ TEST(SweepResume, ShardsMergedEqualTheWholeGridAndGapsAreReported) {
   const auto m =
       run("merge " + dirs[0] + " " + dirs[1] + " " + dirs[2] + " --out " + merged.string());
   ASSERT_EQ(m.status, 0) << m.err;
-  EXPECT_EQ(read_csv(merged / "sweep.csv"), uninterrupted());
+  EXPECT_EQ(read_sweep_csv(merged / "sweep.csv"), uninterrupted());
 
   const auto gap = run("merge " + dirs[0] + " " + dirs[0] + " --out " + merged.string());
   EXPECT_EQ(gap.status, 1);

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "mpi_pool.hpp"
 #include "progress_line.hpp"
 #include "stop_signals.hpp"
 #include "vsaopt/design/design.hpp"
@@ -64,6 +65,7 @@ std::vector<std::pair<std::string, std::string>> plots(const design::Study& stud
 int run_design(const std::string& file, const DesignFlags& flags) {
   if (file == "-")
     throw io::InputError("-", 0, "", "a design reads its problem from a file, not standard input");
+  const std::unique_ptr<MpiPool> mpi = MpiPool::join_if_launched();
   design::Study study;
   study.problem_text = io::read_problem_text(file);
   study.source = io::source_name(file);
@@ -83,6 +85,11 @@ int run_design(const std::string& file, const DesignFlags& flags) {
     study.problem_text = sweep::with_settings_text(study.problem_text, study.source,
                                                    {{"solver.max_time", std::to_string(t)}})
                              .text;
+  }
+  if (mpi && !mpi->root()) {
+    // A worker: solves the band points rank 0 sends, each rebuilt from the same text.
+    mpi->serve(study.problem_text, study.source);
+    return 0;
   }
   const double total = flags.max_total_time.empty()
                            ? INFINITY
@@ -105,9 +112,14 @@ int run_design(const std::string& file, const DesignFlags& flags) {
   options.max_evaluations = flags.max_evaluations;
   options.samples = flags.samples;
   options.deadline = sim::Deadline::after(total).cancelled_by(stop.flag());
+  if (mpi)
+    options.solve_band = [&](const std::vector<sweep::Point>& points, const sim::Deadline& d) {
+      return mpi->run(points, {}, d, {});
+    };
   std::cerr << "vsaopt design: " << study.variables.size() << " variables, "
             << study.over.values.size() << " band points per design, up to "
-            << options.max_evaluations << " designs (" << study.metric.label() << ")\n";
+            << options.max_evaluations << " designs (" << study.metric.label() << ")"
+            << (mpi ? ", on " + std::to_string(mpi->workers()) + " MPI worker ranks" : "") << '\n';
   const design::Result result =
       design::optimize(study, options, [&](const design::Evaluation& e, const design::Result& r) {
         char best[32] = "none yet";

@@ -17,6 +17,7 @@
 
 #include "arm_commands.hpp"
 #include "design_command.hpp"
+#include "mpi_pool.hpp"
 #include "picture_commands.hpp"
 #include "progress_line.hpp"
 #include "sweep_commands.hpp"
@@ -443,13 +444,13 @@ int main(int argc, char** argv) {
     if (window->parsed())
       return run_window(file, window_from, window_to, window_resolution, window_json, max_time);
   } catch (const io::InputError& e) {
-    std::cerr << "vsaopt: " << e.what() << '\n';
+    if (!cli::MpiPool::launched_as_worker()) std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitBadInput;
   } catch (const io::UnsupportedProblem& e) {
-    std::cerr << "vsaopt: " << e.what() << '\n';
+    if (!cli::MpiPool::launched_as_worker()) std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitUnsupported;
   } catch (const std::exception& e) {
-    std::cerr << "vsaopt: " << e.what() << '\n';
+    if (!cli::MpiPool::launched_as_worker()) std::cerr << "vsaopt: " << e.what() << '\n';
     return kExitFailed;
   }
   return kExitBadInput;

@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 
+#include "mpi_pool.hpp"
 #include "progress_line.hpp"
 #include "stop_signals.hpp"
 #include "sweep_progress.hpp"
@@ -85,8 +86,14 @@ Journaled open_journal(const std::string& path, const sweep::JournalHeader& head
 int run_sweep(const std::string& file, const SweepFlags& flags) {
   if (file == "-")
     throw io::InputError("-", 0, "", "a sweep reads its problem from a file, not standard input");
+  const std::unique_ptr<MpiPool> mpi = MpiPool::join_if_launched();
   const std::string text = io::read_problem_text(file);
   ocp::Problem base = io::parse_problem(text, io::source_name(file));  // the file must be valid
+  if (mpi && !mpi->root()) {
+    // A worker: rank 0 validates, journals and writes; this rank solves what it is sent.
+    mpi->serve(text, file);
+    return 0;
+  }
   if (!flags.max_time.empty()) base.solver.max_time = parse_max_time(flags.max_time);
   const double total_budget = flags.max_total_time.empty()
                                   ? std::numeric_limits<double>::infinity()
@@ -118,17 +125,19 @@ int run_sweep(const std::string& file, const SweepFlags& flags) {
             << (shard.whole() ? ""
                               : " (shard " + shard.label() + " of " + std::to_string(grid) + ")");
   if (!done.empty()) std::cerr << ", " << done.size() << " done before (journal)";
+  if (mpi) std::cerr << ", on " << mpi->workers() << " MPI worker ranks";
   std::cerr << '\n';
 
   StopOnSignals stop;
   const sim::Deadline deadline = sim::Deadline::after(total_budget).cancelled_by(stop.flag());
   SweepProgress progress("vsaopt sweep", style, static_cast<int>(points.size()),
                          static_cast<int>(done.size()));
-  const std::vector<sweep::Row> rows = sweep::run(
-      todo, [&](int n, int) { progress.report(n); }, deadline, 0,
-      [&](const sweep::Row& row) {
-        if (!row.interrupted) journal.append(row);
-      });
+  const auto report = [&](int n, int) { progress.report(n); };
+  const auto keep = [&](const sweep::Row& row) {
+    if (!row.interrupted) journal.append(row);
+  };
+  const std::vector<sweep::Row> rows =
+      mpi ? mpi->run(todo, report, deadline, keep) : sweep::run(todo, report, deadline, 0, keep);
   progress.finish();
   if (stop.signal() != 0) {
     std::size_t kept = done.size();

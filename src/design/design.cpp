@@ -307,7 +307,11 @@ Evaluation evaluate(const Study& study, const std::vector<double>& x, const Opti
     e.constraint_values.assign(study.constraints.size(), kNaN);
     return e;
   }
-  const std::vector<sweep::Row> rows = sweep::run(points, {}, options.deadline, options.threads);
+  for (sweep::Point& p : points)  // from the study's own text: what another rank rebuilds
+    p.settings.insert(p.settings.begin(), settings.begin(), settings.end());
+  const std::vector<sweep::Row> rows =
+      options.solve_band ? options.solve_band(points, options.deadline)
+                         : sweep::run(points, {}, options.deadline, options.threads);
   std::vector<double> metric_values;
   std::vector<std::vector<double>> constraint_values(study.constraints.size());
   for (std::size_t p = 0; p < rows.size(); ++p) {

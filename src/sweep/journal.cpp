@@ -174,7 +174,11 @@ JournalWriter::~JournalWriter() {
   if (file_) std::fclose(file_);
 }
 
-void JournalWriter::append(const Row& row) { write_line(dumped(row_json(row))); }
+std::string row_line(const Row& row) { return dumped(row_json(row)); }
+
+Row row_from_line(const std::string& line) { return row_from(json::parse(line)); }
+
+void JournalWriter::append(const Row& row) { write_line(row_line(row)); }
 
 void JournalWriter::mark_complete() { write_line(dumped(json{{"complete", true}})); }
 

@@ -223,6 +223,7 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
     }
     point.problem = with_settings(problem_text, source, settings);
     point.index = points.size();
+    point.settings = std::move(settings);
     points.push_back(std::move(point));
     std::size_t a = 0;  // odometer over the axes, last axis fastest
     for (a = axes.size(); a-- > 0;) {

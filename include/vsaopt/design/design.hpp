@@ -36,6 +36,10 @@ struct Options {
   int local_searches = 3;  ///< COBYLA runs at most, from the best designs so far in turn
   int threads = 0;         ///< band points solved at once (0: one per core)
   sim::Deadline deadline;  ///< the whole study's budget (and a cancel flag)
+  /// Solves a design's band (default: sweep::run here, `threads` at once). Each point's
+  /// Point::settings rebuild it from Study::problem_text: `mpirun` passes its pool of ranks.
+  std::function<std::vector<sweep::Row>(const std::vector<sweep::Point>&, const sim::Deadline&)>
+      solve_band;
 };
 
 /// One band point of one design.

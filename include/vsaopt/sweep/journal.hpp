@@ -54,6 +54,11 @@ struct JournalContents {
 /// without its newline is a write cut short and is skipped).
 std::optional<JournalContents> read_journal(const std::string& path);
 
+/// One row as a journal line (JSON, no newline), and back: also how an MPI worker returns its
+/// answer to rank 0. row_from_line throws std::exception for a line that is not a row.
+std::string row_line(const Row& row);
+Row row_from_line(const std::string& line);
+
 /// Appends to a journal: opened once per sweep, written under the sweep's lock (RowFn).
 class JournalWriter {
  public:

@@ -58,6 +58,9 @@ struct Point {
   /// Its place in the whole grid (0-based, last axis fastest): the name by which a journal, a
   /// shard and a merge know it, whichever subset of the grid a run solves.
   std::size_t index = 0;
+  /// The (key, value) settings that make it from the text it was expanded from: what another
+  /// process needs to rebuild the point (an MPI worker, with the same text).
+  std::vector<std::pair<std::string, std::string>> settings;
 };
 
 /// Most points one sweep may have: each is parsed and kept in memory before any solve.
