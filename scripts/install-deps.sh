@@ -13,6 +13,7 @@ packages=(
   libnlopt-cxx-dev       # NLopt: Nelder-Mead and SLSQP for switching-time optimization
   coinor-libipopt-dev    # IPOPT (with MUMPS): the sparse NLP solver of direct collocation
   libtbb-dev             # parallel sweeps
+  libopenmpi-dev openmpi-bin  # mpirun -n N vsaopt sweep|design (issue 18; the CLI only)
   liburdfdom-dev         # URDF robots (issue 16)
   liborocos-kdl-dev      # chain dynamics: the tests' independent oracle
   # input/output and the command line

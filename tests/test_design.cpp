@@ -26,6 +26,9 @@ TEST(DesignSpec, VariablesTakeUnitsAndBoundsInOrder) {
   EXPECT_DOUBLE_EQ(s.low, 3 * std::numbers::pi / 180);
   EXPECT_DOUBLE_EQ(s.high, 15 * std::numbers::pi / 180);
   EXPECT_EQ(s.dimension, io::Dimension::angle);
+  const Variable one_unit = parse_variable("joint.spring.sigma=3:15deg");  // as a sweep's range
+  EXPECT_DOUBLE_EQ(one_unit.low, s.low);
+  EXPECT_DOUBLE_EQ(one_unit.high, s.high);
   for (const char* bad :
        {"k", "k=1", "k=2:1", "k=1:1", "k=a:b", "=1:2", "k=1deg:2s", "k=1:2furlong"})
     EXPECT_THROW(parse_variable(bad), io::InputError) << bad;
@@ -82,11 +85,37 @@ Study velocity_source_study() {
 /// The closed form of the study's metric at stiffness K: mean v + φ_max √(K/M).
 double closed_form(double k) { return 1.0 + 0.2 * std::sqrt(k); }
 
+// The outer loop is the same code in every build; under ASan (~20x slower) its long studies
+// would cost ~10 min, so the sanitizer build runs the short study below and the spec tests, and
+// the release build all of them.
+#ifdef VSAOPT_SANITIZER_BUILD
+#define SKIP_LONG_STUDY() GTEST_SKIP() << "a long study: release build only"
+#else
+#define SKIP_LONG_STUDY() (void)0
+#endif
+
+TEST(Design, AShortStudyRunsEveryPhase) {
+  Options o;
+  o.max_evaluations = 5;
+  o.samples = 1;
+  const Result r = optimize(velocity_source_study(), o);
+  ASSERT_EQ(r.evaluations.size(), 5u);
+  EXPECT_EQ(r.evaluations[0].phase, "start");
+  EXPECT_EQ(r.evaluations[1].phase, "sample");
+  EXPECT_EQ(r.evaluations[2].phase, "local");
+  EXPECT_EQ(r.status, "max_evaluations");
+  ASSERT_GE(r.best, 0);
+  for (const Evaluation& e : r.evaluations)  // the closed form: see below for the tolerance
+    EXPECT_NEAR(e.metric, closed_form(e.x[0]), 1e-3 * closed_form(e.x[0])) << e.x[0];
+  EXPECT_GT(r.evaluations[r.best].metric, r.evaluations[0].metric);
+}
+
 // Tolerances: the inner solves reach v + ωφ_max to 1.5e-4 relative (collocation's simulated
 // command, measured over this band; switching-time optimization closer): 1e-3 leaves room and
 // still sees a design 1 % off in K_J (0.5 % in ω). COBYLA stops at 1e-3 of the range in K_J
 // (0.3 N m/rad); 2 N m/rad is a few of its final steps.
 TEST(Design, FindsTheUpperStiffnessBoundAndEveryMetricIsTheClosedForm) {
+  SKIP_LONG_STUDY();
   Options o;
   o.max_evaluations = 16;
   const Result r = optimize(velocity_source_study(), o);
@@ -104,6 +133,7 @@ TEST(Design, FindsTheUpperStiffnessBoundAndEveryMetricIsTheClosedForm) {
 }
 
 TEST(Design, ATorqueConstraintCutsTheStiffnessWhereItBinds) {
+  SKIP_LONG_STUDY();
   // Peak |τ_J| = K_J φ_max at the optimum (the spring at its limit): ≤ 60 N m means K_J ≤ 300.
   Study s = velocity_source_study();
   s.constraints = {parse_constraint("max:tau_j<=60")};
@@ -129,6 +159,7 @@ TEST(Design, ATorqueConstraintCutsTheStiffnessWhereItBinds) {
 }
 
 TEST(Design, DesignsTheLoaderRefusesAreInfeasibleNeverBest) {
+  SKIP_LONG_STUDY();
   // A deflection limit below zero is no valid problem: those designs have no answered band
   // point, carry the loader's message, and the search goes on (the best limit is the largest).
   Study s = velocity_source_study();
@@ -152,6 +183,7 @@ TEST(Design, DesignsTheLoaderRefusesAreInfeasibleNeverBest) {
 }
 
 TEST(Design, TheSameStudyTakesTheSameSteps) {
+  SKIP_LONG_STUDY();
   Options o;
   o.max_evaluations = 6;
   const Result a = optimize(velocity_source_study(), o);

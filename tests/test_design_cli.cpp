@@ -26,6 +26,12 @@ fs::path problem_file() {
   return f;
 }
 
+#ifdef VSAOPT_SANITIZER_BUILD
+constexpr int kEvaluations = 3;  // ASan runs ~20x slower: the files and the band, not the optimum
+#else
+constexpr int kEvaluations = 10;
+#endif
+
 fs::path fresh(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("vsaopt_design_" + name);
   fs::remove_all(d);
@@ -62,8 +68,8 @@ TEST(DesignCli, AStudyWritesItsFilesAndItsBestBandIsASweepOfTheBestDesign) {
   const fs::path out = fresh("vs");
   const auto r = run("design " + problem_file().string() +
                      " --vary joint.spring.stiffness=100:400 --over control.motor_velocity=0.5,1.5"
-                     " --metric mean:objective --max-evaluations 10 --out " +
-                     out.string());
+                     " --metric mean:objective --max-evaluations " +
+                     std::to_string(kEvaluations) + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.err;
   for (const char* f : {"design.json", "design.csv", "band.csv", "design.png", "design.svg",
                         "band.png", "band.svg"})
@@ -71,7 +77,9 @@ TEST(DesignCli, AStudyWritesItsFilesAndItsBestBandIsASweepOfTheBestDesign) {
   std::ifstream in(out / "design.json");
   const auto j = nlohmann::json::parse(in);
   const double k = j.at("best").at("parameters").at("joint.spring.stiffness").get<double>();
-  EXPECT_NEAR(k, 400.0, 2.0);  // test_design.cpp: the closed form's optimum and its tolerance
+  if (kEvaluations >= 10) {  // enough to reach the bound; test_design.cpp: why, the tolerance
+    EXPECT_NEAR(k, 400.0, 2.0);
+  }
   const double metric = j.at("best").at("metric").get<double>();
   EXPECT_NEAR(metric, 1.0 + 0.2 * std::sqrt(k), 1e-3 * metric);
   EXPECT_EQ(j.at("start").at("parameters").at("joint.spring.stiffness").get<double>(), 150.0);
@@ -101,6 +109,9 @@ TEST(DesignCli, AStudyWritesItsFilesAndItsBestBandIsASweepOfTheBestDesign) {
 // ~9 min here; examples/qa_spring_design.yaml): the best design beats the preset's spring, and
 // every design's band was answered.
 TEST(DesignCli, TheQaSpringStudyImprovesOnThePreset) {
+#ifdef VSAOPT_SANITIZER_BUILD
+  GTEST_SKIP() << "24 QA solves: ~10 min under ASan; release build only";
+#endif
   const fs::path out = fresh("qa");
   const auto r = run("design " + std::string(VSAOPT_SOURCE_DIR) +
                      "/examples/qa_spring_design.yaml --vary joint.spring.a=20:80 --vary "

@@ -22,12 +22,15 @@ const std::string kSweep = std::string(VSAOPT_SOURCE_DIR) +
                            "5deg/s --set solver.method=switching_time";
 
 /// `mpirun ... -n 3 vsaopt ARGS`: rank 0 dispatches, two ranks solve (oversubscribed: 2 cores).
-testing::CliRun mpirun(const std::string& mpi_flags, const std::string& args) {
+testing::CliRun mpirun(const std::string& mpi_flags, const std::string& args,
+                       const std::string& cli = VSAOPT_CLI) {
   // CI runs as root, which OpenMPI refuses unless both variables say that it is meant.
   const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " +
                           std::string(VSAOPT_MPIEXEC) + " --oversubscribe " + mpi_flags + " -n 3 " +
-                          VSAOPT_CLI + " " + args;
-  const std::string err = ::testing::TempDir() + "/vsaopt_mpi_err.txt";
+                          cli + " " + args;
+  // One stderr file per test: ctest runs the tests of this file in parallel processes.
+  const std::string err = ::testing::TempDir() + "/vsaopt_mpi_err_" +
+                          ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".txt";
   testing::CliRun r;
   FILE* pipe = popen((cmd + " 2>" + err + " </dev/null").c_str(), "r");
   char buf[4096];
@@ -64,16 +67,30 @@ TEST(MpiSweep, ThreeRanksWriteWhatOneProcessWrites) {
 }
 
 TEST(MpiSweep, ARankThatExitsLosesOnlyItsPointInFlight) {
-  // Rank 2 exits, unannounced, when handed its third point (VSAOPT_TEST_MPI_EXIT, test builds
-  // only); --enable-recovery keeps the job alive, rank 0 notices the silence and hands the
-  // point to rank 1.
+  // Rank 2 exits, unannounced, when handed its third point (VSAOPT_TEST_MPI_EXIT, obeyed by
+  // the tests' copy of the CLI only); --enable-recovery keeps the job alive, rank 0 notices the
+  // silence and hands the point to rank 1.
   const fs::path dir = fresh("fault");
   const auto r = mpirun("--enable-recovery -x VSAOPT_TEST_MPI_EXIT=2:2",
-                        "sweep " + kSweep + " --out " + dir.string());
+                        "sweep " + kSweep + " --out " + dir.string(), VSAOPT_CLI_FAULT_INJECTION);
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.err.find("MPI rank 2 silent"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("goes to another rank"), std::string::npos) << r.err;
   EXPECT_EQ(read_sweep_csv(dir / "sweep.csv"), one_process());
+}
+
+TEST(MpiSweep, WhenEveryWorkerIsLostThePointsLeftAreRowsNotAHang) {
+  const fs::path dir = fresh("all_lost");
+  const auto r = mpirun("--enable-recovery -x VSAOPT_TEST_MPI_EXIT=-1:1",
+                        "sweep " + kSweep + " --out " + dir.string(), VSAOPT_CLI_FAULT_INJECTION);
+  // (mpirun --enable-recovery exits 0 whatever its ranks return: the report says it.)
+  EXPECT_NE(r.out.find("(2 solved, 18 not)"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("no MPI worker rank heard from"), std::string::npos) << r.err;
+  // The two points answered (one per worker) are journaled; the rest are not answers.
+  std::ifstream journal(dir / "sweep.journal");
+  int lines = 0;
+  for (std::string l; std::getline(journal, l);) ++lines;
+  EXPECT_EQ(lines, 1 + 2);
 }
 
 TEST(MpiSweep, ADesignOverRanksTakesTheSameSteps) {
@@ -84,7 +101,7 @@ TEST(MpiSweep, ADesignOverRanksTakesTheSameSteps) {
   const std::string args = "design " + f.string() +
                            " --vary joint.spring.stiffness=100:400 --over "
                            "control.motor_velocity=0.5,1.5 --metric mean:objective "
-                           "--max-evaluations 6 --out ";
+                           "--constraint 'max:tau_j<=60' --max-evaluations 6 --out ";
   const fs::path one = fresh("design_one"), three = fresh("design_three");
   ASSERT_EQ(run(args + one.string()).status, 0);
   const auto r = mpirun("", args + three.string());
@@ -98,6 +115,11 @@ TEST(MpiSweep, ADesignOverRanksTakesTheSameSteps) {
     return text;
   };
   EXPECT_EQ(designs(three), designs(one));
+  // The peak torque crossed the ranks (a row does without its trajectory there): some designs
+  // are feasible, some not (K_J phi_max <= 60 N m: K_J <= 300).
+  const std::string d = designs(three);
+  EXPECT_NE(d.find(",1,0,"), std::string::npos) << d;
+  EXPECT_NE(d.find(",0,0,"), std::string::npos) << d;
 }
 
 TEST(MpiSweep, BadInputIsOneMessageFromRankZero) {

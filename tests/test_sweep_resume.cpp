@@ -24,17 +24,19 @@ namespace {
 namespace fs = std::filesystem;
 using testing::run;
 
-// 20 throws of the QA joint by switching-time optimization: ~0.1 s each here (seconds under
-// ASan), enough for a signal to land midway.
-const std::string kSweep = std::string(VSAOPT_SOURCE_DIR) +
-                           "/examples/qa_joint.yaml --set control.motor_velocity=40deg/s:135deg/s:"
-                           "5deg/s --set solver.method=switching_time";
-
+// Throws of the QA joint by switching-time optimization, 20 of them (8 under ASan, ~20x
+// slower): ~0.1 s each here, enough for a signal to land midway.
 #ifdef VSAOPT_SANITIZER_BUILD
+constexpr int kPoints = 8;
 constexpr double kStopWithin = 20.0;  // ASan runs ~20x slower (tests/CMakeLists.txt)
 #else
+constexpr int kPoints = 20;
 constexpr double kStopWithin = 1.0;  // the "within a second"
 #endif
+const std::string kSweep = std::string(VSAOPT_SOURCE_DIR) +
+                           "/examples/qa_joint.yaml --set control.motor_velocity=40deg/s:" +
+                           std::to_string(40 + 5 * (kPoints - 1)) +
+                           "deg/s:5deg/s --set solver.method=switching_time";
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path d = fs::path(::testing::TempDir()) / ("vsaopt_resume_" + name);
@@ -95,7 +97,7 @@ TEST(SweepResume, AKilledSweepResumedEqualsAnUninterruptedOne) {
   ASSERT_TRUE(WIFSIGNALED(status));
   const int kept = journaled_points(dir);
   EXPECT_GE(kept, 3);
-  EXPECT_LT(kept, 20) << "the sweep finished before the kill";
+  EXPECT_LT(kept, kPoints) << "the sweep finished before the kill";
   EXPECT_FALSE(fs::exists(dir / "sweep.csv"));
 
   // Run again without --resume: refused, the journal untouched.
@@ -117,7 +119,7 @@ TEST(SweepResume, AKilledSweepResumedEqualsAnUninterruptedOne) {
   EXPECT_NE(resumed.err.find(std::to_string(kept) + " done before"), std::string::npos)
       << resumed.err;
   EXPECT_EQ(read_sweep_csv(dir / "sweep.csv"), uninterrupted());
-  EXPECT_EQ(journaled_points(dir), 20 + 1);  // 20 points and the "complete" line
+  EXPECT_EQ(journaled_points(dir), kPoints + 1);  // the points and the "complete" line
 }
 
 TEST(SweepResume, SigintAndSigtermStopPromptlyKeepingEveryFinishedPoint) {
@@ -139,7 +141,9 @@ TEST(SweepResume, SigintAndSigtermStopPromptlyKeepingEveryFinishedPoint) {
     std::stringstream err;
     err << std::ifstream(log).rdbuf();
     const int kept = journaled_points(dir);
-    EXPECT_NE(err.str().find(std::to_string(kept) + " of 20 points are in"), std::string::npos)
+    EXPECT_NE(
+        err.str().find(std::to_string(kept) + " of " + std::to_string(kPoints) + " points are in"),
+        std::string::npos)
         << err.str();
     EXPECT_NE(err.str().find("--resume"), std::string::npos);
 
@@ -158,7 +162,9 @@ TEST(SweepResume, ShardsMergedEqualTheWholeGridAndGapsAreReported) {
     const auto r = run("sweep " + kSweep + " --shard " + std::to_string(k) + "/3 --out " +
                        dirs.back() + " --progress json");
     ASSERT_EQ(r.status, 0) << r.err;
-    EXPECT_EQ(read_sweep_csv(fs::path(dirs.back()) / "sweep.csv").size(), k == 3 ? 6u : 7u);
+    // Shard k holds the indices i with i mod 3 = k - 1.
+    const std::size_t held = (kPoints - k) / 3 + 1;
+    EXPECT_EQ(read_sweep_csv(fs::path(dirs.back()) / "sweep.csv").size(), held);
     // Machine-readable progress: every line after the first is one JSON object.
     std::istringstream lines(r.err);
     std::string line;
@@ -166,7 +172,7 @@ TEST(SweepResume, ShardsMergedEqualTheWholeGridAndGapsAreReported) {
     int objects = 0;
     while (std::getline(lines, line)) {
       const auto j = nlohmann::json::parse(line);
-      EXPECT_EQ(j.at("total").get<int>(), k == 3 ? 6 : 7);
+      EXPECT_EQ(j.at("total").get<std::size_t>(), held);
       ++objects;
     }
     EXPECT_GE(objects, 1);
@@ -179,8 +185,13 @@ TEST(SweepResume, ShardsMergedEqualTheWholeGridAndGapsAreReported) {
 
   const auto gap = run("merge " + dirs[0] + " " + dirs[0] + " --out " + merged.string());
   EXPECT_EQ(gap.status, 1);
-  EXPECT_NE(gap.err.find("7 points in more than one journal"), std::string::npos) << gap.err;
-  EXPECT_NE(gap.err.find("13 points in no journal"), std::string::npos) << gap.err;
+  const std::size_t first = (kPoints - 1) / 3 + 1;  // shard 1's points
+  EXPECT_NE(gap.err.find(std::to_string(first) + " points in more than one journal"),
+            std::string::npos)
+      << gap.err;
+  EXPECT_NE(gap.err.find(std::to_string(kPoints - first) + " points in no journal"),
+            std::string::npos)
+      << gap.err;
   const auto none = run("merge " + fresh_dir("empty").string() + " --out " + merged.string());
   EXPECT_EQ(none.status, 2);
   EXPECT_NE(none.err.find("no sweep journal"), std::string::npos) << none.err;

@@ -67,11 +67,18 @@ int run_design(const std::string& file, const DesignFlags& flags) {
     throw io::InputError("-", 0, "", "a design reads its problem from a file, not standard input");
   const std::unique_ptr<MpiPool> mpi = MpiPool::join_if_launched();
   design::Study study;
-  study.problem_text = io::read_problem_text(file);
   study.source = io::source_name(file);
+  // Every rank designs from rank 0's reading of the file (ranks may run on other machines).
+  study.problem_text = mpi ? mpi->share_text([&] { return io::read_problem_text(file); })
+                           : io::read_problem_text(file);
+  if (mpi && !mpi->root()) {
+    // A worker: solves the band points rank 0 sends, each rebuilt from the same text.
+    mpi->serve(study.problem_text, study.source);
+    return 0;
+  }
   ocp::Problem base = io::parse_problem(study.problem_text, study.source);
   for (const std::string& v : flags.vary) study.variables.push_back(design::parse_variable(v));
-  study.over = sweep::parse_axis(flags.over);
+  study.over = sweep::parse_axis(flags.over, "--over");
   study.metric = design::parse_metric(flags.metric);
   for (const std::string& c : flags.constraints) {
     study.constraints.push_back(design::parse_constraint(c));
@@ -79,32 +86,18 @@ int run_design(const std::string& file, const DesignFlags& flags) {
   }
   if (flags.max_evaluations < 1)
     throw io::InputError("--max-evaluations", 0, "", "expected at least 1");
-  if (!flags.max_time.empty()) {
-    // Each band point's budget: the file's solver.max_time, set in its text for every design.
-    const double t = parse_max_time(flags.max_time);
-    study.problem_text = sweep::with_settings_text(study.problem_text, study.source,
-                                                   {{"solver.max_time", std::to_string(t)}})
-                             .text;
-  }
-  if (mpi && !mpi->root()) {
-    // A worker: solves the band points rank 0 sends, each rebuilt from the same text.
-    mpi->serve(study.problem_text, study.source);
-    return 0;
-  }
+  if (flags.samples < -1)
+    throw io::InputError("--samples", 0, "", "expected 0 or more (-1, the default: 2d + 2)");
+  if (!flags.max_time.empty()) study.point_max_time = parse_max_time(flags.max_time);
   const double total = flags.max_total_time.empty()
                            ? INFINITY
                            : parse_max_time(flags.max_total_time, "--max-total-time");
   io::check_output_folder(flags.out_dir);
   {
-    // The start design at the band's first point, read by the loader now: a misspelt key is
-    // bad input before any solve (later designs the loader refuses are infeasible instead).
+    // The start design's band, read by the loader now: a misspelt key is bad input before any
+    // solve (later designs the loader refuses are infeasible instead).
     std::vector<std::string> notes;
-    const std::vector<double> start = design::start_design(study, notes);
-    std::vector<std::pair<std::string, std::string>> settings;
-    for (std::size_t i = 0; i < start.size(); ++i)
-      settings.emplace_back(study.variables[i].key, std::to_string(start[i]));
-    settings.emplace_back(study.over.key, study.over.values.front());
-    sweep::with_settings(study.problem_text, study.source, settings);
+    design::band_points(study, design::start_design(study, notes));
   }
 
   StopOnSignals stop;
@@ -113,8 +106,9 @@ int run_design(const std::string& file, const DesignFlags& flags) {
   options.samples = flags.samples;
   options.deadline = sim::Deadline::after(total).cancelled_by(stop.flag());
   if (mpi)
-    options.solve_band = [&](const std::vector<sweep::Point>& points, const sim::Deadline& d) {
-      return mpi->run(points, {}, d, {});
+    options.solve_band = [&](const std::vector<sweep::Point>& points, const sim::Deadline& d,
+                             const std::vector<std::string>& peaks) {
+      return mpi->run(points, {}, d, {}, peaks);
     };
   std::cerr << "vsaopt design: " << study.variables.size() << " variables, "
             << study.over.values.size() << " band points per design, up to "
@@ -144,9 +138,11 @@ int run_design(const std::string& file, const DesignFlags& flags) {
 
   std::cout << "  status         " << result.status
             << (result.message.empty() ? "" : " (" + result.message + ")") << '\n';
-  const design::Evaluation& start = result.evaluations.front();
-  std::printf("  start          %s: %s %.6g%s\n", parameters_text(study, start.x).c_str(),
-              study.metric.label().c_str(), start.metric, start.feasible ? "" : " (infeasible)");
+  if (!result.evaluations.empty()) {
+    const design::Evaluation& start = result.evaluations.front();
+    std::printf("  start          %s: %s %.6g%s\n", parameters_text(study, start.x).c_str(),
+                study.metric.label().c_str(), start.metric, start.feasible ? "" : " (infeasible)");
+  }
   if (result.best >= 0) {
     const design::Evaluation& b = result.evaluations[result.best];
     std::printf("  best           %s: %s %.6g (evaluation %d of %zu)\n",

@@ -1,5 +1,6 @@
 #include "mpi_pool.hpp"
 
+#include <cstdio>
 #include <cstdlib>
 
 #include "vsaopt/io/input_error.hpp"
@@ -9,13 +10,16 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <deque>
+#include <exception>
 #include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <thread>
 
+#include "vsaopt/design/design_spec.hpp"
 #include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/sweep/journal.hpp"
 #endif
@@ -49,10 +53,12 @@ std::unique_ptr<MpiPool> MpiPool::join_if_launched() {
   return nullptr;
 }
 MpiPool::~MpiPool() = default;
+std::string MpiPool::share_text(const std::function<std::string()>& read) { return read(); }
 void MpiPool::serve(const std::string&, const std::string&) {}
 std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
                                      const std::function<void(int, int)>& progress,
-                                     const sim::Deadline& total, const sweep::RowFn& finished) {
+                                     const sim::Deadline& total, const sweep::RowFn& finished,
+                                     const std::vector<std::string>&) {
   return sweep::run(points, progress, total, 0, finished);
 }
 void MpiPool::stop_workers() {}
@@ -89,12 +95,12 @@ double seconds_since(Clock::time_point t) {
 
 #ifdef VSAOPT_FAULT_INJECTION
 /// Tests only (tests/test_mpi_sweep.cpp): VSAOPT_TEST_MPI_EXIT=RANK:POINTS makes that worker
-/// exit, unannounced, when it is handed a point after answering POINTS of them.
+/// (RANK -1: every worker) exit, unannounced, when it is handed a point after answering POINTS.
 bool injected_exit(int rank, int answered) {
   const char* spec = std::getenv("VSAOPT_TEST_MPI_EXIT");
   if (!spec) return false;
-  int r = -1, n = -1;
-  return std::sscanf(spec, "%d:%d", &r, &n) == 2 && r == rank && answered >= n;
+  int r = 0, n = -1;
+  return std::sscanf(spec, "%d:%d", &r, &n) == 2 && (r == rank || r == -1) && answered >= n;
 }
 #else
 bool injected_exit(int, int) { return false; }
@@ -122,6 +128,14 @@ std::unique_ptr<MpiPool> MpiPool::join_if_launched() {
 
 MpiPool::~MpiPool() {
   if (root()) stop_workers();
+  // OpenMPI 4.1's MPI_Finalize can wait forever for a rank that is gone (seen when every
+  // worker was lost): rank 0 then leaves without it. mpirun --enable-recovery, the only way
+  // the job got here, takes that as one more rank that ended.
+  for (const bool gone : gone_)
+    if (gone) {
+      std::fflush(nullptr);
+      return;
+    }
   MPI_Finalize();
 }
 
@@ -133,11 +147,41 @@ void MpiPool::stop_workers() {
     if (!gone_[static_cast<std::size_t>(w)]) send_text(stop, w, kTask);
 }
 
+std::string MpiPool::share_text(const std::function<std::string()>& read) {
+  std::string text;
+  long long size = -1;  // -1: rank 0 could not read it
+  std::exception_ptr error;
+  if (root()) {
+    try {
+      text = read();
+      size = static_cast<long long>(text.size());
+    } catch (...) {
+      error = std::current_exception();
+    }
+  }
+  MPI_Bcast(&size, 1, MPI_LONG_LONG, 0, MPI_COMM_WORLD);
+  if (size < 0) {
+    if (error) std::rethrow_exception(error);
+    throw io::InputError("mpirun", 0, "", "rank 0 could not read the problem file");
+  }
+  text.resize(static_cast<std::size_t>(size));
+  MPI_Bcast(text.data(), static_cast<int>(size), MPI_CHAR, 0, MPI_COMM_WORLD);
+  return text;
+}
+
 void MpiPool::serve(const std::string& text, const std::string& source) {
   std::atomic<bool> done{false};
-  std::thread heartbeat;
+  // Joined on every way out of this function: a joinable thread's destructor would terminate.
+  struct Heartbeat {
+    std::atomic<bool>& done;
+    std::thread thread;
+    ~Heartbeat() {
+      done = true;
+      if (thread.joinable()) thread.join();
+    }
+  } heartbeat{done, {}};
   if (heartbeats_)
-    heartbeat = std::thread([&] {
+    heartbeat.thread = std::thread([&done] {
       const int alive = 1;
       while (!done) {
         MPI_Send(&alive, 1, MPI_INT, 0, kHeartbeat, MPI_COMM_WORLD);
@@ -150,15 +194,20 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
   for (;;) {
     MPI_Status status;
     if (MPI_Probe(0, kTask, MPI_COMM_WORLD, &status) != MPI_SUCCESS) break;
-    const json task = json::parse(receive_text(status));
-    if (task.contains("stop")) break;
-    if (injected_exit(rank_, answered)) std::_Exit(1);
-    sweep::Point point;
-    point.index = task.at("point").get<std::size_t>();
-    point.values = task.at("values").get<std::vector<std::string> >();
-    point.settings = task.at("settings").get<std::vector<std::pair<std::string, std::string> > >();
+    const std::string message = receive_text(status);
     sweep::Row row;
+    std::string peaks_text = "{}";
     try {
+      const json task = json::parse(message);
+      if (task.contains("stop")) break;
+      if (injected_exit(rank_, answered)) std::_Exit(1);
+      sweep::Point point;
+      point.index = task.at("point").get<std::size_t>();
+      point.values = task.at("values").get<std::vector<std::string> >();
+      point.settings =
+          task.at("settings").get<std::vector<std::pair<std::string, std::string> > >();
+      row.index = point.index;
+      row.values = point.values;
       point.problem = sweep::with_settings(text, source, point.settings);
       point.problem.solver.max_time = task.at("max_time").get<double>();
       const sim::Deadline deadline =
@@ -167,21 +216,26 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
               : sim::Deadline::after(task.at("remaining_s").get<double>());
       // One point at a time on one core: a machine runs as many ranks as it has cores.
       row = sweep::run({point}, {}, deadline, 1).front();
+      json peaks = json::object();
+      for (const std::string& name : task.at("peaks").get<std::vector<std::string> >()) {
+        const double v = design::point_output(point.problem, row.solution, row.speed_gain, name);
+        peaks[name] = std::isfinite(v) ? json(v) : json(nullptr);
+      }
+      peaks_text = peaks.dump();
     } catch (const std::exception& e) {  // rank 0 validated every point; this is a safety net
-      row.index = point.index;
-      row.values = point.values;
-      row.solution.message = e.what();
+      row.solution = ocp::Solution{};
+      row.solution.message = std::string("MPI worker: ") + e.what();
     }
-    send_text(sweep::row_line(row), 0, kResult);
+    // The row's journal line, then its peaks: two lines (a JSON dump holds no newline).
+    send_text(sweep::row_line(row) + "\n" + peaks_text, 0, kResult);
     ++answered;
   }
-  done = true;
-  if (heartbeat.joinable()) heartbeat.join();
 }
 
 std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
                                      const std::function<void(int, int)>& progress,
-                                     const sim::Deadline& total, const sweep::RowFn& finished) {
+                                     const sim::Deadline& total, const sweep::RowFn& finished,
+                                     const std::vector<std::string>& peaks) {
   const int n = static_cast<int>(points.size());
   std::vector<sweep::Row> rows(points.size());
   std::vector<bool> have(points.size(), false);
@@ -189,42 +243,36 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
   for (std::size_t i = 0; i < points.size(); ++i) queue.push_back(i);
   std::map<int, std::size_t> busy;  // worker → position of its point
   std::deque<int>& idle = idle_;    // kept between runs: a design runs one per design
-  std::vector<Clock::time_point>& last_seen = last_seen_;
-  last_seen.resize(static_cast<std::size_t>(size_), Clock::now());
+  // Every worker not yet lost has kSilentLimit from now to be heard from.
+  last_seen_.assign(static_cast<std::size_t>(size_), Clock::now());
   int done = 0;
-  // `own`: the row is the point's answer (else: no rank could finish it, and a resume will).
+  // `own`: the row is the point's answer (else no rank could finish it, and a resume will).
   auto record = [&](std::size_t pos, sweep::Row row, bool own = true) {
     row.index = points[pos].index;
     row.values = points[pos].values;
     row.cancelled = total.cancelled();
-    row.interrupted =
-        !own || row.cancelled || (row.solution.status == ocp::Status::time_limit && total.passed());
+    row.interrupted = !own || row.interrupted || sweep::interrupted_by(total);
     if (finished) finished(row);
     rows[pos] = std::move(row);
     have[pos] = true;
     ++done;
     if (progress && !total.cancelled()) progress(done, n);
   };
+  auto unsolved = [&](std::size_t pos, const std::string& why) {
+    sweep::Row row;
+    row.solution.method = std::string(ocp::to_string(points[pos].problem.solver.method));
+    row.solution.message = why;
+    record(pos, std::move(row), false);
+  };
   while (done < n) {
     if (total.cancelled()) {
-      // Ctrl-C or SIGTERM (which mpirun passes on to every rank): the points in flight are
-      // not waited for; their rows are not answers, a resume solves them again.
-      for (const auto& [worker, pos] : busy) {
-        sweep::Row row;
-        row.solution.message = "stopped: the sweep was cancelled";
-        record(pos, std::move(row), false);
-      }
+      // Ctrl-C or SIGTERM: the points in flight are not waited for; their rows are not
+      // answers, and a resume solves them again.
+      for (const auto& [worker, pos] : busy) unsolved(pos, "stopped: the sweep was cancelled");
       busy.clear();
     }
     if (total.passed() && !queue.empty()) {
-      for (const std::size_t pos : queue) {
-        sweep::Row row;
-        row.solution.method = std::string(ocp::to_string(points[pos].problem.solver.method));
-        row.solution.final_time = points[pos].problem.final_time;
-        ocp::mark_time_limit(row.solution, total, "");
-        row.solution.message = "not started: " + row.solution.message;
-        record(pos, std::move(row));
-      }
+      for (const std::size_t pos : queue) record(pos, sweep::not_started(points[pos], total));
       queue.clear();
     }
     int flag = 0;
@@ -232,14 +280,23 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
     MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
     if (flag) {
       const int from = status.MPI_SOURCE;
-      last_seen[static_cast<std::size_t>(from)] = Clock::now();
+      last_seen_[static_cast<std::size_t>(from)] = Clock::now();
       if (status.MPI_TAG == kHeartbeat) {
         int alive = 0;
         MPI_Recv(&alive, 1, MPI_INT, from, kHeartbeat, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       } else if (status.MPI_TAG == kResult) {
-        const std::string line = receive_text(status);
+        const std::string text = receive_text(status);
         if (const auto b = busy.find(from); b != busy.end()) {
-          if (!have[b->second] && !line.empty()) record(b->second, sweep::row_from_line(line));
+          if (!have[b->second] && !text.empty()) {
+            const auto newline = text.find('\n');
+            sweep::Row row = sweep::row_from_line(text.substr(0, newline));
+            const json peak_values = newline == std::string::npos
+                                         ? json::object()
+                                         : json::parse(text.substr(newline + 1));
+            for (auto p = peak_values.begin(); p != peak_values.end(); ++p)
+              row.peaks[p.key()] = p->is_number() ? p->get<double>() : NAN;
+            record(b->second, std::move(row));
+          }
           busy.erase(b);
         }
         gone_[static_cast<std::size_t>(from)] = false;  // a slow rank, not a lost one
@@ -259,14 +316,16 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
                      {"values", points[pos].values},
                      {"settings", points[pos].settings},
                      {"max_time", points[pos].problem.solver.max_time},
-                     {"remaining_s", std::isfinite(left) ? json(left) : json(nullptr)}}
+                     {"remaining_s", std::isfinite(left) ? json(left) : json(nullptr)},
+                     {"peaks", peaks}}
                     .dump(-1, ' ', false, json::error_handler_t::replace),
                 w, kTask);
       busy[w] = pos;
-      last_seen[static_cast<std::size_t>(w)] = Clock::now();  // silent from now on counts
+      last_seen_[static_cast<std::size_t>(w)] = Clock::now();  // silent from now on counts
     }
-    for (auto b = busy.begin(); heartbeats_ && b != busy.end();) {
-      if (seconds_since(last_seen[static_cast<std::size_t>(b->first)]) <= kSilentLimit) {
+    if (!heartbeats_) continue;  // without them no rank can be told lost
+    for (auto b = busy.begin(); b != busy.end();) {
+      if (seconds_since(last_seen_[static_cast<std::size_t>(b->first)]) <= kSilentLimit) {
         ++b;
         continue;
       }
@@ -276,14 +335,15 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
       if (!have[b->second]) queue.push_front(b->second);
       b = busy.erase(b);
     }
+    // A worker is live while it is heard from (heartbeats come every kHeartbeatPeriod, busy
+    // or idle): one that never started (it failed before serving) or went away is not.
     int live = 0;
-    for (int w = 1; w < size_; ++w) live += !gone_[static_cast<std::size_t>(w)];
+    for (int w = 1; w < size_; ++w)
+      live += !gone_[static_cast<std::size_t>(w)] &&
+              seconds_since(last_seen_[static_cast<std::size_t>(w)]) <= kSilentLimit;
     if (live == 0 && busy.empty() && !queue.empty()) {
-      for (const std::size_t pos : queue) {
-        sweep::Row row;
-        row.solution.message = "no MPI worker left to solve it";
-        record(pos, std::move(row), false);
-      }
+      std::cerr << "vsaopt: no MPI worker rank heard from for " << kSilentLimit << " s\n";
+      for (const std::size_t pos : queue) unsolved(pos, "no MPI worker left to solve it");
       queue.clear();
     }
   }

@@ -36,6 +36,12 @@ class MpiPool {
   int rank() const { return rank_; }
   int workers() const { return size_ - 1; }
 
+  /// The problem text every rank works from: read by rank 0 with `read` and sent to all, so
+  /// that ranks on other machines need no copy of the file and cannot solve another text. When
+  /// `read` throws on rank 0, every rank throws (rank 0 its error; the workers one that main
+  /// does not print).
+  std::string share_text(const std::function<std::string()>& read);
+
   /// A worker's life: solve the points rank 0 sends — each its settings applied to `text`
   /// (named `source` in messages), with the point's budget — until told to stop.
   void serve(const std::string& text, const std::string& source);
@@ -45,10 +51,14 @@ class MpiPool {
   /// `progress(done, total)` for each finished point, rows in the order of `points`, points
   /// not started by `total` rows with status time_limit. A worker silent for kSilentLimit
   /// seconds (no heartbeat: it exited or its machine went away) loses its point to another;
-  /// run mpirun with --enable-recovery so that the job survives such a rank.
+  /// run mpirun with --enable-recovery so that the job survives such a rank. When no worker
+  /// is heard from for that long, the points left are rows "no MPI worker left".
+  /// `peaks` names trajectory columns whose peak |value| each worker returns in Row::peaks
+  /// (a row crosses ranks without its trajectory).
   std::vector<sweep::Row> run(const std::vector<sweep::Point>& points,
                               const std::function<void(int, int)>& progress,
-                              const sim::Deadline& total, const sweep::RowFn& finished);
+                              const sim::Deadline& total, const sweep::RowFn& finished,
+                              const std::vector<std::string>& peaks = {});
 
   /// Rank 0: tells every worker to stop (once; the destructor does it too).
   void stop_workers();

@@ -13,12 +13,13 @@ struct sigaction g_old_int, g_old_term;
 static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
 
 void on_signal(int sig) {
-  if (g_stop.exchange(true)) {  // the second one: stop now, as without us
+  if (g_stop.load()) {  // the second one: stop now, as without us
     std::signal(sig, SIG_DFL);
     std::raise(sig);
     return;
   }
-  g_signal.store(sig);
+  g_signal.store(sig);  // before the flag: whoever sees the flag sees which signal set it
+  g_stop.store(true);
 }
 
 }  // namespace
@@ -28,6 +29,7 @@ StopOnSignals::StopOnSignals() {
   g_signal = 0;
   struct sigaction action {};
   action.sa_handler = on_signal;
+  action.sa_flags = SA_RESTART;  // a journal write the signal lands in goes on, not fails
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, &g_old_int);
   sigaction(SIGTERM, &action, &g_old_term);

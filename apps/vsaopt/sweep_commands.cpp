@@ -87,13 +87,16 @@ int run_sweep(const std::string& file, const SweepFlags& flags) {
   if (file == "-")
     throw io::InputError("-", 0, "", "a sweep reads its problem from a file, not standard input");
   const std::unique_ptr<MpiPool> mpi = MpiPool::join_if_launched();
-  const std::string text = io::read_problem_text(file);
-  ocp::Problem base = io::parse_problem(text, io::source_name(file));  // the file must be valid
+  // Every rank solves from rank 0's reading of the file (ranks may run on other machines), the
+  // text the journal's fingerprint is of.
+  const std::string text = mpi ? mpi->share_text([&] { return io::read_problem_text(file); })
+                               : io::read_problem_text(file);
   if (mpi && !mpi->root()) {
     // A worker: rank 0 validates, journals and writes; this rank solves what it is sent.
     mpi->serve(text, file);
     return 0;
   }
+  ocp::Problem base = io::parse_problem(text, io::source_name(file));  // the file must be valid
   if (!flags.max_time.empty()) base.solver.max_time = parse_max_time(flags.max_time);
   const double total_budget = flags.max_total_time.empty()
                                   ? std::numeric_limits<double>::infinity()

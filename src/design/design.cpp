@@ -76,6 +76,10 @@ class Loop {
                       ? options_.samples
                       : std::min(static_cast<int>(2 * d + 2), options_.max_evaluations / 3);
     record(evaluate(study_, result_.start, options_, true), "start");
+    if (result_.evaluations.empty()) {  // the start itself was cut short
+      finish(false);
+      return result_;
+    }
     for (int i = 1; i <= samples && !stopped(); ++i) evaluate_z(halton(i, d), "sample");
     bool converged = false;
     std::vector<int> started;
@@ -83,7 +87,8 @@ class Loop {
       const int from = best_not_started(started);
       if (from < 0) break;
       started.push_back(from);
-      converged = local_search(result_.evaluations[from].x) || converged;
+      const std::vector<double> x0 = result_.evaluations[from].x;  // (evaluations grow)
+      converged = local_search(x0) || converged;
     }
     finish(converged);
     return result_;
@@ -150,16 +155,19 @@ class Loop {
     return true;
   }
 
-  const Evaluation& evaluate_z(const std::vector<double>& z, const char* phase) {
+  /// The evaluation at `z`, from the cache or new; nullptr when it was cut short.
+  const Evaluation* evaluate_z(const std::vector<double>& z, const char* phase) {
     const std::vector<double> x = to_x(z);
-    if (const auto hit = seen_.find(x); hit != seen_.end()) return result_.evaluations[hit->second];
+    if (const auto hit = seen_.find(x); hit != seen_.end())
+      return &result_.evaluations[hit->second];
     return record(evaluate(study_, x, options_), phase);
   }
 
-  const Evaluation& record(Evaluation e, const char* phase) {
-    for (const BandPoint& b : e.band)
-      interrupted_ =
-          interrupted_ || (b.status == ocp::Status::time_limit && options_.deadline.passed());
+  const Evaluation* record(Evaluation e, const char* phase) {
+    if (e.interrupted) {  // the budget or a stop cut its band short: no value of the design
+      interrupted_ = true;
+      return nullptr;
+    }
     e.number = static_cast<int>(result_.evaluations.size()) + 1;
     e.phase = phase;
     seen_[e.x] = result_.evaluations.size();
@@ -170,7 +178,7 @@ class Loop {
          result_.evaluations[i].metric > result_.evaluations[result_.best].metric))
       result_.best = i;
     if (progress_) progress_(result_.evaluations[i], result_);
-    return result_.evaluations[i];
+    return &result_.evaluations[i];
   }
 
   /// One COBYLA run from `x0`; true when it stopped by the tolerance.
@@ -181,13 +189,15 @@ class Loop {
     opt.set_upper_bounds(std::vector<double>(d, 1.0));
     opt.set_xtol_abs(options_.x_tolerance);
     opt.set_initial_step(0.125);  // an eighth of each range: the samples are that far apart
-    const int left = options_.max_evaluations - static_cast<int>(result_.evaluations.size());
-    opt.set_maxeval(std::max(left, 1));
+    // No maxeval: NLopt would count the calls served from the cache (the start of every local
+    // search is one); stopped() ends a search when the study's evaluations are spent.
     // COBYLA calls the objective and then each constraint at the same point: one evaluation
     // serves all of them (cached by x).
     auto at = [this](const std::vector<double>& z) -> const Evaluation& {
       if (stopped() && !seen_.count(to_x(z))) throw nlopt::forced_stop();
-      return evaluate_z(z, "local");
+      const Evaluation* e = evaluate_z(z, "local");
+      if (!e) throw nlopt::forced_stop();
+      return *e;
     };
     struct Context {
       Loop* loop;
@@ -222,7 +232,9 @@ class Loop {
     double value = 0.0;
     try {
       const nlopt::result r = opt.optimize(z, value);
-      return r == nlopt::XTOL_REACHED || r == nlopt::FTOL_REACHED || r == nlopt::SUCCESS;
+      if (r == nlopt::XTOL_REACHED || r == nlopt::FTOL_REACHED || r == nlopt::SUCCESS) return true;
+      result_.message = "COBYLA stopped with NLopt result " + std::to_string(static_cast<int>(r));
+      return false;
     } catch (const nlopt::forced_stop&) {
       return false;
     } catch (const nlopt::roundoff_limited&) {
@@ -248,10 +260,10 @@ class Loop {
       result_.status = "time_limit";
     } else if (result_.best < 0) {
       result_.status = "infeasible";
-    } else if (converged && !full) {
+    } else if (converged) {
       result_.status = "converged";
     } else {
-      result_.status = full ? "max_evaluations" : "converged";
+      result_.status = full ? "max_evaluations" : "stopped";
     }
     if (result_.best < 0 && result_.message.empty())
       result_.message = "no design evaluated kept every constraint with every band point answered";
@@ -286,19 +298,41 @@ std::vector<double> start_design(const Study& study, std::vector<std::string>& n
   return x;
 }
 
+std::vector<sweep::Point> band_points(const Study& study, const std::vector<double>& x) {
+  std::vector<std::pair<std::string, std::string>> settings;
+  for (std::size_t i = 0; i < x.size(); ++i)
+    settings.emplace_back(study.variables[i].key, si_text(x[i]));
+  const sweep::SetText set = sweep::with_settings_text(study.problem_text, study.source, settings);
+  std::vector<sweep::Point> points =
+      sweep::expand(set.text, set.labelled(study.source), {study.over});
+  for (sweep::Point& p : points) {
+    if (study.point_max_time > 0.0) p.problem.solver.max_time = study.point_max_time;
+    // From the study's own text: what another rank rebuilds.
+    p.settings.insert(p.settings.begin(), settings.begin(), settings.end());
+  }
+  return points;
+}
+
+std::vector<std::string> peak_outputs(const Study& study) {
+  std::vector<std::string> names;
+  auto add = [&](const std::string& output) {
+    if (is_trajectory_output(output) &&
+        std::find(names.begin(), names.end(), output) == names.end())
+      names.push_back(output);
+  };
+  add(study.metric.output);
+  for (const Constraint& c : study.constraints) add(c.output);
+  return names;
+}
+
 Evaluation evaluate(const Study& study, const std::vector<double>& x, const Options& options,
                     bool throw_bad_input) {
   const auto started = std::chrono::steady_clock::now();
   Evaluation e;
   e.x = x;
-  std::vector<std::pair<std::string, std::string>> settings;
-  for (std::size_t i = 0; i < x.size(); ++i)
-    settings.emplace_back(study.variables[i].key, si_text(x[i]));
   std::vector<sweep::Point> points;
   try {
-    const sweep::SetText set =
-        sweep::with_settings_text(study.problem_text, study.source, settings);
-    points = sweep::expand(set.text, set.labelled(study.source), {study.over});
+    points = band_points(study, x);
   } catch (const io::InputError& error) {
     if (throw_bad_input) throw;
     e.message = error.what();
@@ -307,28 +341,32 @@ Evaluation evaluate(const Study& study, const std::vector<double>& x, const Opti
     e.constraint_values.assign(study.constraints.size(), kNaN);
     return e;
   }
-  for (sweep::Point& p : points)  // from the study's own text: what another rank rebuilds
-    p.settings.insert(p.settings.begin(), settings.begin(), settings.end());
+  const std::vector<std::string> peaks = peak_outputs(study);
   const std::vector<sweep::Row> rows =
-      options.solve_band ? options.solve_band(points, options.deadline)
+      options.solve_band ? options.solve_band(points, options.deadline, peaks)
                          : sweep::run(points, {}, options.deadline, options.threads);
+  // A trajectory output from where the point was solved (Row::peaks), else from its trajectory.
+  auto output = [&](std::size_t p, const std::string& name) {
+    const auto peak = rows[p].peaks.find(name);
+    return peak != rows[p].peaks.end()
+               ? peak->second
+               : point_output(points[p].problem, rows[p].solution, rows[p].speed_gain, name);
+  };
   std::vector<double> metric_values;
   std::vector<std::vector<double>> constraint_values(study.constraints.size());
   for (std::size_t p = 0; p < rows.size(); ++p) {
+    e.interrupted = e.interrupted || rows[p].interrupted;
     BandPoint b;
     b.value = rows[p].values.front();
     const auto si = io::parse_any_quantity(b.value);
     b.value_si = si ? si->first : kNaN;
     b.status = rows[p].solution.status;
     b.message = rows[p].solution.message;
-    const ocp::Problem& problem = points[p].problem;
     if (ocp::answered(b.status)) {
-      b.metric_output =
-          point_output(problem, rows[p].solution, rows[p].speed_gain, study.metric.output);
+      b.metric_output = output(p, study.metric.output);
       metric_values.push_back(b.metric_output);
       for (std::size_t c = 0; c < study.constraints.size(); ++c) {
-        b.constraint_outputs.push_back(point_output(problem, rows[p].solution, rows[p].speed_gain,
-                                                    study.constraints[c].output));
+        b.constraint_outputs.push_back(output(p, study.constraints[c].output));
         constraint_values[c].push_back(b.constraint_outputs.back());
       }
     } else {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <numeric>
 
@@ -49,8 +50,20 @@ Variable parse_variable(const std::string& spec) {
     throw bad("expected KEY=LOW:HIGH, e.g. joint.spring.a=20:80 or joint.spring.sigma=3deg:15deg");
   Variable v;
   v.key = trim(spec.substr(0, eq));
-  const auto low = io::parse_any_quantity(spec.substr(eq + 1, colon - eq - 1));
-  const auto high = io::parse_any_quantity(spec.substr(colon + 1));
+  std::string low_text = trim(spec.substr(eq + 1, colon - eq - 1));
+  std::string high_text = trim(spec.substr(colon + 1));
+  // A unit on one bound only applies to both ("3:15deg"), as in a sweep's range.
+  auto unit_of = [](const std::string& t) {
+    char* end = nullptr;
+    std::strtod(t.c_str(), &end);
+    return trim(std::string(end));
+  };
+  if (unit_of(low_text).empty() && !unit_of(high_text).empty())
+    low_text += " " + unit_of(high_text);
+  if (unit_of(high_text).empty() && !unit_of(low_text).empty())
+    high_text += " " + unit_of(low_text);
+  const auto low = io::parse_any_quantity(low_text);
+  const auto high = io::parse_any_quantity(high_text);
   if (!low || !high) throw bad("LOW and HIGH are numbers, with a unit vsaopt knows or none");
   if (low->second != high->second && low->second != io::Dimension::plain &&
       high->second != io::Dimension::plain)
@@ -98,6 +111,10 @@ Constraint parse_constraint(const std::string& spec) {
   const auto bound = io::parse_any_quantity(spec.substr(op + 2));
   if (!a || output.empty() || !bound) throw bad();
   return {*a, output, at_most, bound->first};
+}
+
+bool is_trajectory_output(const std::string& output) {
+  return std::find(kScalarOutputs.begin(), kScalarOutputs.end(), output) == kScalarOutputs.end();
 }
 
 std::vector<std::string> output_names(const ocp::Problem& problem) {

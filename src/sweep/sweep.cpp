@@ -37,17 +37,22 @@ std::optional<std::pair<double, std::string>> number_and_unit(const std::string&
 }
 
 /// The same, failing for anything else (the ends and step of a range).
-std::pair<double, std::string> split_number(const std::string& spec, const std::string& item) {
+std::pair<double, std::string> split_number(const std::string& flag, const std::string& spec,
+                                            const std::string& item) {
   const auto n = number_and_unit(item);
   if (!n)
-    throw io::InputError("--set", 0, "",
+    throw io::InputError(flag, 0, "",
                          "'" + spec + "': a range takes numbers, got '" + trim(item) + "'");
   return *n;
 }
 
-std::string format(double v, const std::string& unit) {
+/// `v` to `digits` significant digits, or (digits 0) the shortest text that reads back as `v`.
+std::string format(double v, const std::string& unit, int digits = 12) {
   char buf[48];
-  std::snprintf(buf, sizeof buf, "%.12g", v);
+  for (int d = digits ? digits : 12; d <= 17; ++d) {
+    std::snprintf(buf, sizeof buf, "%.*g", d, v);
+    if (digits || std::strtod(buf, nullptr) == v) break;
+  }
   return unit.empty() ? std::string(buf) : std::string(buf) + " " + unit;
 }
 
@@ -60,7 +65,8 @@ std::vector<std::string> split(const std::string& s, char sep) {
 
 /// "[a, b],[c, d]": the lists, each kept as written ("[a, b]") for the loader; throws
 /// io::InputError for text between or after them, or a bracket left open.
-std::vector<std::string> bracketed_lists(const std::string& spec, const std::string& values) {
+std::vector<std::string> bracketed_lists(const std::string& flag, const std::string& spec,
+                                         const std::string& values) {
   std::vector<std::string> out;
   std::size_t i = 0;
   while (i < values.size()) {
@@ -71,16 +77,15 @@ std::vector<std::string> bracketed_lists(const std::string& spec, const std::str
       if (depth == 0) break;
     }
     if (i >= values.size() || values[i] != '[' || close >= values.size())
-      throw io::InputError("--set", 0, "",
+      throw io::InputError(flag, 0, "",
                            io::quoted(spec) + ": expected lists such as [0.15, 0.8],[0.2, 1.0]");
     out.push_back(values.substr(i, close + 1 - i));
     i = close + 1;
     while (i < values.size() && (values[i] == ' ' || values[i] == '\t')) ++i;
     if (i < values.size() && values[i] != ',')
-      throw io::InputError("--set", 0, "",
-                           io::quoted(spec) + ": expected a comma between the lists");
+      throw io::InputError(flag, 0, "", io::quoted(spec) + ": expected a comma between the lists");
     if (i < values.size() && ++i == values.size())
-      throw io::InputError("--set", 0, "", io::quoted(spec) + ": a list after the last comma");
+      throw io::InputError(flag, 0, "", io::quoted(spec) + ": a list after the last comma");
   }
   return out;
 }
@@ -95,10 +100,10 @@ std::string csv_field(const std::string& v) {
 
 }  // namespace
 
-Axis parse_axis(const std::string& spec) {
+Axis parse_axis(const std::string& spec, const std::string& flag) {
   const auto eq = spec.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
-    throw io::InputError("--set", 0, "",
+    throw io::InputError(flag, 0, "",
                          "'" + spec +
                              "': expected KEY=VALUES, e.g. "
                              "control.motor_velocity=20deg/s:140deg/s:5deg/s");
@@ -106,24 +111,25 @@ Axis parse_axis(const std::string& spec) {
   axis.key = trim(spec.substr(0, eq));
   const std::string values = spec.substr(eq + 1);
   if (!trim(values).empty() && trim(values).front() == '[') {
-    axis.values = bracketed_lists(spec, values);  // e.g. free t_f ranges: [0.15, 0.8],[0.2, 1]
+    axis.values =
+        bracketed_lists(flag, spec, values);  // e.g. free t_f ranges: [0.15, 0.8],[0.2, 1]
     return axis;
   }
   if (values.find(':') != std::string::npos) {
     const auto parts = split(values, ':');
     if (parts.size() != 3)
-      throw io::InputError("--set", 0, "", "'" + spec + "': a range is start:stop:step");
-    const auto [start, u0] = split_number(spec, parts[0]);
-    const auto [stop, u1] = split_number(spec, parts[1]);
-    const auto [step, u2] = split_number(spec, parts[2]);
+      throw io::InputError(flag, 0, "", "'" + spec + "': a range is start:stop:step");
+    const auto [start, u0] = split_number(flag, spec, parts[0]);
+    const auto [stop, u1] = split_number(flag, spec, parts[1]);
+    const auto [step, u2] = split_number(flag, spec, parts[2]);
     const std::string unit = !u0.empty() ? u0 : (!u1.empty() ? u1 : u2);
     for (const std::string& u : {u0, u1, u2})
       if (!u.empty() && u != unit)
-        throw io::InputError("--set", 0, "", "'" + spec + "': one unit for start, stop and step");
+        throw io::InputError(flag, 0, "", "'" + spec + "': one unit for start, stop and step");
     if (!(step > 0.0) || !(stop >= start))
-      throw io::InputError("--set", 0, "", "'" + spec + "': expected start <= stop and step > 0");
+      throw io::InputError(flag, 0, "", "'" + spec + "': expected start <= stop and step > 0");
     const double count = std::floor((stop - start) / step + 1e-9) + 1;
-    if (count > 100000) throw io::InputError("--set", 0, "", "'" + spec + "': over 100000 values");
+    if (count > 100000) throw io::InputError(flag, 0, "", "'" + spec + "': over 100000 values");
     for (int i = 0; i < static_cast<int>(count); ++i)
       axis.values.push_back(format(start + i * step, unit));
     return axis;
@@ -136,19 +142,19 @@ Axis parse_axis(const std::string& spec) {
   if (words) {
     for (const std::string& item : items) {
       if (trim(item).empty())
-        throw io::InputError("--set", 0, "", "'" + spec + "': an empty value in the list");
+        throw io::InputError(flag, 0, "", "'" + spec + "': an empty value in the list");
       axis.values.push_back(trim(item));
     }
     return axis;
   }
   std::vector<std::pair<double, std::string>> parsed;
-  for (const std::string& item : items) parsed.push_back(split_number(spec, item));
+  for (const std::string& item : items) parsed.push_back(split_number(flag, spec, item));
   // "3,6,9deg": a unit on the last item only applies to all.
   const std::string last_unit = parsed.back().second;
   bool only_last = !last_unit.empty();
   for (std::size_t i = 0; i + 1 < parsed.size(); ++i)
     only_last = only_last && parsed[i].second.empty();
-  for (const auto& [v, u] : parsed) axis.values.push_back(format(v, only_last ? last_unit : u));
+  for (const auto& [v, u] : parsed) axis.values.push_back(format(v, only_last ? last_unit : u, 0));
   return axis;
 }
 
@@ -235,6 +241,20 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
   return points;
 }
 
+bool interrupted_by(const sim::Deadline& total) { return total.passed(); }
+
+Row not_started(const Point& point, const sim::Deadline& total) {
+  Row row;
+  row.index = point.index;
+  row.values = point.values;
+  row.solution.method = std::string(ocp::to_string(point.problem.solver.method));
+  row.solution.final_time = point.problem.final_time;
+  ocp::mark_time_limit(row.solution, total, "");
+  row.solution.message = "not started: " + row.solution.message;
+  row.interrupted = true;
+  return row;
+}
+
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress, const sim::Deadline& total,
                      int threads, const RowFn& finished) {
@@ -249,10 +269,7 @@ std::vector<Row> run(const std::vector<Point>& points,
       row.values = points[i].values;
       try {
         if (total.passed()) {
-          row.solution.method = std::string(ocp::to_string(points[i].problem.solver.method));
-          row.solution.final_time = points[i].problem.final_time;
-          ocp::mark_time_limit(row.solution, total, "");
-          row.solution.message = "not started: " + row.solution.message;
+          row = not_started(points[i], total);
         } else {
           row.solution = solve::solve(points[i].problem, ocp::RunControl{total, {}});
         }
@@ -262,8 +279,7 @@ std::vector<Row> run(const std::vector<Point>& points,
       }
       row.speed_gain = row.solution.speed_gain(points[i].problem);
       row.cancelled = total.cancelled();
-      row.interrupted =
-          row.cancelled || (row.solution.status == ocp::Status::time_limit && total.passed());
+      row.interrupted = interrupted_by(total);
       const std::lock_guard<std::mutex> guard(lock);
       if (finished) finished(row);
       rows[i] = std::move(row);

@@ -23,6 +23,7 @@ struct Study {
   sweep::Axis over;  ///< the band: one key and its values
   Metric metric;
   std::vector<Constraint> constraints;
+  double point_max_time = 0.0;  ///< each band point's budget [s] (0: the file's solver.max_time)
 };
 
 struct Options {
@@ -37,8 +38,10 @@ struct Options {
   int threads = 0;         ///< band points solved at once (0: one per core)
   sim::Deadline deadline;  ///< the whole study's budget (and a cancel flag)
   /// Solves a design's band (default: sweep::run here, `threads` at once). Each point's
-  /// Point::settings rebuild it from Study::problem_text: `mpirun` passes its pool of ranks.
-  std::function<std::vector<sweep::Row>(const std::vector<sweep::Point>&, const sim::Deadline&)>
+  /// Point::settings rebuild it from Study::problem_text, and Row::peaks must hold the named
+  /// trajectory outputs when the rows carry no trajectory: `mpirun` passes its pool of ranks.
+  std::function<std::vector<sweep::Row>(const std::vector<sweep::Point>&, const sim::Deadline&,
+                                        const std::vector<std::string>& peaks)>
       solve_band;
 };
 
@@ -63,11 +66,15 @@ struct Evaluation {
   std::vector<BandPoint> band;
   double time_s = 0.0;
   std::string message;  ///< why a design could not be evaluated at all (a value the loader refuses)
+  /// Some band point finished after the study's budget passed or it was stopped: not the
+  /// design's value, so the loop does not record it.
+  bool interrupted = false;
 };
 
 struct Result {
-  /// converged (a local search met x_tolerance), max_evaluations, time_limit, cancelled, or
-  /// infeasible (no design kept every constraint with every band point answered).
+  /// converged (a local search met x_tolerance), max_evaluations, time_limit, cancelled,
+  /// infeasible (no design kept every constraint with every band point answered), or stopped
+  /// (COBYLA gave up; the message says why).
   std::string status;
   std::string message;
   std::vector<Evaluation> evaluations;
@@ -79,6 +86,15 @@ struct Result {
 /// The start design: each variable's value in the problem file (with its unit, in SI) when the
 /// file sets it within the bounds, else the middle of its range (a note says so).
 std::vector<double> start_design(const Study& study, std::vector<std::string>& notes);
+
+/// The band points of design `x` (SI, one per variable): the study's text with the variables
+/// set (as bare SI numbers, every digit) and each band value, read by the loader, with
+/// Point::settings relative to Study::problem_text. Throws io::InputError for a value the
+/// loader refuses (a misspelt key: checked on the start design before any solve).
+std::vector<sweep::Point> band_points(const Study& study, const std::vector<double>& x);
+
+/// The trajectory columns among the outputs the metric and constraints read.
+std::vector<std::string> peak_outputs(const Study& study);
 
 /// The design `x` (SI, one per variable) with its band solved, as the loop evaluates it.
 /// Throws io::InputError for a design the loader refuses only when `throw_bad_input` (the start

@@ -59,6 +59,9 @@ Constraint parse_constraint(const std::string& spec);
 /// `phi`, `q_dot`, `theta_dot`, …), read as its peak |value| over the throw.
 std::vector<std::string> output_names(const ocp::Problem& problem);
 
+/// Whether `output` is read from the trajectory (its peak |value|), not a summary scalar.
+bool is_trajectory_output(const std::string& output);
+
 /// Throws io::InputError naming `flag` unless `output` is one of output_names(problem).
 void check_output(const ocp::Problem& problem, const std::string& output, const std::string& flag);
 

@@ -4,6 +4,7 @@
 /// solved (in parallel) and recorded — failed points too, as rows with their status.
 
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,8 +26,10 @@ struct Axis {
 /// (start:stop:step, stop included when it falls on the grid); a unit written only on the last
 /// list item applies to every item. A list with a word in it ("auto,collocation") is kept as
 /// written, for the loader to check. "[a, b]" is one value, a list (a range such as a free
-/// t_f). Throws io::InputError naming "--set" for anything else.
-Axis parse_axis(const std::string& spec);
+/// t_f). A list's numbers keep every digit written (the shortest text that reads back as the
+/// same double); a range's values are written to 12 digits (its grid, not its rounding noise).
+/// Throws io::InputError naming `flag` for anything else.
+Axis parse_axis(const std::string& spec, const std::string& flag = "--set");
 
 /// A problem text with settings applied: the YAML with each (key path, value) set, and the
 /// settings as the label "KEY=VALUE, …" that messages about it carry.
@@ -80,10 +83,21 @@ struct Row {
   /// The total deadline's cancel flag was set before the point's solve ended (or began): not an
   /// answer of the point, only of the interrupted sweep.
   bool cancelled = false;
-  /// Stopped by the sweep's total budget or cancel flag rather than by its own: a row that a
-  /// journal does not keep, so that a resumed sweep solves the point again.
+  /// Finished after the sweep's total budget passed or its cancel flag was set
+  /// (interrupted_by): a row that a journal does not keep.
   bool interrupted = false;
+  /// Peak |value| of trajectory columns, by name, where the point was solved: what a design's
+  /// constraints read of a point solved on another MPI rank (whose row has no trajectory).
+  std::map<std::string, double> peaks;
 };
+
+/// Whether a row that finished now is the point's own answer: not when the sweep's total budget
+/// has passed or its cancel flag is set (the solve may have been cut short by either, whatever
+/// status it returned), so that a resumed sweep solves such a point again.
+bool interrupted_by(const sim::Deadline& total);
+
+/// The row of a point the sweep's total budget left unsolved: status time_limit, "not started".
+Row not_started(const Point& point, const sim::Deadline& total);
 
 /// Called once per finished point, from worker threads under the sweep's lock (in no particular
 /// order), before the progress call for it: where a journal records the point.
