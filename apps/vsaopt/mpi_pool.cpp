@@ -19,7 +19,6 @@
 #include <optional>
 #include <thread>
 
-#include "vsaopt/design/design_spec.hpp"
 #include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/sweep/journal.hpp"
 #endif
@@ -215,12 +214,12 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
               ? sim::Deadline{}
               : sim::Deadline::after(task.at("remaining_s").get<double>());
       // One point at a time on one core: a machine runs as many ranks as it has cores.
-      row = sweep::run({point}, {}, deadline, 1).front();
+      row = sweep::run({point}, {}, deadline, 1, {},
+                       task.at("peaks").get<std::vector<std::string> >())
+                .front();
       json peaks = json::object();
-      for (const std::string& name : task.at("peaks").get<std::vector<std::string> >()) {
-        const double v = design::point_output(point.problem, row.solution, row.speed_gain, name);
+      for (const auto& [name, v] : row.peaks)
         peaks[name] = std::isfinite(v) ? json(v) : json(nullptr);
-      }
       peaks_text = peaks.dump();
     } catch (const std::exception& e) {  // rank 0 validated every point; this is a safety net
       row.solution = ocp::Solution{};
@@ -303,7 +302,7 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
         idle.push_back(from);
       }
     } else {
-      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      std::this_thread::sleep_for(std::chrono::microseconds(50));  // ~2 % of a core
     }
     while (!idle.empty() && !queue.empty()) {
       const std::size_t pos = queue.front();

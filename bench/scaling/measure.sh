@@ -42,6 +42,10 @@ for cores in 1 2; do
     "$(median_s taskset -c "$mask" "$cli" sweep $cheap --out "$out/run")"
 done
 
+echo "-- the QA throws (auto) over MPI: each rank has its own IPOPT, none waits for another's"
+per_point "mpirun -n 3 (2 solving), QA throw, auto" 20 \
+  "$(median_s mpirun --oversubscribe -n 3 "$cli" sweep $qa --out "$out/run")"
+
 echo "-- rank 0's cost per point: 400 case-A points (163 us solves), one process vs mpirun"
 one=$(median_s "$cli" sweep $cheap --out "$out/run")
 per_point "one process, 2 cores" 400 "$one"

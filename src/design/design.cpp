@@ -344,14 +344,8 @@ Evaluation evaluate(const Study& study, const std::vector<double>& x, const Opti
   const std::vector<std::string> peaks = peak_outputs(study);
   const std::vector<sweep::Row> rows =
       options.solve_band ? options.solve_band(points, options.deadline, peaks)
-                         : sweep::run(points, {}, options.deadline, options.threads);
-  // A trajectory output from where the point was solved (Row::peaks), else from its trajectory.
-  auto output = [&](std::size_t p, const std::string& name) {
-    const auto peak = rows[p].peaks.find(name);
-    return peak != rows[p].peaks.end()
-               ? peak->second
-               : point_output(points[p].problem, rows[p].solution, rows[p].speed_gain, name);
-  };
+                         : sweep::run(points, {}, options.deadline, options.threads, {}, peaks);
+  auto output = [&](std::size_t p, const std::string& name) { return row_output(rows[p], name); };
   std::vector<double> metric_values;
   std::vector<std::vector<double>> constraint_values(study.constraints.size());
   for (std::size_t p = 0; p < rows.size(); ++p) {

@@ -8,6 +8,7 @@
 
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::design {
 namespace {
@@ -132,17 +133,21 @@ void check_output(const ocp::Problem& problem, const std::string& output, const 
   throw io::InputError(flag, 0, "", "no output " + io::quoted(output) + "; outputs: " + list);
 }
 
-double point_output(const ocp::Problem& problem, const ocp::Solution& solution, double speed_gain,
-                    const std::string& output) {
+namespace {
+
+double scalar_output(const ocp::Solution& solution, double speed_gain, const std::string& output) {
   if (output == "objective") return solution.objective;
   if (output == "speed_gain") return speed_gain;
   if (output == "max_abs_deflection") return solution.max_abs_deflection;
-  if (output == "final_time") return solution.final_time;
-  const io::TrajectoryTable table = io::trajectory_table(problem.model(), solution);
-  const auto at = std::find(table.names.begin(), table.names.end(), output);
-  if (at == table.names.end() || table.values.rows() == 0)
-    return std::numeric_limits<double>::quiet_NaN();
-  return table.values.col(at - table.names.begin()).cwiseAbs().maxCoeff();
+  return solution.final_time;  // the last of kScalarOutputs
+}
+
+}  // namespace
+
+double row_output(const sweep::Row& row, const std::string& output) {
+  if (!is_trajectory_output(output)) return scalar_output(row.solution, row.speed_gain, output);
+  const auto peak = row.peaks.find(output);
+  return peak == row.peaks.end() ? std::numeric_limits<double>::quiet_NaN() : peak->second;
 }
 
 double aggregate(Aggregate a, const std::vector<double>& values) {

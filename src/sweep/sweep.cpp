@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "vsaopt/io/input_error.hpp"
+#include "vsaopt/io/outputs.hpp"
 #include "vsaopt/io/problem_loader.hpp"
 #include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/solve/solve.hpp"
@@ -243,6 +244,14 @@ std::vector<Point> expand(const std::string& problem_text, const std::string& so
 
 bool interrupted_by(const sim::Deadline& total) { return total.passed(); }
 
+double peak_of(const ocp::Problem& problem, const ocp::Solution& solution,
+               const std::string& column) {
+  const io::TrajectoryTable table = io::trajectory_table(problem.model(), solution);
+  const auto at = std::find(table.names.begin(), table.names.end(), column);
+  if (at == table.names.end() || table.values.rows() == 0) return std::nan("");
+  return table.values.col(at - table.names.begin()).cwiseAbs().maxCoeff();
+}
+
 Row not_started(const Point& point, const sim::Deadline& total) {
   Row row;
   row.index = point.index;
@@ -257,7 +266,7 @@ Row not_started(const Point& point, const sim::Deadline& total) {
 
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress, const sim::Deadline& total,
-                     int threads, const RowFn& finished) {
+                     int threads, const RowFn& finished, const std::vector<std::string>& peaks) {
   std::vector<Row> rows(points.size());
   std::mutex lock;
   int done = 0;
@@ -278,6 +287,11 @@ std::vector<Row> run(const std::vector<Point>& points,
         row.solution.message = e.what();
       }
       row.speed_gain = row.solution.speed_gain(points[i].problem);
+      for (const std::string& name : peaks)
+        row.peaks[name] = peak_of(points[i].problem, row.solution, name);
+      row.solution.trajectory = {};  // see run()'s comment: what a sweep keeps is its summary
+      row.solution.costates = {};
+      row.solution.switching_function = {};
       row.cancelled = total.cancelled();
       row.interrupted = interrupted_by(total);
       const std::lock_guard<std::mutex> guard(lock);

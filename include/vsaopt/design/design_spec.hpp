@@ -11,6 +11,7 @@
 #include "vsaopt/io/units.hpp"
 #include "vsaopt/ocp/problem.hpp"
 #include "vsaopt/ocp/solution.hpp"
+#include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::design {
 
@@ -39,7 +40,7 @@ struct Metric {
 Metric parse_metric(const std::string& spec);
 
 /// `--constraint AGG:OUTPUT<=BOUND` (or `>=`): the band's aggregate of any output (see
-/// point_output) within a bound (SI; a unit is allowed: `max:max_abs_deflection<=9deg`).
+/// row_output) within a bound (SI; a unit is allowed: `max:max_abs_deflection<=9deg`).
 struct Constraint {
   Aggregate aggregate = Aggregate::max;
   std::string output;
@@ -65,10 +66,9 @@ bool is_trajectory_output(const std::string& output);
 /// Throws io::InputError naming `flag` unless `output` is one of output_names(problem).
 void check_output(const ocp::Problem& problem, const std::string& output, const std::string& flag);
 
-/// The value of `output` for one answered point (NaN when the solution has no trajectory for a
-/// trajectory column).
-double point_output(const ocp::Problem& problem, const ocp::Solution& solution, double speed_gain,
-                    const std::string& output);
+/// The value of `output` for a sweep row: a summary scalar from its solution, a trajectory
+/// column from Row::peaks (NaN unless the sweep was asked for it).
+double row_output(const sweep::Row& row, const std::string& output);
 
 /// mean, min or max of `values` (NaN for none).
 double aggregate(Aggregate a, const std::vector<double>& values);

@@ -86,8 +86,8 @@ struct Row {
   /// Finished after the sweep's total budget passed or its cancel flag was set
   /// (interrupted_by): a row that a journal does not keep.
   bool interrupted = false;
-  /// Peak |value| of trajectory columns, by name, where the point was solved: what a design's
-  /// constraints read of a point solved on another MPI rank (whose row has no trajectory).
+  /// Peak |value| of the trajectory columns run() was asked for, by name (peak_of): what a
+  /// design's constraints read, since a row keeps no trajectory.
   std::map<std::string, double> peaks;
 };
 
@@ -108,10 +108,18 @@ using RowFn = std::function<void(const Row&)>;
 /// Each point has its own budget (`solver.max_time` from its start); `total` bounds the sweep:
 /// points still running then stop with `time_limit`, points not started are rows with status
 /// `time_limit` and "not started". `threads` bounds the points solved at once (0: one per core).
-/// `finished(row)` sees each row as it is done (see RowFn).
+/// `finished(row)` sees each row as it is done (see RowFn). Rows carry no trajectory (nor
+/// costates): at ~140 KB a point they would hold 140 GB for a 10⁶-point grid; `peaks` names the
+/// trajectory columns whose peak |value| each row keeps in Row::peaks instead.
 std::vector<Row> run(const std::vector<Point>& points,
                      const std::function<void(int, int)>& progress = {},
-                     const sim::Deadline& total = {}, int threads = 0, const RowFn& finished = {});
+                     const sim::Deadline& total = {}, int threads = 0, const RowFn& finished = {},
+                     const std::vector<std::string>& peaks = {});
+
+/// The peak |value| of trajectory.csv's column `column` over a solution's trajectory (NaN when
+/// it has no such column or no samples).
+double peak_of(const ocp::Problem& problem, const ocp::Solution& solution,
+               const std::string& column);
 
 /// The rows as CSV: the swept keys, then status, method, objective [rad/s], objective_deg_s,
 /// speed_gain, final_time [s], switches, switch_times [s, space-separated],
