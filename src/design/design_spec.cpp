@@ -8,16 +8,13 @@
 
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
+#include "vsaopt/io/units.hpp"
 #include "vsaopt/sweep/sweep.hpp"
 
 namespace vsaopt::design {
 namespace {
 
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
+std::string trim(const std::string& s) { return std::string(io::trim_blanks(s)); }
 
 std::optional<Aggregate> aggregate_named(const std::string& name) {
   if (name == "mean") return Aggregate::mean;

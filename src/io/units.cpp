@@ -68,6 +68,8 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d) {
   return std::nullopt;
 }
 
+std::string_view trim_blanks(std::string_view text) { return trim(text); }
+
 std::optional<std::pair<double, Dimension>> parse_any_quantity(std::string_view text) {
   for (Dimension d :
        {Dimension::plain, Dimension::angle, Dimension::angular_velocity, Dimension::time})

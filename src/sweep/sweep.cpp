@@ -16,17 +16,14 @@
 #include "vsaopt/io/input_error.hpp"
 #include "vsaopt/io/outputs.hpp"
 #include "vsaopt/io/problem_loader.hpp"
+#include "vsaopt/io/units.hpp"
 #include "vsaopt/ocp/run_control.hpp"
 #include "vsaopt/solve/solve.hpp"
 
 namespace vsaopt::sweep {
 namespace {
 
-std::string trim(std::string s) {
-  const auto b = s.find_first_not_of(" \t");
-  const auto e = s.find_last_not_of(" \t");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
+std::string trim(const std::string& s) { return std::string(io::trim_blanks(s)); }
 
 /// "65deg/s" → (65, "deg/s"); nullopt unless the text starts with a finite number.
 std::optional<std::pair<double, std::string>> number_and_unit(const std::string& item) {

@@ -28,6 +28,9 @@ std::optional<double> parse_quantity(std::string_view text, Dimension d);
 /// variable, a swept value). nullopt if the text is no finite number or the unit is unknown.
 std::optional<std::pair<double, Dimension>> parse_any_quantity(std::string_view text);
 
+/// `text` without the blanks (spaces, tabs) at either end: how values are read at the boundary.
+std::string_view trim_blanks(std::string_view text);
+
 /// The units accepted for a dimension, for messages: "rad, deg, mrad".
 std::string accepted_units(Dimension d);
 
