@@ -8,6 +8,7 @@
 #ifdef VSAOPT_WITH_MPI
 #include <mpi.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -57,8 +58,8 @@ void MpiPool::serve(const std::string&, const std::string&) {}
 std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
                                      const std::function<void(int, int)>& progress,
                                      const sim::Deadline& total, const sweep::RowFn& finished,
-                                     const std::vector<std::string>&) {
-  return sweep::run(points, progress, total, 0, finished);
+                                     const std::vector<std::string>& peaks) {
+  return sweep::run(points, progress, total, 0, finished, peaks);
 }
 void MpiPool::stop_workers() {}
 
@@ -73,6 +74,7 @@ enum Tag : int {
   kResult = 1,     ///< worker → 0: a row as a journal line ("" when it is ready for its first)
   kHeartbeat = 2,  ///< worker → 0: alive
   kTask = 3,       ///< 0 → worker: a point to solve, or {"stop": true}
+  kAlive = 4,      ///< 0 → worker: rank 0 is alive (its keep-alive thread)
 };
 
 void send_text(const std::string& text, int to, int tag) {
@@ -88,18 +90,16 @@ std::string receive_text(const MPI_Status& probed) {
   return text;
 }
 
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
-
 #ifdef VSAOPT_FAULT_INJECTION
 /// Tests only (tests/test_mpi_sweep.cpp): VSAOPT_TEST_MPI_EXIT=RANK:POINTS makes that worker
-/// (RANK -1: every worker) exit, unannounced, when it is handed a point after answering POINTS.
+/// (RANK -1: every worker) exit, unannounced, when it is handed a point after answering POINTS
+/// — or rank 0 (RANK 0) once it has recorded POINTS answers.
 bool injected_exit(int rank, int answered) {
   const char* spec = std::getenv("VSAOPT_TEST_MPI_EXIT");
   if (!spec) return false;
   int r = 0, n = -1;
-  return std::sscanf(spec, "%d:%d", &r, &n) == 2 && (r == rank || r == -1) && answered >= n;
+  return std::sscanf(spec, "%d:%d", &r, &n) == 2 && (r == rank || (r == -1 && rank > 0)) &&
+         answered >= n;
 }
 #else
 bool injected_exit(int, int) { return false; }
@@ -118,20 +118,36 @@ std::unique_ptr<MpiPool> MpiPool::join_if_launched() {
   MPI_Comm_rank(MPI_COMM_WORLD, &rank);
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   std::unique_ptr<MpiPool> pool(new MpiPool(rank, size, provided >= MPI_THREAD_MULTIPLE));
-  pool->gone_.assign(static_cast<std::size_t>(size), false);
+  pool->gone_ = std::make_unique<std::atomic<bool>[]>(static_cast<std::size_t>(size));
+  for (int w = 0; w < size; ++w) pool->gone_[static_cast<std::size_t>(w)] = false;
   if (rank == 0 && !pool->heartbeats_)
     std::cerr << "vsaopt: this MPI gives no MPI_THREAD_MULTIPLE: workers send no heartbeats, "
                  "and a lost rank is not noticed\n";
+  if (rank == 0 && pool->heartbeats_)
+    // Rank 0's keep-alive, from its own thread: workers hear it while rank 0 reads a large grid
+    // or works between a design's band runs, and leave when it stops (rank 0 gone).
+    pool->keep_alive_ = std::thread([p = pool.get()] {
+      const int alive = 1;
+      while (!p->stop_keep_alive_) {
+        for (int w = 1; w < p->size_; ++w)
+          if (!p->gone_[static_cast<std::size_t>(w)])
+            MPI_Send(&alive, 1, MPI_INT, w, kAlive, MPI_COMM_WORLD);
+        for (int i = 0; i < 10 && !p->stop_keep_alive_; ++i)
+          std::this_thread::sleep_for(std::chrono::duration<double>(2 * kHeartbeatPeriod / 10));
+      }
+    });
   return pool;
 }
 
 MpiPool::~MpiPool() {
+  stop_keep_alive_ = true;
+  if (keep_alive_.joinable()) keep_alive_.join();
   if (root()) stop_workers();
   // OpenMPI 4.1's MPI_Finalize can wait forever for a rank that is gone (seen when every
   // worker was lost): rank 0 then leaves without it. mpirun --enable-recovery, the only way
   // the job got here, takes that as one more rank that ended.
-  for (const bool gone : gone_)
-    if (gone) {
+  for (int w = 1; w < size_; ++w)
+    if (gone_[static_cast<std::size_t>(w)]) {
       std::fflush(nullptr);
       return;
     }
@@ -188,14 +204,54 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
           std::this_thread::sleep_for(std::chrono::duration<double>(kHeartbeatPeriod / 10));
       }
     });
+  // Rank 0 gone (killed, out of memory, its machine lost): nothing would ever come, and this
+  // rank's MPI calls may then wait forever inside MPI. A watchdog that makes no MPI call ends
+  // the process when rank 0 has been silent for kRootSilentLimit while this rank was not
+  // solving (a long solve reads no messages; its end restarts the clock).
+  std::atomic<long long> heard_ns{Clock::now().time_since_epoch().count()};
+  std::atomic<bool> solving{false};
+  struct Watchdog {
+    std::atomic<bool>& done;
+    std::thread thread;
+    ~Watchdog() {
+      done = true;
+      if (thread.joinable()) thread.join();
+    }
+  } watchdog{done, {}};
+  if (heartbeats_)
+    watchdog.thread = std::thread([&, rank = rank_] {
+      while (!done) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        const double silent = std::chrono::duration<double>(Clock::now().time_since_epoch() -
+                                                            Clock::duration(heard_ns.load()))
+                                  .count();
+        if (!solving && silent > kRootSilentLimit) {
+          std::fprintf(stderr, "vsaopt: MPI rank %d: rank 0 silent for %.0f s: leaving\n", rank,
+                       kRootSilentLimit);
+          std::_Exit(1);
+        }
+      }
+    });
+  auto hear = [&] { heard_ns = Clock::now().time_since_epoch().count(); };
   send_text("", 0, kResult);  // ready
   int answered = 0;
   for (;;) {
+    int flag = 0;
     MPI_Status status;
-    if (MPI_Probe(0, kTask, MPI_COMM_WORLD, &status) != MPI_SUCCESS) break;
+    if (MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status) != MPI_SUCCESS) break;
+    if (!flag) {
+      std::this_thread::sleep_for(std::chrono::microseconds(100));
+      continue;
+    }
+    hear();
+    if (status.MPI_TAG == kAlive) {
+      int alive = 0;
+      MPI_Recv(&alive, 1, MPI_INT, 0, kAlive, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      continue;
+    }
     const std::string message = receive_text(status);
     sweep::Row row;
-    std::string peaks_text = "{}";
+    json reply = {{"peaks", json::object()}, {"answered", true}};
     try {
       const json task = json::parse(message);
       if (task.contains("stop")) break;
@@ -214,19 +270,25 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
               ? sim::Deadline{}
               : sim::Deadline::after(task.at("remaining_s").get<double>());
       // One point at a time on one core: a machine runs as many ranks as it has cores.
+      solving = true;
       row = sweep::run({point}, {}, deadline, 1, {},
                        task.at("peaks").get<std::vector<std::string> >())
                 .front();
-      json peaks = json::object();
+      hear();  // (before `solving` ends: the watchdog's clock restarts with the answer)
+      solving = false;
       for (const auto& [name, v] : row.peaks)
-        peaks[name] = std::isfinite(v) ? json(v) : json(nullptr);
-      peaks_text = peaks.dump();
-    } catch (const std::exception& e) {  // rank 0 validated every point; this is a safety net
+        reply["peaks"][name] = std::isfinite(v) ? json(v) : json(nullptr);
+    } catch (const std::exception& e) {
+      hear();
+      solving = false;
+      // Rank 0 validated every point: this is this rank's trouble (memory, a bad message), not
+      // the point's answer, and a resume solves the point again.
       row.solution = ocp::Solution{};
       row.solution.message = std::string("MPI worker: ") + e.what();
+      reply["answered"] = false;
     }
-    // The row's journal line, then its peaks: two lines (a JSON dump holds no newline).
-    send_text(sweep::row_line(row) + "\n" + peaks_text, 0, kResult);
+    // The row's journal line, then the rest: two lines (a JSON dump holds no newline).
+    send_text(sweep::row_line(row) + "\n" + reply.dump(), 0, kResult);
     ++answered;
   }
 }
@@ -241,9 +303,11 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
   std::deque<std::size_t> queue;
   for (std::size_t i = 0; i < points.size(); ++i) queue.push_back(i);
   std::map<int, std::size_t> busy;  // worker → position of its point
+  std::map<int, std::size_t> lost;  // worker thought lost → its point (a late answer counts)
   std::deque<int>& idle = idle_;    // kept between runs: a design runs one per design
   // Every worker not yet lost has kSilentLimit from now to be heard from.
   last_seen_.assign(static_cast<std::size_t>(size_), Clock::now());
+  auto is_gone = [&](int w) -> bool { return gone_[static_cast<std::size_t>(w)]; };
   int done = 0;
   // `own`: the row is the point's answer (else no rank could finish it, and a resume will).
   auto record = [&](std::size_t pos, sweep::Row row, bool own = true) {
@@ -263,6 +327,43 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
     row.solution.message = why;
     record(pos, std::move(row), false);
   };
+  auto answer = [&](std::size_t pos, const std::string& text) {
+    if (have[pos] || text.empty()) return;
+    const auto newline = text.find('\n');
+    sweep::Row row = sweep::row_from_line(text.substr(0, newline));
+    const json rest =
+        newline == std::string::npos ? json::object() : json::parse(text.substr(newline + 1));
+    if (const auto p = rest.find("peaks"); p != rest.end())
+      for (auto v = p->begin(); v != p->end(); ++v)
+        row.peaks[v.key()] = v->is_number() ? v->get<double>() : NAN;
+    record(pos, std::move(row), rest.value("answered", true));
+    if (injected_exit(0, done)) std::_Exit(1);  // tests: rank 0 lost after `done` answers
+  };
+  // One message from a worker: a heartbeat, or an answer (which also says it is ready).
+  auto receive = [&](const MPI_Status& status) {
+    const int from = status.MPI_SOURCE;
+    last_seen_[static_cast<std::size_t>(from)] = Clock::now();
+    const bool was_gone = is_gone(from);
+    gone_[static_cast<std::size_t>(from)] = false;  // heard again: slow, not lost
+    if (status.MPI_TAG == kHeartbeat) {
+      int alive = 0;
+      MPI_Recv(&alive, 1, MPI_INT, from, kHeartbeat, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      if (was_gone && !busy.count(from) && !lost.count(from) &&
+          std::find(idle.begin(), idle.end(), from) == idle.end())
+        idle.push_back(from);  // an idle rank that was silent a while
+      return;
+    }
+    const std::string text = receive_text(status);
+    if (const auto b = busy.find(from); b != busy.end()) {
+      answer(b->second, text);
+      busy.erase(b);
+    } else if (const auto l = lost.find(from); l != lost.end()) {
+      answer(l->second, text);
+      lost.erase(l);
+    }
+    if (std::find(idle.begin(), idle.end(), from) == idle.end()) idle.push_back(from);
+  };
+  Clock::time_point last_scan = Clock::now();
   while (done < n) {
     if (total.cancelled()) {
       // Ctrl-C or SIGTERM: the points in flight are not waited for; their rows are not
@@ -274,40 +375,20 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
       for (const std::size_t pos : queue) record(pos, sweep::not_started(points[pos], total));
       queue.clear();
     }
-    int flag = 0;
-    MPI_Status status;
-    MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-    if (flag) {
-      const int from = status.MPI_SOURCE;
-      last_seen_[static_cast<std::size_t>(from)] = Clock::now();
-      if (status.MPI_TAG == kHeartbeat) {
-        int alive = 0;
-        MPI_Recv(&alive, 1, MPI_INT, from, kHeartbeat, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-      } else if (status.MPI_TAG == kResult) {
-        const std::string text = receive_text(status);
-        if (const auto b = busy.find(from); b != busy.end()) {
-          if (!have[b->second] && !text.empty()) {
-            const auto newline = text.find('\n');
-            sweep::Row row = sweep::row_from_line(text.substr(0, newline));
-            const json peak_values = newline == std::string::npos
-                                         ? json::object()
-                                         : json::parse(text.substr(newline + 1));
-            for (auto p = peak_values.begin(); p != peak_values.end(); ++p)
-              row.peaks[p.key()] = p->is_number() ? p->get<double>() : NAN;
-            record(b->second, std::move(row));
-          }
-          busy.erase(b);
-        }
-        gone_[static_cast<std::size_t>(from)] = false;  // a slow rank, not a lost one
-        idle.push_back(from);
+    // Every message waiting, before any rank is judged silent (a backlog is not silence).
+    int received = 0;
+    for (int flag = 1; flag && received < 100000;) {
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+      if (flag) {
+        receive(status);
+        ++received;
       }
-    } else {
-      std::this_thread::sleep_for(std::chrono::microseconds(50));  // ~2 % of a core
     }
     while (!idle.empty() && !queue.empty()) {
       const std::size_t pos = queue.front();
       queue.pop_front();
-      if (have[pos]) continue;  // answered by a rank thought lost after it was queued again
+      if (have[pos]) continue;  // answered late by a rank thought lost
       const int w = idle.front();
       idle.pop_front();
       const double left = total.remaining_s();
@@ -322,9 +403,18 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
       busy[w] = pos;
       last_seen_[static_cast<std::size_t>(w)] = Clock::now();  // silent from now on counts
     }
-    if (!heartbeats_) continue;  // without them no rank can be told lost
+    if (received == 0) std::this_thread::sleep_for(std::chrono::microseconds(50));
+    const Clock::time_point now = Clock::now();
+    // Without heartbeats no rank can be told lost; with them, look every 0.1 s (a scan reads
+    // every worker's time: not on every turn of a loop that serves a thousand ranks).
+    if (!heartbeats_ || now - last_scan < std::chrono::milliseconds(100)) continue;
+    last_scan = now;
+    auto silent = [&](int w) {
+      return std::chrono::duration<double>(now - last_seen_[static_cast<std::size_t>(w)]).count() >
+             kSilentLimit;
+    };
     for (auto b = busy.begin(); b != busy.end();) {
-      if (seconds_since(last_seen_[static_cast<std::size_t>(b->first)]) <= kSilentLimit) {
+      if (!silent(b->first)) {
         ++b;
         continue;
       }
@@ -332,14 +422,19 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
                 << " s: its point " << points[b->second].index << " goes to another rank\n";
       gone_[static_cast<std::size_t>(b->first)] = true;
       if (!have[b->second]) queue.push_front(b->second);
+      lost[b->first] = b->second;
       b = busy.erase(b);
     }
-    // A worker is live while it is heard from (heartbeats come every kHeartbeatPeriod, busy
-    // or idle): one that never started (it failed before serving) or went away is not.
+    // A worker is live while it is heard from (heartbeats come every kHeartbeatPeriod, busy or
+    // idle); one never heard from (it failed before serving) or gone quiet is lost, idle or not.
     int live = 0;
-    for (int w = 1; w < size_; ++w)
-      live += !gone_[static_cast<std::size_t>(w)] &&
-              seconds_since(last_seen_[static_cast<std::size_t>(w)]) <= kSilentLimit;
+    for (int w = 1; w < size_; ++w) {
+      if (!is_gone(w) && silent(w)) {
+        gone_[static_cast<std::size_t>(w)] = true;
+        idle.erase(std::remove(idle.begin(), idle.end(), w), idle.end());
+      }
+      live += !is_gone(w);
+    }
     if (live == 0 && busy.empty() && !queue.empty()) {
       std::cerr << "vsaopt: no MPI worker rank heard from for " << kSilentLimit << " s\n";
       for (const std::size_t pos : queue) unsolved(pos, "no MPI worker left to solve it");

@@ -6,11 +6,13 @@
 // make it from the problem text every rank read, and comes back as a journal line, so that
 // a point's answer is the same whichever rank solved it.
 
+#include <atomic>
 #include <chrono>
 #include <deque>
 #include <functional>
 #include <memory>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "vsaopt/sim/deadline.hpp"
@@ -65,6 +67,8 @@ class MpiPool {
 
   static constexpr double kSilentLimit = 5.0;      ///< s without a heartbeat: the rank is gone
   static constexpr double kHeartbeatPeriod = 0.5;  ///< s between a worker's heartbeats
+  /// s without a word from rank 0 (it sends a keep-alive every second): a worker leaves.
+  static constexpr double kRootSilentLimit = 30.0;
 
  private:
   MpiPool(int rank, int size, bool heartbeats)
@@ -72,8 +76,11 @@ class MpiPool {
   int rank_ = 0, size_ = 1;
   bool heartbeats_ = true;  ///< MPI_THREAD_MULTIPLE: a worker's heartbeat thread may send
   bool stopped_ = false;
-  std::vector<bool> gone_;  ///< rank 0: workers declared silent
+  /// rank 0: workers declared silent (atomic: the keep-alive thread reads them)
+  std::unique_ptr<std::atomic<bool>[]> gone_;
   std::deque<int> idle_;    ///< rank 0: workers waiting for a point, between runs too
+  std::thread keep_alive_;  ///< rank 0: tells the workers it is there
+  std::atomic<bool> stop_keep_alive_{false};
   std::vector<std::chrono::steady_clock::time_point> last_seen_;  ///< rank 0: per worker
 };
 

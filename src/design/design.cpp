@@ -75,7 +75,7 @@ class Loop {
     int samples = options_.samples >= 0
                       ? options_.samples
                       : std::min(static_cast<int>(2 * d + 2), options_.max_evaluations / 3);
-    record(evaluate(study_, result_.start, options_, true), "start");
+    record(evaluate(study_, result_.start, options_, true), "start", to_z(result_.start));
     if (result_.evaluations.empty()) {  // the start itself was cut short
       finish(false);
       return result_;
@@ -87,8 +87,8 @@ class Loop {
       const int from = best_not_started(started);
       if (from < 0) break;
       started.push_back(from);
-      const std::vector<double> x0 = result_.evaluations[from].x;  // (evaluations grow)
-      converged = local_search(x0) || converged;
+      const std::vector<double> z0 = keys_[from];  // a copy: the evaluations grow
+      converged = local_search(z0) || converged;
     }
     finish(converged);
     return result_;
@@ -156,21 +156,30 @@ class Loop {
   }
 
   /// The evaluation at `z`, from the cache or new; nullptr when it was cut short.
+  /// (Cached by z, not x: to_x(to_z(x)) need not give back x's last bit, and the start of
+  /// every local search is an evaluated design.)
   const Evaluation* evaluate_z(const std::vector<double>& z, const char* phase) {
-    const std::vector<double> x = to_x(z);
-    if (const auto hit = seen_.find(x); hit != seen_.end())
+    const std::vector<double> key = clamped(z);
+    if (const auto hit = seen_.find(key); hit != seen_.end())
       return &result_.evaluations[hit->second];
-    return record(evaluate(study_, x, options_), phase);
+    return record(evaluate(study_, to_x(z), options_), phase, key);
   }
 
-  const Evaluation* record(Evaluation e, const char* phase) {
-    if (e.interrupted) {  // the budget or a stop cut its band short: no value of the design
+  static std::vector<double> clamped(std::vector<double> z) {
+    for (double& v : z) v = std::clamp(v, 0.0, 1.0);
+    return z;
+  }
+
+  const Evaluation* record(Evaluation e, const char* phase, const std::vector<double>& z) {
+    if (e.interrupted) {  // the budget, a stop or lost workers cut its band short: no value
       interrupted_ = true;
+      if (result_.message.empty()) result_.message = e.message;
       return nullptr;
     }
     e.number = static_cast<int>(result_.evaluations.size()) + 1;
     e.phase = phase;
-    seen_[e.x] = result_.evaluations.size();
+    seen_[z] = result_.evaluations.size();
+    keys_.push_back(z);
     result_.evaluations.push_back(std::move(e));
     const int i = static_cast<int>(result_.evaluations.size()) - 1;
     if (result_.evaluations[i].feasible &&
@@ -181,8 +190,8 @@ class Loop {
     return &result_.evaluations[i];
   }
 
-  /// One COBYLA run from `x0`; true when it stopped by the tolerance.
-  bool local_search(const std::vector<double>& x0) {
+  /// One COBYLA run from the scaled design `z0`; true when it stopped by the tolerance.
+  bool local_search(const std::vector<double>& z0) {
     const std::size_t d = study_.variables.size();
     nlopt::opt opt(nlopt::LN_COBYLA, static_cast<unsigned>(d));
     opt.set_lower_bounds(std::vector<double>(d, 0.0));
@@ -192,9 +201,9 @@ class Loop {
     // No maxeval: NLopt would count the calls served from the cache (the start of every local
     // search is one); stopped() ends a search when the study's evaluations are spent.
     // COBYLA calls the objective and then each constraint at the same point: one evaluation
-    // serves all of them (cached by x).
+    // serves all of them (cached).
     auto at = [this](const std::vector<double>& z) -> const Evaluation& {
-      if (stopped() && !seen_.count(to_x(z))) throw nlopt::forced_stop();
+      if (stopped() && !seen_.count(clamped(z))) throw nlopt::forced_stop();
       const Evaluation* e = evaluate_z(z, "local");
       if (!e) throw nlopt::forced_stop();
       return *e;
@@ -228,7 +237,7 @@ class Loop {
                                               e.constraint_values[ctx->constraint]);
           },
           &c, 0.0);
-    std::vector<double> z = to_z(x0);
+    std::vector<double> z = z0;
     double value = 0.0;
     try {
       const nlopt::result r = opt.optimize(z, value);
@@ -256,8 +265,10 @@ class Loop {
     const bool full = static_cast<int>(result_.evaluations.size()) >= options_.max_evaluations;
     if (options_.deadline.cancelled()) {
       result_.status = "cancelled";
-    } else if (options_.deadline.passed() || interrupted_) {
+    } else if (options_.deadline.passed()) {
       result_.status = "time_limit";
+    } else if (interrupted_) {
+      result_.status = "stopped";  // a band no rank could finish (the message says why)
     } else if (result_.best < 0) {
       result_.status = "infeasible";
     } else if (converged) {
@@ -273,7 +284,8 @@ class Loop {
   const Options& options_;
   const ProgressFn& progress_;
   Result result_;
-  std::map<std::vector<double>, std::size_t> seen_;
+  std::map<std::vector<double>, std::size_t> seen_;  ///< scaled design → its evaluation
+  std::vector<std::vector<double>> keys_;            ///< each evaluation's scaled design
   bool interrupted_ = false;
 };
 
@@ -349,6 +361,7 @@ Evaluation evaluate(const Study& study, const std::vector<double>& x, const Opti
   std::vector<double> metric_values;
   std::vector<std::vector<double>> constraint_values(study.constraints.size());
   for (std::size_t p = 0; p < rows.size(); ++p) {
+    if (rows[p].interrupted && !e.interrupted) e.message = rows[p].solution.message;
     e.interrupted = e.interrupted || rows[p].interrupted;
     BandPoint b;
     b.value = rows[p].values.front();
