@@ -94,24 +94,6 @@ TEST(MpiSweep, WhenEveryWorkerIsLostThePointsLeftAreRowsNotAHang) {
   EXPECT_EQ(lines, 1 + 2);
 }
 
-TEST(MpiSweep, WorkersLeaveWhenRankZeroIsGone) {
-  // Rank 0 exits after 3 answers; without its keep-alive the workers leave after
-  // MpiPool::kRootSilentLimit (30 s) instead of waiting for a point forever. The journal keeps
-  // the 3 points for a resume.
-  const fs::path dir = fresh("root_lost");
-  const auto started = std::chrono::steady_clock::now();
-  const auto r = mpirun("--enable-recovery -x VSAOPT_TEST_MPI_EXIT=0:3",
-                        "sweep " + kSweep + " --out " + dir.string(), VSAOPT_CLI_FAULT_INJECTION);
-  const double took =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-  EXPECT_LT(took, 120.0) << "the workers waited for rank 0";
-  EXPECT_NE(r.err.find("rank 0 silent for 30 s: leaving"), std::string::npos) << r.err;
-  std::ifstream journal(dir / "sweep.journal");
-  int lines = 0;
-  for (std::string l; std::getline(journal, l);) ++lines;
-  EXPECT_EQ(lines, 1 + 3);
-}
-
 TEST(MpiSweep, ADesignOverRanksTakesTheSameSteps) {
   const fs::path f = fs::path(::testing::TempDir()) / "vsaopt_mpi_vs.yaml";
   std::ofstream(f) << "joint:\n  link_inertia: 1.0\n  motor: {model: velocity_source}\n"

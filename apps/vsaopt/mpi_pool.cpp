@@ -74,7 +74,6 @@ enum Tag : int {
   kResult = 1,     ///< worker → 0: a row as a journal line ("" when it is ready for its first)
   kHeartbeat = 2,  ///< worker → 0: alive
   kTask = 3,       ///< 0 → worker: a point to solve, or {"stop": true}
-  kAlive = 4,      ///< 0 → worker: rank 0 is alive (its keep-alive thread)
 };
 
 void send_text(const std::string& text, int to, int tag) {
@@ -92,8 +91,7 @@ std::string receive_text(const MPI_Status& probed) {
 
 #ifdef VSAOPT_FAULT_INJECTION
 /// Tests only (tests/test_mpi_sweep.cpp): VSAOPT_TEST_MPI_EXIT=RANK:POINTS makes that worker
-/// (RANK -1: every worker) exit, unannounced, when it is handed a point after answering POINTS
-/// — or rank 0 (RANK 0) once it has recorded POINTS answers.
+/// (RANK -1: every worker) exit, unannounced, when it is handed a point after answering POINTS.
 bool injected_exit(int rank, int answered) {
   const char* spec = std::getenv("VSAOPT_TEST_MPI_EXIT");
   if (!spec) return false;
@@ -123,25 +121,10 @@ std::unique_ptr<MpiPool> MpiPool::join_if_launched() {
   if (rank == 0 && !pool->heartbeats_)
     std::cerr << "vsaopt: this MPI gives no MPI_THREAD_MULTIPLE: workers send no heartbeats, "
                  "and a lost rank is not noticed\n";
-  if (rank == 0 && pool->heartbeats_)
-    // Rank 0's keep-alive, from its own thread: workers hear it while rank 0 reads a large grid
-    // or works between a design's band runs, and leave when it stops (rank 0 gone).
-    pool->keep_alive_ = std::thread([p = pool.get()] {
-      const int alive = 1;
-      while (!p->stop_keep_alive_) {
-        for (int w = 1; w < p->size_; ++w)
-          if (!p->gone_[static_cast<std::size_t>(w)])
-            MPI_Send(&alive, 1, MPI_INT, w, kAlive, MPI_COMM_WORLD);
-        for (int i = 0; i < 10 && !p->stop_keep_alive_; ++i)
-          std::this_thread::sleep_for(std::chrono::duration<double>(2 * kHeartbeatPeriod / 10));
-      }
-    });
   return pool;
 }
 
 MpiPool::~MpiPool() {
-  stop_keep_alive_ = true;
-  if (keep_alive_.joinable()) keep_alive_.join();
   if (root()) stop_workers();
   // OpenMPI 4.1's MPI_Finalize can wait forever for a rank that is gone (seen when every
   // worker was lost): rank 0 then leaves without it. mpirun --enable-recovery, the only way
@@ -204,35 +187,6 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
           std::this_thread::sleep_for(std::chrono::duration<double>(kHeartbeatPeriod / 10));
       }
     });
-  // Rank 0 gone (killed, out of memory, its machine lost): nothing would ever come, and this
-  // rank's MPI calls may then wait forever inside MPI. A watchdog that makes no MPI call ends
-  // the process when rank 0 has been silent for kRootSilentLimit while this rank was not
-  // solving (a long solve reads no messages; its end restarts the clock).
-  std::atomic<long long> heard_ns{Clock::now().time_since_epoch().count()};
-  std::atomic<bool> solving{false};
-  struct Watchdog {
-    std::atomic<bool>& done;
-    std::thread thread;
-    ~Watchdog() {
-      done = true;
-      if (thread.joinable()) thread.join();
-    }
-  } watchdog{done, {}};
-  if (heartbeats_)
-    watchdog.thread = std::thread([&, rank = rank_] {
-      while (!done) {
-        std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        const double silent = std::chrono::duration<double>(Clock::now().time_since_epoch() -
-                                                            Clock::duration(heard_ns.load()))
-                                  .count();
-        if (!solving && silent > kRootSilentLimit) {
-          std::fprintf(stderr, "vsaopt: MPI rank %d: rank 0 silent for %.0f s: leaving\n", rank,
-                       kRootSilentLimit);
-          std::_Exit(1);
-        }
-      }
-    });
-  auto hear = [&] { heard_ns = Clock::now().time_since_epoch().count(); };
   send_text("", 0, kResult);  // ready
   int answered = 0;
   for (;;) {
@@ -241,12 +195,6 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
     if (MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status) != MPI_SUCCESS) break;
     if (!flag) {
       std::this_thread::sleep_for(std::chrono::microseconds(100));
-      continue;
-    }
-    hear();
-    if (status.MPI_TAG == kAlive) {
-      int alive = 0;
-      MPI_Recv(&alive, 1, MPI_INT, 0, kAlive, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       continue;
     }
     const std::string message = receive_text(status);
@@ -270,17 +218,12 @@ void MpiPool::serve(const std::string& text, const std::string& source) {
               ? sim::Deadline{}
               : sim::Deadline::after(task.at("remaining_s").get<double>());
       // One point at a time on one core: a machine runs as many ranks as it has cores.
-      solving = true;
       row = sweep::run({point}, {}, deadline, 1, {},
                        task.at("peaks").get<std::vector<std::string> >())
                 .front();
-      hear();  // (before `solving` ends: the watchdog's clock restarts with the answer)
-      solving = false;
       for (const auto& [name, v] : row.peaks)
         reply["peaks"][name] = std::isfinite(v) ? json(v) : json(nullptr);
     } catch (const std::exception& e) {
-      hear();
-      solving = false;
       // Rank 0 validated every point: this is this rank's trouble (memory, a bad message), not
       // the point's answer, and a resume solves the point again.
       row.solution = ocp::Solution{};
@@ -337,7 +280,6 @@ std::vector<sweep::Row> MpiPool::run(const std::vector<sweep::Point>& points,
       for (auto v = p->begin(); v != p->end(); ++v)
         row.peaks[v.key()] = v->is_number() ? v->get<double>() : NAN;
     record(pos, std::move(row), rest.value("answered", true));
-    if (injected_exit(0, done)) std::_Exit(1);  // tests: rank 0 lost after `done` answers
   };
   // One message from a worker: a heartbeat, or an answer (which also says it is ready).
   auto receive = [&](const MPI_Status& status) {

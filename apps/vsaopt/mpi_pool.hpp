@@ -67,8 +67,6 @@ class MpiPool {
 
   static constexpr double kSilentLimit = 5.0;      ///< s without a heartbeat: the rank is gone
   static constexpr double kHeartbeatPeriod = 0.5;  ///< s between a worker's heartbeats
-  /// s without a word from rank 0 (it sends a keep-alive every second): a worker leaves.
-  static constexpr double kRootSilentLimit = 30.0;
 
  private:
   MpiPool(int rank, int size, bool heartbeats)
@@ -76,11 +74,9 @@ class MpiPool {
   int rank_ = 0, size_ = 1;
   bool heartbeats_ = true;  ///< MPI_THREAD_MULTIPLE: a worker's heartbeat thread may send
   bool stopped_ = false;
-  /// rank 0: workers declared silent (atomic: the keep-alive thread reads them)
+  /// rank 0: workers declared silent
   std::unique_ptr<std::atomic<bool>[]> gone_;
-  std::deque<int> idle_;    ///< rank 0: workers waiting for a point, between runs too
-  std::thread keep_alive_;  ///< rank 0: tells the workers it is there
-  std::atomic<bool> stop_keep_alive_{false};
+  std::deque<int> idle_;  ///< rank 0: workers waiting for a point, between runs too
   std::vector<std::chrono::steady_clock::time_point> last_seen_;  ///< rank 0: per worker
 };
 
